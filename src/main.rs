@@ -1,0 +1,5 @@
+//! `legsight`: command-line front end of the legsight toolkit.
+
+fn main() {
+    println!("legsight");
+}
