@@ -3,9 +3,33 @@
 use thiserror::Error;
 
 /// Every way a solver call can refuse its input or fail to produce an answer.
+///
+/// The messages are one line and name the offending item, so a command-line front end can
+/// print them as they are.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SolverError {
-    /// The input is malformed or outside the domain of the model.
-    #[error("invalid input: {0}")]
-    InvalidInput(String),
+    /// A leg number outside 1..=6, a repeated leg, or a leg set of the wrong size.
+    #[error("invalid leg set: {0}")]
+    InvalidLegs(String),
+    /// A leg direction that is zero, not finite or not a unit vector.
+    #[error("invalid direction: {0}")]
+    InvalidDirection(String),
+    /// A pose that is not finite or whose quaternion is not (close to) unit.
+    #[error("invalid pose: {0}")]
+    InvalidPose(String),
+    /// A robot description that is malformed or geometrically degenerate.
+    #[error("invalid robot: {0}")]
+    InvalidRobot(String),
+    /// A numerical parameter outside its domain (a tolerance, a gain, a grid size ...).
+    #[error("invalid parameter: {0}")]
+    InvalidParameter(String),
+    /// The input describes a degenerate configuration for which the model is undefined.
+    #[error("degenerate configuration: {0}")]
+    Degenerate(String),
+    /// An iterative method did not converge within its iteration cap.
+    #[error("no convergence: {0}")]
+    NoConvergence(String),
 }
+
+/// Shorthand for results of this crate.
+pub type Result<T> = std::result::Result<T, SolverError>;

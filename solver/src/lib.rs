@@ -3,8 +3,21 @@
 //! Forward geometry of the *hidden robot* of a Gough-Stewart platform that is controlled by
 //! observing three (or more) of its leg directions: a virtual 3-UPS robot whose forward
 //! geometric model is a univariate octic.
+//!
+//! Modules, in the order a reader meets them:
+//! - [`legs`]: leg numbering and observed leg sets;
+//! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files;
+//! - [`pose`]: positions and unit quaternions;
+//! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod kinematics;
+pub mod legs;
+pub mod pose;
+pub mod robot;
 
-pub use error::SolverError;
+pub use error::{Result, SolverError};
+pub use legs::{LegSet, LegTriple};
+pub use pose::Pose;
+pub use robot::Robot;
