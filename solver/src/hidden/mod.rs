@@ -1,0 +1,332 @@
+//! The forward geometric model of the hidden 3-UPS robot (SPEC 2.2, eq. 14).
+//!
+//! Given three observed legs and their directions `u_m`, find every platform pose whose three
+//! platform points lie on the observed lines `A_m + t_m u_m` ([`system`]): eliminate to a
+//! univariate octic ([`octic`]), take its 8 complex roots from the eigenvalues of the balanced
+//! companion matrix ([`crate::companion`]), back-substitute rationally, polish by Newton on the
+//! three quadrics ([`polish`]) and rebuild the pose of each real solution ([`crate::rigid`]).
+//!
+//! **Clustered projections.** Distinct solutions can have nearly equal `t_e` while their other
+//! unknowns differ widely; the octic in double precision then cannot separate them, back
+//! substitution lands in the wrong basin and two polished solutions coincide while a real
+//! solution is lost. [`solve`] detects this (coincident polished solutions, or a Newton run
+//! that does not converge) and recovers by eliminating towards the other two unknowns of the
+//! triple and pooling the distinct solutions of the three eliminations. When no elimination
+//! separates them, the solutions are genuinely (nearly) coincident — a Type 2 singularity of the
+//! hidden robot — and the result says so ([`HiddenFk::clustered`], small [`HiddenSolution::rcond`]).
+
+pub mod octic;
+pub mod polish;
+pub mod system;
+
+use crate::companion;
+use crate::error::{Result, SolverError};
+use crate::kinematics::inverse;
+use crate::legs::LegTriple;
+use crate::pose::Pose;
+use crate::rigid::fit_triangle;
+use crate::robot::Robot;
+use nalgebra::Vector3;
+use num_complex::Complex64;
+pub use octic::Elimination;
+pub use polish::{Polished, polish};
+pub use system::{HiddenSystem, Quadric};
+
+/// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
+pub const BEZOUT_BOUND: usize = 8;
+
+/// Relative imaginary size under which a polished solution counts as real.
+pub const REAL_TOLERANCE: f64 = 1e-7;
+
+/// Distance (normalised units, relative) under which two polished solutions count as one.
+pub const COINCIDENCE_TOLERANCE: f64 = 1e-8;
+
+/// Relative size under which the octic's leading coefficient counts as zero (solutions at infinity).
+pub const INFINITY_TOLERANCE: f64 = 1e-13;
+
+/// Newton iterations allowed in polishing.
+const POLISH_ITERATIONS: usize = 12;
+
+/// One solution of the hidden forward model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HiddenSolution {
+    /// Line parameters `t_m` (m) of the three platform points, `B_m = A_m + t_m u_m`.
+    pub t: [Complex64; 3],
+    /// Real solution (imaginary parts below [`REAL_TOLERANCE`], then polished as real).
+    pub real: bool,
+    /// Real with every `t_m > 0` and, when the robot has a leg range, every `t_m` in it.
+    pub physical: bool,
+    /// The platform pose of a real solution.
+    pub pose: Option<Pose>,
+    /// Largest relative residual of the three quadrics ([`HiddenSystem::residual`]).
+    pub residual: f64,
+    /// Reciprocal condition number of the quadrics' Jacobian at the solution (0 = singular).
+    pub rcond: f64,
+    /// Whether Newton polishing converged to the rounding level.
+    pub converged: bool,
+}
+
+impl HiddenSolution {
+    /// The real parts of `t` (m).
+    pub fn t_real(&self) -> [f64; 3] {
+        self.t.map(|v| v.re)
+    }
+}
+
+/// All solutions of one hidden forward problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HiddenFk {
+    /// The observed legs.
+    pub legs: LegTriple,
+    /// The finite solutions: real ones first (physical first), then complex ones in conjugate
+    /// pairs. Normally [`BEZOUT_BOUND`] of them.
+    pub solutions: Vec<HiddenSolution>,
+    /// Solutions at infinity (the octic lost degree: nearly parallel lines).
+    pub at_infinity: usize,
+    /// Index (0..3, in the triple) of the unknown the octic was eliminated towards.
+    pub elimination: usize,
+    /// Whether the first elimination failed and other eliminations were needed.
+    pub recovered: bool,
+    /// Whether coincident solutions remained after all eliminations (a double root: Type 2
+    /// singularity of the hidden robot, or numerically indistinguishable solutions).
+    pub clustered: bool,
+    /// The problem that was solved (normalised units).
+    pub system: HiddenSystem,
+}
+
+impl HiddenFk {
+    /// Number of real solutions.
+    pub fn n_real(&self) -> usize {
+        self.solutions.iter().filter(|s| s.real).count()
+    }
+
+    /// The real solutions.
+    pub fn real_solutions(&self) -> impl Iterator<Item = &HiddenSolution> {
+        self.solutions.iter().filter(|s| s.real)
+    }
+
+    /// The real solution whose pose is nearest to `pose`, with its distance
+    /// `|dp| + L * angle` (m).
+    pub fn nearest_to(&self, pose: &Pose) -> Option<(usize, f64)> {
+        self.solutions
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| {
+                s.pose.map(|p| {
+                    (
+                        i,
+                        p.distance_to(pose) + self.system.scale * p.angle_to(pose),
+                    )
+                })
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+/// Solves the hidden forward model for observed `directions` of the legs `legs`.
+///
+/// ```
+/// use legsight_solver::{hidden, kinematics, LegTriple, Pose, Robot};
+/// let robot = Robot::deltalab();
+/// let goal = Pose::from_position(-0.1, 0.1, 0.3);
+/// let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+/// let u = kinematics::inverse(&robot, &goal).unwrap().directions;
+/// let fk = hidden::solve(&robot, legs, &legs.0.map(|i| u[i])).unwrap();
+/// assert_eq!(fk.solutions.len(), 8);
+/// assert_eq!(fk.n_real(), 2);
+/// ```
+pub fn solve(robot: &Robot, legs: LegTriple, directions: &[Vector3<f64>; 3]) -> Result<HiddenFk> {
+    let system = HiddenSystem::new(robot, legs, directions)?;
+    solve_system(robot, system)
+}
+
+/// Solves the hidden forward model for the leg directions that the real robot shows at `pose`
+/// (inverse kinematics, then [`solve`]).
+pub fn solve_at_pose(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<HiddenFk> {
+    let state = inverse(robot, pose)?;
+    solve(robot, legs, &legs.0.map(|i| state.directions[i]))
+}
+
+/// Candidate solutions of one elimination.
+struct Attempt {
+    sols: Vec<Polished>,
+    at_infinity: usize,
+    ok: bool,
+}
+
+fn coincide(a: &[Complex64; 3], b: &[Complex64; 3]) -> bool {
+    let size = 1.0 + a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.norm()));
+    (0..3).all(|m| (a[m] - b[m]).norm() <= COINCIDENCE_TOLERANCE * size)
+}
+
+fn has_coincident(sols: &[Polished]) -> bool {
+    for i in 0..sols.len() {
+        for j in i + 1..sols.len() {
+            if coincide(&sols[i].t, &sols[j].t) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Snaps a nearly real polished solution onto the reals and re-polishes it there.
+fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
+    let size = 1.0 + p.t.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    let im = p.t.iter().fold(0.0f64, |m, v| m.max(v.im.abs()));
+    if im <= REAL_TOLERANCE * size {
+        let t = p.t.map(|v| Complex64::new(v.re, 0.0));
+        let q = polish(sys, t, 4);
+        (q, true)
+    } else {
+        (p, false)
+    }
+}
+
+fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
+    let el = Elimination::new(sys, e);
+    let coeffs = el.octic.coeffs();
+    let max = el.octic.max_abs();
+    if !(max.is_finite()) || max == 0.0 {
+        return Err(SolverError::Degenerate(
+            "the octic of the hidden robot vanishes identically (degenerate observation)".into(),
+        ));
+    }
+    let mut deg = 8;
+    while deg > 0 && coeffs[deg].abs() <= INFINITY_TOLERANCE * max {
+        deg -= 1;
+    }
+    let mut roots = [Complex64::new(0.0, 0.0); 8];
+    let n = if deg == 0 {
+        0
+    } else {
+        companion::roots_into(&coeffs[..=deg], &mut roots).map_err(|e| {
+            SolverError::NoConvergence(format!("companion eigensolver: {e}"))
+        })?
+    };
+    let mut sols = Vec::with_capacity(8);
+    let mut ok = true;
+    for root in &roots[..n] {
+        let t0 = el.back_substitute(*root);
+        let p = polish(sys, t0, POLISH_ITERATIONS);
+        ok &= p.converged;
+        let (p, _) = snap_real(sys, p);
+        ok &= p.converged;
+        sols.push(p);
+    }
+    ok &= !has_coincident(&sols);
+    Ok(Attempt {
+        sols,
+        at_infinity: 8 - deg,
+        ok,
+    })
+}
+
+fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
+    let first = attempt(&system, 0)?;
+    let (sols, at_infinity, elimination, recovered, clustered) = if first.ok {
+        (first.sols, first.at_infinity, 0, false, false)
+    } else {
+        recover(&system, first)?
+    };
+    Ok(finish(robot, system, sols, at_infinity, elimination, recovered, clustered))
+}
+
+/// The recovery path: eliminate towards the two other unknowns, then pool.
+fn recover(
+    system: &HiddenSystem,
+    first: Attempt,
+) -> Result<(Vec<Polished>, usize, usize, bool, bool)> {
+    let mut attempts = vec![first];
+    for e in 1..3 {
+        let a = attempt(system, e)?;
+        if a.ok {
+            return Ok((a.sols, a.at_infinity, e, true, false));
+        }
+        attempts.push(a);
+    }
+    // Pool the converged, distinct solutions of all three eliminations.
+    let mut pool: Vec<Polished> = Vec::with_capacity(24);
+    for a in &attempts {
+        for s in &a.sols {
+            if s.converged && !pool.iter().any(|p| coincide(&p.t, &s.t)) {
+                pool.push(*s);
+            }
+        }
+    }
+    let expected = attempts.iter().map(|a| a.sols.len()).max().unwrap_or(0);
+    if pool.len() == expected {
+        return Ok((pool, 8 - expected, 0, true, false));
+    }
+    // No separation: keep the elimination with the most distinct converged solutions, with its
+    // coincident members as they are (multiplicity), and flag the cluster.
+    let best = attempts
+        .into_iter()
+        .enumerate()
+        .max_by_key(|(_, a)| {
+            let mut distinct: Vec<&Polished> = Vec::new();
+            for s in a.sols.iter().filter(|s| s.converged) {
+                if !distinct.iter().any(|p| coincide(&p.t, &s.t)) {
+                    distinct.push(s);
+                }
+            }
+            distinct.len()
+        })
+        .map(|(e, a)| (e, a))
+        .expect("three attempts");
+    Ok((best.1.sols, best.1.at_infinity, best.0, true, true))
+}
+
+fn finish(
+    robot: &Robot,
+    system: HiddenSystem,
+    sols: Vec<Polished>,
+    at_infinity: usize,
+    elimination: usize,
+    recovered: bool,
+    clustered: bool,
+) -> HiddenFk {
+    let l = system.scale;
+    let mut out: Vec<HiddenSolution> = sols
+        .iter()
+        .map(|p| {
+            let real = p.t.iter().all(|v| v.im == 0.0);
+            let residual = system.residual(&p.t);
+            let t = p.t.map(|v| v * l);
+            let pose = if real {
+                let b: [Vector3<f64>; 3] =
+                    std::array::from_fn(|m| (system.base[m] + system.directions[m] * p.t[m].re) * l);
+                let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
+                fit_triangle(&pp, &b)
+            } else {
+                None
+            };
+            let physical = real && t.iter().all(|v| v.re > 0.0 && robot.length_in_range(v.re));
+            HiddenSolution {
+                t,
+                real,
+                physical,
+                pose,
+                residual,
+                rcond: p.rcond,
+                converged: p.converged,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        let key = |s: &HiddenSolution| (!s.real, !s.physical);
+        key(a)
+            .cmp(&key(b))
+            .then(a.t[0].re.total_cmp(&b.t[0].re))
+            .then(b.t[0].im.total_cmp(&a.t[0].im))
+    });
+    HiddenFk {
+        legs: system.legs,
+        solutions: out,
+        at_infinity,
+        elimination,
+        recovered,
+        clustered,
+        system,
+    }
+}

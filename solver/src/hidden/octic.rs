@@ -1,0 +1,179 @@
+//! Elimination of the three quadrics to a univariate octic, and rational back-substitution.
+//!
+//! Eliminating towards `t_e` (the other two unknowns `t_j`, `t_k`): the quadric `(e, j)` reads
+//! `t_j^2 - 2 beta_j t_j + gamma_j = 0` with `beta_j = c_ej t_e + g_j` linear and
+//! `gamma_j = t_e^2 + 2 g_e t_e + k_ej`, so `t_j = beta_j + s_j`, `s_j^2 = D_j = beta_j^2 - gamma_j`
+//! (quadratic in `t_e`); likewise `t_k = beta_k + s_k`. Substituting in the quadric `(j, k)` gives
+//!
+//! `P + Q s_j + R s_k + S s_j s_k = 0`
+//!
+//! with `P` quadratic, `Q`, `R` linear and `S = -2 c_jk` constant in `t_e`. Moving `P + S w`
+//! (`w = s_j s_k`) to one side and squaring removes `s_j`, `s_k` up to `w`:
+//! `X + Y w = 0`, `X = P^2 + S^2 D_j D_k - Q^2 D_j - R^2 D_k`, `Y = 2 P S - 2 Q R`,
+//! and `w^2 = D_j D_k` gives the octic `N(t_e) = X^2 - Y^2 D_j D_k` (degree 8).
+//!
+//! Back-substitution is rational: `w = -X/Y`, `s_j = -(Q D_j + R w)/(P + S w)`, `s_k = w / s_j`.
+
+use super::system::{HiddenSystem, Quadric};
+use crate::poly::Poly;
+use num_complex::Complex64;
+
+/// The elimination of a [`HiddenSystem`] towards one of its three unknowns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Elimination {
+    /// Index (0..3) of the eliminated-to unknown `t_e`.
+    pub e: usize,
+    /// Indices of the two other unknowns, `j < k`.
+    pub jk: (usize, usize),
+    beta_j: Poly,
+    d_j: Poly,
+    beta_k: Poly,
+    d_k: Poly,
+    p: Poly,
+    q: Poly,
+    r: Poly,
+    s: f64,
+    x: Poly,
+    y: Poly,
+    /// The octic `N(t_e)`, ascending coefficients.
+    pub octic: Poly,
+}
+
+/// The quadric of the stored pair `(m, n)` seen with its variables swapped: `(n, m)`.
+fn swapped(q: &Quadric) -> Quadric {
+    Quadric {
+        c: q.c,
+        gm: -q.gn,
+        gn: -q.gm,
+        k: q.k,
+        size: q.size,
+    }
+}
+
+impl Elimination {
+    /// Builds the elimination towards `t_e` (`e` in 0..3).
+    pub fn new(sys: &HiddenSystem, e: usize) -> Self {
+        let [q01, q02, q12] = sys.quadrics;
+        // (e, j), (e, k), (j, k) with the first variable of each pair first.
+        let (ej, ek, jk, pair) = match e {
+            0 => (q01, q02, q12, (1, 2)),
+            1 => (swapped(&q01), q12, q02, (0, 2)),
+            _ => (swapped(&q02), swapped(&q12), q01, (0, 1)),
+        };
+        let line = |q: &Quadric| -> (Poly, Poly) {
+            // beta = c t_e + g_n ; gamma = t_e^2 + 2 g_m t_e + k ; D = beta^2 - gamma.
+            let beta = Poly::linear(q.gn, q.c);
+            let gamma = Poly::quadratic(q.k, 2.0 * q.gm, 1.0);
+            (beta, beta * beta - gamma)
+        };
+        let (beta_j, d_j) = line(&ej);
+        let (beta_k, d_k) = line(&ek);
+        let c = jk.c;
+        let p = beta_j * beta_j + d_j + beta_k * beta_k + d_k - (beta_j * beta_k).scale(2.0 * c)
+            + beta_j.scale(2.0 * jk.gm)
+            - beta_k.scale(2.0 * jk.gn)
+            + Poly::constant(jk.k);
+        let q = beta_j.scale(2.0) - beta_k.scale(2.0 * c) + Poly::constant(2.0 * jk.gm);
+        let r = beta_k.scale(2.0) - beta_j.scale(2.0 * c) - Poly::constant(2.0 * jk.gn);
+        let s = -2.0 * c;
+        let djdk = d_j * d_k;
+        let x = p * p + djdk.scale(s * s) - q * q * d_j - r * r * d_k;
+        let y = p.scale(2.0 * s) - (q * r).scale(2.0);
+        let octic = x * x - y * y * djdk;
+        Self {
+            e,
+            jk: pair,
+            beta_j,
+            d_j,
+            beta_k,
+            d_k,
+            p,
+            q,
+            r,
+            s,
+            x,
+            y,
+            octic,
+        }
+    }
+
+    /// Rational back-substitution from a root `t_e` of the octic to all three unknowns, in the
+    /// system's order `[t_0, t_1, t_2]`. Where the rational formulas are undefined (`Y = 0` or
+    /// `P + S w = 0`, e.g. `Q = R = 0`), the sign pair `(+-sqrt D_j, +-sqrt D_k)` that best
+    /// satisfies the `(j, k)` quadric is taken instead; Newton polishing follows in every case.
+    pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
+        let bj = self.beta_j.eval_complex(te);
+        let bk = self.beta_k.eval_complex(te);
+        let dj = self.d_j.eval_complex(te);
+        let dk = self.d_k.eval_complex(te);
+        let p = self.p.eval_complex(te);
+        let q = self.q.eval_complex(te);
+        let r = self.r.eval_complex(te);
+        let x = self.x.eval_complex(te);
+        let y = self.y.eval_complex(te);
+        let scale = 1.0 + dj.norm() + dk.norm();
+        let mut sj_sk = None;
+        if y.norm() > 1e-10 * (x.norm() + 1e-300).max(1e-30) {
+            let w = -x / y;
+            let den = p + w * self.s;
+            if den.norm() > 1e-10 * (1.0 + p.norm()) {
+                let sj = -(q * dj + r * w) / den;
+                if sj.norm() > 1e-8 * scale.sqrt() && sj.is_finite() {
+                    let sk = w / sj;
+                    if sk.is_finite() {
+                        sj_sk = Some((sj, sk));
+                    }
+                }
+            }
+        }
+        let (sj, sk) = sj_sk.unwrap_or_else(|| {
+            let rj = dj.sqrt();
+            let rk = dk.sqrt();
+            let mut best = (rj, rk);
+            let mut best_val = f64::INFINITY;
+            for a in [rj, -rj] {
+                for b in [rk, -rk] {
+                    let v = (p + q * a + r * b + a * b * self.s).norm();
+                    if v < best_val {
+                        best_val = v;
+                        best = (a, b);
+                    }
+                }
+            }
+            best
+        });
+        let mut t = [Complex64::new(0.0, 0.0); 3];
+        t[self.e] = te;
+        t[self.jk.0] = bj + sj;
+        t[self.jk.1] = bk + sk;
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::inverse;
+    use crate::{LegTriple, Pose, Robot};
+
+    #[test]
+    fn octic_vanishes_at_the_true_pose_for_every_elimination() {
+        let robot = Robot::deltalab();
+        let pose = Pose::try_from_parts([0.03, -0.02, 0.33], [0.98, 0.1, -0.1, 0.1]).unwrap();
+        let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+        let state = inverse(&robot, &pose).unwrap();
+        let dirs = legs.0.map(|i| state.directions[i]);
+        let sys = HiddenSystem::new(&robot, legs, &dirs).unwrap();
+        let t_true = legs.0.map(|i| state.lengths[i] / robot.scale());
+        for e in 0..3 {
+            let el = Elimination::new(&sys, e);
+            assert_eq!(el.octic.deg, 8);
+            let v = el.octic.eval(t_true[e]);
+            assert!(v.abs() < 1e-12 * el.octic.max_abs(), "e={e} N={v}");
+            let t = el.back_substitute(Complex64::new(t_true[e], 0.0));
+            for m in 0..3 {
+                assert!((t[m].re - t_true[m]).abs() < 1e-9, "e={e} m={m} {t:?} {t_true:?}");
+            }
+        }
+    }
+}

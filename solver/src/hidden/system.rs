@@ -1,0 +1,161 @@
+//! The three rigidity quadrics of a hidden 3-UPS robot (eq. 14 put on the observed lines).
+//!
+//! With three observed legs `(a_0, a_1, a_2)` of directions `u_m`, the platform points lie on
+//! the lines `B_m = A_m + t_m u_m`. The platform triangle is rigid, so for each pair `(m, n)`
+//!
+//! `f_mn(t_m, t_n) = |A_m - A_n + t_m u_m - t_n u_n|^2 - |P_m - P_n|^2`
+//! `             = t_m^2 + t_n^2 - 2 c t_m t_n + 2 g_m t_m - 2 g_n t_n + k = 0`
+//!
+//! with `w = A_m - A_n`, `c = u_m . u_n`, `g_m = w . u_m`, `g_n = w . u_n`, `k = |w|^2 - |P_m - P_n|^2`.
+//! Three quadrics in three unknowns: Bezout bound 8.
+//!
+//! Everything here is in *normalised units*: lengths divided by the robot scale `L`
+//! ([`crate::Robot::scale`]) so that all coefficients are of order one.
+
+use crate::error::{Result, SolverError};
+use crate::legs::LegTriple;
+use crate::robot::Robot;
+use nalgebra::Vector3;
+use num_complex::Complex64;
+
+/// Tolerance on `| |u| - 1 |` for an observed direction (it is then normalised).
+pub const DIRECTION_NORM_TOLERANCE: f64 = 1e-5;
+
+/// The variable pairs of the three quadrics, in order.
+pub const PAIRS: [(usize, usize); 3] = [(0, 1), (0, 2), (1, 2)];
+
+/// `f(t_m, t_n) = t_m^2 + t_n^2 - 2 c t_m t_n + 2 g_m t_m - 2 g_n t_n + k`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quadric {
+    /// `c = u_m . u_n`.
+    pub c: f64,
+    /// `g_m = (A_m - A_n) . u_m`.
+    pub gm: f64,
+    /// `g_n = (A_m - A_n) . u_n`.
+    pub gn: f64,
+    /// `k = |A_m - A_n|^2 - |P_m - P_n|^2`.
+    pub k: f64,
+    /// `|A_m - A_n|^2 + |P_m - P_n|^2`, the size of the constant terms (for relative residuals).
+    pub size: f64,
+}
+
+impl Quadric {
+    /// The quadric between lines `A_m + t u_m` and `A_n + t u_n` for the distance `d = |P_m - P_n|`.
+    pub fn between(am: &Vector3<f64>, um: &Vector3<f64>, an: &Vector3<f64>, un: &Vector3<f64>, d2: f64) -> Self {
+        let w = am - an;
+        let w2 = w.norm_squared();
+        Self {
+            c: um.dot(un),
+            gm: w.dot(um),
+            gn: w.dot(un),
+            k: w2 - d2,
+            size: w2 + d2,
+        }
+    }
+
+    /// `f(t_m, t_n)` over the complex numbers.
+    #[inline]
+    pub fn eval(&self, tm: Complex64, tn: Complex64) -> Complex64 {
+        tm * tm + tn * tn - tm * tn * (2.0 * self.c) + tm * (2.0 * self.gm) - tn * (2.0 * self.gn) + self.k
+    }
+
+    /// `(df/dt_m, df/dt_n) = (2 t_m - 2 c t_n + 2 g_m, 2 t_n - 2 c t_m - 2 g_n)`.
+    #[inline]
+    pub fn gradient(&self, tm: Complex64, tn: Complex64) -> (Complex64, Complex64) {
+        (
+            (tm - tn * self.c + self.gm) * 2.0,
+            (tn - tm * self.c - self.gn) * 2.0,
+        )
+    }
+
+    /// `|f| / (size + |t_m|^2 + |t_n|^2)`: the residual relative to the magnitude of the terms.
+    pub fn relative_residual(&self, tm: Complex64, tn: Complex64) -> f64 {
+        self.eval(tm, tn).norm() / (self.size + tm.norm_sqr() + tn.norm_sqr())
+    }
+}
+
+/// A hidden 3-UPS forward problem: three observed lines and the platform triangle, normalised.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HiddenSystem {
+    /// The observed legs, in the order of the directions.
+    pub legs: LegTriple,
+    /// Base points `A_m / L`.
+    pub base: [Vector3<f64>; 3],
+    /// Unit directions `u_m`.
+    pub directions: [Vector3<f64>; 3],
+    /// Platform-frame points `P_m / L`.
+    pub platform: [Vector3<f64>; 3],
+    /// Quadrics for the pairs [`PAIRS`].
+    pub quadrics: [Quadric; 3],
+    /// Robot scale `L` (m).
+    pub scale: f64,
+}
+
+impl HiddenSystem {
+    /// Builds the system, validating the directions (finite, non-zero, unit within
+    /// [`DIRECTION_NORM_TOLERANCE`]; they are then normalised).
+    pub fn new(robot: &Robot, legs: LegTriple, directions: &[Vector3<f64>; 3]) -> Result<Self> {
+        let l = robot.scale();
+        let mut dirs = [Vector3::zeros(); 3];
+        for (m, u) in directions.iter().enumerate() {
+            let leg = legs.0[m] + 1;
+            if u.iter().any(|c| !c.is_finite()) {
+                return Err(SolverError::InvalidDirection(format!(
+                    "direction of leg {leg} is not finite"
+                )));
+            }
+            let n = u.norm();
+            if n == 0.0 {
+                return Err(SolverError::InvalidDirection(format!(
+                    "direction of leg {leg} is zero"
+                )));
+            }
+            if (n - 1.0).abs() > DIRECTION_NORM_TOLERANCE {
+                return Err(SolverError::InvalidDirection(format!(
+                    "direction of leg {leg} is not a unit vector (norm {n:.6})"
+                )));
+            }
+            dirs[m] = u / n;
+        }
+        let base = legs.0.map(|i| robot.base_point(i) / l);
+        let platform = legs.0.map(|i| robot.platform_point(i) / l);
+        let quadrics = PAIRS.map(|(m, n)| {
+            let d2 = (platform[m] - platform[n]).norm_squared();
+            Quadric::between(&base[m], &dirs[m], &base[n], &dirs[n], d2)
+        });
+        Ok(Self {
+            legs,
+            base,
+            directions: dirs,
+            platform,
+            quadrics,
+            scale: l,
+        })
+    }
+
+    /// `F(t) = (f_01, f_02, f_12)`.
+    #[inline]
+    pub fn eval(&self, t: &[Complex64; 3]) -> [Complex64; 3] {
+        let q = &self.quadrics;
+        [q[0].eval(t[0], t[1]), q[1].eval(t[0], t[2]), q[2].eval(t[1], t[2])]
+    }
+
+    /// The Jacobian `dF/dt` (rows: quadrics, columns: t_0, t_1, t_2).
+    #[inline]
+    pub fn jacobian(&self, t: &[Complex64; 3]) -> [[Complex64; 3]; 3] {
+        let z = Complex64::new(0.0, 0.0);
+        let q = &self.quadrics;
+        let (a0, a1) = q[0].gradient(t[0], t[1]);
+        let (b0, b2) = q[1].gradient(t[0], t[2]);
+        let (c1, c2) = q[2].gradient(t[1], t[2]);
+        [[a0, a1, z], [b0, z, b2], [z, c1, c2]]
+    }
+
+    /// Largest relative residual of the three quadrics (see [`Quadric::relative_residual`]).
+    pub fn residual(&self, t: &[Complex64; 3]) -> f64 {
+        let q = &self.quadrics;
+        q[0].relative_residual(t[0], t[1])
+            .max(q[1].relative_residual(t[0], t[2]))
+            .max(q[2].relative_residual(t[1], t[2]))
+    }
+}
