@@ -5,6 +5,7 @@
 //! geometric model is a univariate octic.
 #![deny(missing_docs)]
 
+pub mod companion;
 pub mod error;
 
 pub use error::SolverError;
