@@ -11,6 +11,7 @@
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 #![deny(missing_docs)]
 
+pub mod companion;
 pub mod error;
 pub mod kinematics;
 pub mod legs;
