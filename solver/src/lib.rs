@@ -9,13 +9,19 @@
 //! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files;
 //! - [`pose`]: positions and unit quaternions;
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
+//! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
+//! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
+//! - [`rigid`]: rigid fits of platform points.
 #![deny(missing_docs)]
 
 pub mod companion;
 pub mod error;
+pub mod hidden;
 pub mod kinematics;
 pub mod legs;
+pub mod poly;
 pub mod pose;
+pub mod rigid;
 pub mod robot;
 
 pub use error::{Result, SolverError};

@@ -42,10 +42,10 @@ pub const REAL_TOLERANCE: f64 = 1e-7;
 pub const COINCIDENCE_TOLERANCE: f64 = 1e-8;
 
 /// Relative size under which the octic's leading coefficient counts as zero (solutions at infinity).
-pub const INFINITY_TOLERANCE: f64 = 1e-13;
+pub const INFINITY_TOLERANCE: f64 = 1e-24;
 
 /// Newton iterations allowed in polishing.
-const POLISH_ITERATIONS: usize = 12;
+const POLISH_ITERATIONS: usize = 20;
 
 /// One solution of the hidden forward model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -200,9 +200,8 @@ fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
     let n = if deg == 0 {
         0
     } else {
-        companion::roots_into(&coeffs[..=deg], &mut roots).map_err(|e| {
-            SolverError::NoConvergence(format!("companion eigensolver: {e}"))
-        })?
+        companion::roots_into(&coeffs[..=deg], &mut roots)
+            .map_err(|e| SolverError::NoConvergence(format!("companion eigensolver: {e}")))?
     };
     let mut sols = Vec::with_capacity(8);
     let mut ok = true;
@@ -229,7 +228,15 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
     } else {
         recover(&system, first)?
     };
-    Ok(finish(robot, system, sols, at_infinity, elimination, recovered, clustered))
+    Ok(finish(
+        robot,
+        system,
+        sols,
+        at_infinity,
+        elimination,
+        recovered,
+        clustered,
+    ))
 }
 
 /// The recovery path: eliminate towards the two other unknowns, then pool.
@@ -294,8 +301,9 @@ fn finish(
             let residual = system.residual(&p.t);
             let t = p.t.map(|v| v * l);
             let pose = if real {
-                let b: [Vector3<f64>; 3] =
-                    std::array::from_fn(|m| (system.base[m] + system.directions[m] * p.t[m].re) * l);
+                let b: [Vector3<f64>; 3] = std::array::from_fn(|m| {
+                    (system.base[m] + system.directions[m] * p.t[m].re) * l
+                });
                 let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
                 fit_triangle(&pp, &b)
             } else {
@@ -328,5 +336,92 @@ fn finish(
         recovered,
         clustered,
         system,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::legs::LegSet;
+    use nalgebra::UnitQuaternion;
+
+    /// A small deterministic generator for reproducible random instances.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+        }
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+    }
+
+    fn random_pose(g: &mut Lcg) -> Pose {
+        Pose::new(
+            Vector3::new(g.range(-0.1, 0.1), g.range(-0.1, 0.1), g.range(0.25, 0.45)),
+            UnitQuaternion::from_euler_angles(
+                g.range(-0.35, 0.35),
+                g.range(-0.35, 0.35),
+                g.range(-0.5, 0.5),
+            ),
+        )
+    }
+
+    #[test]
+    fn section_v_second_assembly_mode() {
+        let robot = Robot::deltalab();
+        let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+        let fk = solve_at_pose(&robot, legs, &Pose::from_position(-0.1, 0.1, 0.3)).unwrap();
+        assert_eq!(fk.solutions.len(), 8);
+        assert_eq!(fk.n_real(), 2);
+        let poses: Vec<Pose> = fk.real_solutions().map(|s| s.pose.unwrap()).collect();
+        let goal = Pose::from_position(-0.1, 0.1, 0.3);
+        assert!(
+            poses
+                .iter()
+                .any(|p| p.distance_to(&goal) < 1e-12 && p.angle_to(&goal) < 1e-10)
+        );
+        let second = Pose::try_from_parts(
+            [-0.0659, 0.0899, 0.2385],
+            [0.9313, -0.2896, -0.1008, -0.1967],
+        )
+        .unwrap();
+        let found = poses
+            .iter()
+            .find(|p| p.distance_to(&second) < 1e-3)
+            .expect("second assembly mode");
+        let q = found.canonical_quaternion();
+        for (a, b) in q.iter().zip([0.9313, -0.2896, -0.1008, -0.1967]) {
+            assert!((a - b).abs() < 6e-4, "{q:?}");
+        }
+    }
+
+    #[test]
+    fn random_deltalab_instances_lose_no_solution() {
+        let robot = Robot::deltalab();
+        let triples = LegSet::all_of_size(3).unwrap();
+        let mut g = Lcg(7);
+        let (mut recovered, mut clustered) = (0, 0);
+        let n = 3000;
+        for case in 0..n {
+            let pose = random_pose(&mut g);
+            let legs = triples[case % 20].as_triple().unwrap();
+            let fk = solve_at_pose(&robot, legs, &pose).unwrap();
+            recovered += fk.recovered as usize;
+            clustered += fk.clustered as usize;
+            assert_eq!(fk.solutions.len() + fk.at_infinity, 8);
+            assert_eq!(fk.n_real() % 2, 0, "case {case}");
+            for s in &fk.solutions {
+                assert!(s.residual < 1e-10, "case {case} residual {}", s.residual);
+            }
+            let (_, d) = fk.nearest_to(&pose).expect("a real solution");
+            assert!(d < 1e-9, "case {case}: true pose lost ({d})");
+        }
+        eprintln!("{n} cases: {recovered} recovered, {clustered} clustered");
+        assert_eq!(clustered, 0);
     }
 }

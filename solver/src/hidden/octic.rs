@@ -172,7 +172,10 @@ mod tests {
             assert!(v.abs() < 1e-12 * el.octic.max_abs(), "e={e} N={v}");
             let t = el.back_substitute(Complex64::new(t_true[e], 0.0));
             for m in 0..3 {
-                assert!((t[m].re - t_true[m]).abs() < 1e-9, "e={e} m={m} {t:?} {t_true:?}");
+                assert!(
+                    (t[m].re - t_true[m]).abs() < 1e-9,
+                    "e={e} m={m} {t:?} {t_true:?}"
+                );
             }
         }
     }

@@ -31,9 +31,21 @@ pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
     }
     let inv_det = det.inv();
     let adj = [
-        [c00, m[0][2] * m[2][1] - m[0][1] * m[2][2], m[0][1] * m[1][2] - m[0][2] * m[1][1]],
-        [c01, m[0][0] * m[2][2] - m[0][2] * m[2][0], m[0][2] * m[1][0] - m[0][0] * m[1][2]],
-        [c02, m[0][1] * m[2][0] - m[0][0] * m[2][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]],
+        [
+            c00,
+            m[0][2] * m[2][1] - m[0][1] * m[2][2],
+            m[0][1] * m[1][2] - m[0][2] * m[1][1],
+        ],
+        [
+            c01,
+            m[0][0] * m[2][2] - m[0][2] * m[2][0],
+            m[0][2] * m[1][0] - m[0][0] * m[1][2],
+        ],
+        [
+            c02,
+            m[0][1] * m[2][0] - m[0][0] * m[2][1],
+            m[0][0] * m[1][1] - m[0][1] * m[1][0],
+        ],
     ];
     let inv = adj.map(|row| row.map(|v| v * inv_det));
     Some((inv, det))
@@ -86,5 +98,9 @@ pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Pol
     if !converged && sys.residual(&t) <= 1e-14 {
         converged = true;
     }
-    Polished { t, converged, rcond }
+    Polished {
+        t,
+        converged,
+        rcond,
+    }
 }

@@ -41,7 +41,13 @@ pub struct Quadric {
 
 impl Quadric {
     /// The quadric between lines `A_m + t u_m` and `A_n + t u_n` for the distance `d = |P_m - P_n|`.
-    pub fn between(am: &Vector3<f64>, um: &Vector3<f64>, an: &Vector3<f64>, un: &Vector3<f64>, d2: f64) -> Self {
+    pub fn between(
+        am: &Vector3<f64>,
+        um: &Vector3<f64>,
+        an: &Vector3<f64>,
+        un: &Vector3<f64>,
+        d2: f64,
+    ) -> Self {
         let w = am - an;
         let w2 = w.norm_squared();
         Self {
@@ -56,7 +62,8 @@ impl Quadric {
     /// `f(t_m, t_n)` over the complex numbers.
     #[inline]
     pub fn eval(&self, tm: Complex64, tn: Complex64) -> Complex64 {
-        tm * tm + tn * tn - tm * tn * (2.0 * self.c) + tm * (2.0 * self.gm) - tn * (2.0 * self.gn) + self.k
+        tm * tm + tn * tn - tm * tn * (2.0 * self.c) + tm * (2.0 * self.gm) - tn * (2.0 * self.gn)
+            + self.k
     }
 
     /// `(df/dt_m, df/dt_n) = (2 t_m - 2 c t_n + 2 g_m, 2 t_n - 2 c t_m - 2 g_n)`.
@@ -137,7 +144,11 @@ impl HiddenSystem {
     #[inline]
     pub fn eval(&self, t: &[Complex64; 3]) -> [Complex64; 3] {
         let q = &self.quadrics;
-        [q[0].eval(t[0], t[1]), q[1].eval(t[0], t[2]), q[2].eval(t[1], t[2])]
+        [
+            q[0].eval(t[0], t[1]),
+            q[1].eval(t[0], t[2]),
+            q[2].eval(t[1], t[2]),
+        ]
     }
 
     /// The Jacobian `dF/dt` (rows: quadrics, columns: t_0, t_1, t_2).
