@@ -1,0 +1,242 @@
+//! `legsight fk`: the hidden-robot forward geometry, single or batch.
+
+use crate::args::{Common, parse_directions, parse_legs, parse_pose};
+use crate::output::{FkJson, complex};
+use anyhow::{Context, Result, bail};
+use legsight_solver::hidden::{self, HiddenFk};
+use legsight_solver::robot::RobotFile;
+use legsight_solver::{LegTriple, Pose, Robot};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+
+/// Arguments of `fk`.
+#[derive(Debug, clap::Args)]
+pub struct FkArgs {
+    /// Observed legs, e.g. `1,2,4`.
+    #[arg(long)]
+    pub legs: Option<String>,
+    /// Pose at which to observe the legs: `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "directions")]
+    pub pose: Option<String>,
+    /// Observed directions `ux,uy,uz;ux,uy,uz;ux,uy,uz`, in the order of `--legs`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub directions: Option<String>,
+    /// JSON-lines input file (or /dev/stdin): one problem a line, one JSON line out a line.
+    #[arg(long, conflicts_with_all = ["legs", "pose", "directions"])]
+    pub batch: Option<String>,
+    /// Lines per parallel chunk in batch mode (bounds memory).
+    #[arg(long, default_value_t = 4096, hide = true)]
+    pub chunk: usize,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Runs `fk`.
+pub fn run(a: &FkArgs) -> Result<()> {
+    if let Some(path) = &a.batch {
+        return run_batch(a, path);
+    }
+    let robot = a.common.robot()?;
+    let legs = a
+        .legs
+        .as_deref()
+        .context("--legs is required (or --batch FILE)")?;
+    let set = parse_legs(legs)?;
+    let triple = set.as_triple().with_context(|| {
+        format!(
+            "fk needs exactly 3 legs for a hidden 3-UPS robot, got {}",
+            set.len()
+        )
+    })?;
+    let fk = match (&a.pose, &a.directions) {
+        (Some(p), None) => hidden::solve_at_pose(&robot, triple, &parse_pose(p)?)?,
+        (None, Some(d)) => {
+            let dirs = parse_directions(d)?;
+            if dirs.len() != 3 {
+                bail!("expected 3 directions (one per leg), got {}", dirs.len());
+            }
+            hidden::solve(&robot, triple, &[dirs[0], dirs[1], dirs[2]])?
+        }
+        _ => bail!("give either --pose or --directions"),
+    };
+    let doc = FkJson::new(serde_json::Value::Null, &fk, None, None);
+    if a.common.json {
+        println!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        print_table(&fk);
+    }
+    Ok(())
+}
+
+fn print_table(fk: &HiddenFk) {
+    println!(
+        "hidden 3-UPS robot, legs {}: {} solutions, {} real{}{}",
+        fk.legs,
+        fk.solutions.len(),
+        fk.n_real(),
+        if fk.at_infinity > 0 {
+            format!(", {} at infinity", fk.at_infinity)
+        } else {
+            String::new()
+        },
+        if fk.clustered {
+            " (coincident solutions: near a Type 2 singularity)"
+        } else {
+            ""
+        }
+    );
+    let [l0, l1, l2] = fk.legs.one_based();
+    println!(
+        "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8} {:>8}",
+        "#",
+        "real",
+        "phys",
+        format!("t{l0} (m)"),
+        format!("t{l1} (m)"),
+        format!("t{l2} (m)"),
+        "position (m)",
+        "quaternion (w,x,y,z)",
+        "residual",
+        "rcond"
+    );
+    for (i, s) in fk.solutions.iter().enumerate() {
+        let (pos, quat) = match s.pose {
+            Some(p) => {
+                let x = p.position_array();
+                let q = p.canonical_quaternion();
+                (
+                    format!("({:.4}, {:.4}, {:.4})", x[0], x[1], x[2]),
+                    format!("({:.4}, {:.4}, {:.4}, {:.4})", q[0], q[1], q[2], q[3]),
+                )
+            }
+            None => ("-".into(), "-".into()),
+        };
+        println!(
+            "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8.1e} {:>8.1e}",
+            i + 1,
+            if s.real { "yes" } else { "no" },
+            if s.physical { "yes" } else { "no" },
+            complex(s.t[0].re, s.t[0].im),
+            complex(s.t[1].re, s.t[1].im),
+            complex(s.t[2].re, s.t[2].im),
+            pos,
+            quat,
+            s.residual,
+            s.rcond
+        );
+    }
+}
+
+/// A batch input line (SPEC 4).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatchLine {
+    /// Read separately (so that a bad line still reports it).
+    #[serde(default, rename = "id")]
+    _id: serde_json::Value,
+    robot: Option<RobotFile>,
+    legs: Vec<i64>,
+    directions: Option<Vec<[f64; 3]>>,
+    pose: Option<PoseJson>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PoseJson {
+    position: [f64; 3],
+    #[serde(default = "identity")]
+    quaternion: [f64; 4],
+}
+
+fn identity() -> [f64; 4] {
+    [1.0, 0.0, 0.0, 0.0]
+}
+
+/// Solves one batch line; the error carries the id when it could be read.
+fn solve_line(line: &str, deltalab: &Robot) -> (serde_json::Value, Result<HiddenFk>) {
+    let value: serde_json::Value = match serde_json::from_str(line) {
+        Ok(v) => v,
+        Err(e) => {
+            return (
+                serde_json::Value::Null,
+                Err(anyhow::anyhow!("malformed JSON line: {e}")),
+            );
+        }
+    };
+    let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
+    let result = (|| -> Result<HiddenFk> {
+        let input: BatchLine = serde_json::from_value(value)
+            .map_err(|e| anyhow::anyhow!("invalid batch line: {e}"))?;
+        let robot = match &input.robot {
+            Some(f) => f.build()?,
+            None => deltalab.clone(),
+        };
+        if input.legs.len() != 3 {
+            bail!("expected 3 legs, got {}", input.legs.len());
+        }
+        let triple = LegTriple::from_one_based([input.legs[0], input.legs[1], input.legs[2]])?;
+        match (&input.directions, &input.pose) {
+            (Some(d), None) => {
+                if d.len() != 3 {
+                    bail!("expected 3 directions, got {}", d.len());
+                }
+                let dirs = [0, 1, 2].map(|m| Vector3::from(d[m]));
+                Ok(hidden::solve(&robot, triple, &dirs)?)
+            }
+            (None, Some(p)) => {
+                let pose = Pose::try_from_parts(p.position, p.quaternion)?;
+                Ok(hidden::solve_at_pose(&robot, triple, &pose)?)
+            }
+            _ => bail!("a batch line needs exactly one of `directions` and `pose`"),
+        }
+    })();
+    (id, result)
+}
+
+fn render_line(line: &str, deltalab: &Robot) -> String {
+    let (id, result) = solve_line(line, deltalab);
+    match result {
+        Ok(fk) => serde_json::to_string(&FkJson::new(id, &fk, None, None))
+            .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}")),
+        Err(e) => serde_json::json!({"id": id, "error": format!("{e:#}")}).to_string(),
+    }
+}
+
+fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
+    let deltalab = a.common.robot()?;
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot open batch file {path}"))?;
+    let reader = BufReader::new(file);
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let chunk_size = a.chunk.max(1);
+    let mut chunk: Vec<String> = Vec::with_capacity(chunk_size);
+    let mut lines = reader.lines();
+    loop {
+        chunk.clear();
+        for line in lines.by_ref() {
+            let line = line.with_context(|| format!("cannot read batch file {path}"))?;
+            if line.trim().is_empty() {
+                continue;
+            }
+            chunk.push(line);
+            if chunk.len() == chunk_size {
+                break;
+            }
+        }
+        if chunk.is_empty() {
+            break;
+        }
+        let rendered: Vec<String> = chunk
+            .par_iter()
+            .map(|l| render_line(l, &deltalab))
+            .collect();
+        for r in rendered {
+            writeln!(out, "{r}")?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
