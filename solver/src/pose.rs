@@ -102,9 +102,10 @@ impl Pose {
         self.orientation.to_rotation_matrix().into_inner()
     }
 
-    /// A pose from a position and a rotation matrix (re-orthonormalised).
+    /// A pose from a position and a rotation matrix, assumed orthonormal (the quaternion is
+    /// read off directly, then normalised).
     pub fn from_rotation_matrix(position: Vector3<f64>, r: &Matrix3<f64>) -> Self {
-        let rot = nalgebra::Rotation3::from_matrix(r);
+        let rot = nalgebra::Rotation3::from_matrix_unchecked(*r);
         Self::new(position, UnitQuaternion::from_rotation_matrix(&rot))
     }
 

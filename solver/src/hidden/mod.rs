@@ -29,6 +29,7 @@ use crate::robot::Robot;
 use nalgebra::Vector3;
 use num_complex::Complex64;
 pub use octic::Elimination;
+use polish::l1;
 pub use polish::{Polished, polish};
 pub use system::{HiddenSystem, Quadric};
 
@@ -154,9 +155,10 @@ struct Attempt {
     ok: bool,
 }
 
+/// Whether two solutions coincide: `max_m |a_m - b_m|_1 <= tol (1 + max |t|_1)`.
 fn coincide(a: &[Complex64; 3], b: &[Complex64; 3]) -> bool {
-    let size = 1.0 + a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.norm()));
-    (0..3).all(|m| (a[m] - b[m]).norm() <= COINCIDENCE_TOLERANCE * size)
+    let size = 1.0 + a.iter().chain(b).fold(0.0f64, |m, v| m.max(l1(*v)));
+    (0..3).all(|m| l1(a[m] - b[m]) <= COINCIDENCE_TOLERANCE * size)
 }
 
 fn has_coincident(sols: &[Polished]) -> bool {
@@ -172,7 +174,7 @@ fn has_coincident(sols: &[Polished]) -> bool {
 
 /// Snaps a nearly real polished solution onto the reals and re-polishes it there.
 fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
-    let size = 1.0 + p.t.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    let size = 1.0 + p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
     let im = p.t.iter().fold(0.0f64, |m, v| m.max(v.im.abs()));
     if im <= REAL_TOLERANCE * size {
         let t = p.t.map(|v| Complex64::new(v.re, 0.0));

@@ -14,6 +14,7 @@
 //!
 //! Back-substitution is rational: `w = -X/Y`, `s_j = -(Q D_j + R w)/(P + S w)`, `s_k = w / s_j`.
 
+use super::polish::l1;
 use super::system::{HiddenSystem, Quadric};
 use crate::poly::Poly;
 use num_complex::Complex64;
@@ -111,14 +112,14 @@ impl Elimination {
         let r = self.r.eval_complex(te);
         let x = self.x.eval_complex(te);
         let y = self.y.eval_complex(te);
-        let scale = 1.0 + dj.norm() + dk.norm();
+        let scale = 1.0 + l1(dj) + l1(dk);
         let mut sj_sk = None;
-        if y.norm() > 1e-10 * (x.norm() + 1e-300).max(1e-30) {
+        if l1(y) > 1e-10 * l1(x).max(1e-30) {
             let w = -x / y;
             let den = p + w * self.s;
-            if den.norm() > 1e-10 * (1.0 + p.norm()) {
+            if l1(den) > 1e-10 * (1.0 + l1(p)) {
                 let sj = -(q * dj + r * w) / den;
-                if sj.norm() > 1e-8 * scale.sqrt() && sj.is_finite() {
+                if l1(sj) > 1e-8 * scale.sqrt() && sj.is_finite() {
                     let sk = w / sj;
                     if sk.is_finite() {
                         sj_sk = Some((sj, sk));
@@ -133,7 +134,7 @@ impl Elimination {
             let mut best_val = f64::INFINITY;
             for a in [rj, -rj] {
                 for b in [rk, -rk] {
-                    let v = (p + q * a + r * b + a * b * self.s).norm();
+                    let v = l1(p + q * a + r * b + a * b * self.s);
                     if v < best_val {
                         best_val = v;
                         best = (a, b);

@@ -26,7 +26,7 @@ pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
     let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
     let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
     let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-    if !(det.norm() > 0.0) || !det.is_finite() {
+    if !(l1(det) > 0.0) || !det.is_finite() {
         return None;
     }
     let inv_det = det.inv();
@@ -51,9 +51,15 @@ pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
     Some((inv, det))
 }
 
+/// `|re| + |im|`: a cheap norm within a factor sqrt(2) of the modulus (no `hypot`).
+#[inline]
+pub(crate) fn l1(z: Complex64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
 fn norm1(m: &C3) -> f64 {
     (0..3)
-        .map(|c| (0..3).map(|r| m[r][c].norm()).sum::<f64>())
+        .map(|c| (0..3).map(|r| l1(m[r][c])).sum::<f64>())
         .fold(0.0, f64::max)
 }
 
@@ -72,12 +78,12 @@ pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Pol
         for r in 0..3 {
             let d = inv[r][0] * f[0] + inv[r][1] * f[1] + inv[r][2] * f[2];
             nt[r] -= d;
-            step = step.max(d.norm());
+            step = step.max(l1(d));
         }
         if !nt.iter().all(|v| v.is_finite()) {
             break;
         }
-        let size = 1.0 + nt.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+        let size = 1.0 + nt.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
         t = nt;
         if step <= 4.0 * f64::EPSILON * size {
             converged = true;
