@@ -2,6 +2,19 @@
 
 use legsight_solver::hidden::{HiddenFk, HiddenSolution};
 use serde::Serialize;
+use std::io::Write;
+
+/// Writes `text` and a newline to stdout. A closed pipe (`legsight ... | head`) surfaces as an
+/// `io::Error` of kind `BrokenPipe`, which `main` turns into a quiet exit.
+pub fn emit(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    if !text.ends_with('\n') {
+        out.write_all(b"\n")?;
+    }
+    out.flush()?;
+    Ok(())
+}
 
 /// One solution of `fk --json` and of a batch output line.
 #[derive(Debug, Serialize)]

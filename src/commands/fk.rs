@@ -1,7 +1,7 @@
 //! `legsight fk`: the hidden-robot forward geometry, single or batch.
 
 use crate::args::{Common, parse_directions, parse_legs, parse_pose};
-use crate::output::{FkJson, complex};
+use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::robot::RobotFile;
@@ -9,6 +9,7 @@ use legsight_solver::{LegTriple, Pose, Robot};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Deserialize;
+use std::fmt::Write as _;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 
 /// Arguments of `fk`.
@@ -63,15 +64,17 @@ pub fn run(a: &FkArgs) -> Result<()> {
     };
     let doc = FkJson::new(serde_json::Value::Null, &fk, None, None);
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        emit(&serde_json::to_string_pretty(&doc)?)
     } else {
-        print_table(&fk);
+        emit(&table(&fk))
     }
-    Ok(())
 }
 
-fn print_table(fk: &HiddenFk) {
-    println!(
+/// The human-readable table of one solve.
+pub fn table(fk: &HiddenFk) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
         "hidden 3-UPS robot, legs {}: {} solutions, {} real{}{}",
         fk.legs,
         fk.solutions.len(),
@@ -88,7 +91,8 @@ fn print_table(fk: &HiddenFk) {
         }
     );
     let [l0, l1, l2] = fk.legs.one_based();
-    println!(
+    let _ = writeln!(
+        o,
         "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8} {:>8}",
         "#",
         "real",
@@ -113,7 +117,8 @@ fn print_table(fk: &HiddenFk) {
             }
             None => ("-".into(), "-".into()),
         };
-        println!(
+        let _ = writeln!(
+            o,
             "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8.1e} {:>8.1e}",
             i + 1,
             if s.real { "yes" } else { "no" },
@@ -127,6 +132,7 @@ fn print_table(fk: &HiddenFk) {
             s.rcond
         );
     }
+    o
 }
 
 /// A batch input line (SPEC 4).
