@@ -17,6 +17,7 @@
 
 pub mod octic;
 pub mod polish;
+pub mod redundant;
 pub mod system;
 
 use crate::companion;
