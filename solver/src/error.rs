@@ -20,6 +20,9 @@ pub enum SolverError {
     /// A robot description that is malformed or geometrically degenerate.
     #[error("invalid robot: {0}")]
     InvalidRobot(String),
+    /// A malformed input record (batch line, file).
+    #[error("{0}")]
+    InvalidInput(String),
     /// A numerical parameter outside its domain (a tolerance, a gain, a grid size ...).
     #[error("invalid parameter: {0}")]
     InvalidParameter(String),

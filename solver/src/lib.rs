@@ -11,9 +11,11 @@
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 //! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
-//! - [`rigid`]: rigid fits of platform points.
+//! - [`rigid`]: rigid fits of platform points;
+//! - [`batch`]: the JSON-lines batch input format.
 #![deny(missing_docs)]
 
+pub mod batch;
 pub mod companion;
 pub mod error;
 pub mod hidden;

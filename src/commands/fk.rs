@@ -4,11 +4,8 @@ use crate::args::{Common, parse_directions, parse_legs, parse_pose};
 use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
 use legsight_solver::hidden::{self, HiddenFk};
-use legsight_solver::robot::RobotFile;
-use legsight_solver::{LegTriple, Pose, Robot};
-use nalgebra::Vector3;
+use legsight_solver::{Robot, batch};
 use rayon::prelude::*;
-use serde::Deserialize;
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 
@@ -135,75 +132,9 @@ pub fn table(fk: &HiddenFk) -> String {
     o
 }
 
-/// A batch input line (SPEC 4).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BatchLine {
-    /// Read separately (so that a bad line still reports it).
-    #[serde(default, rename = "id")]
-    _id: serde_json::Value,
-    robot: Option<RobotFile>,
-    legs: Vec<i64>,
-    directions: Option<Vec<[f64; 3]>>,
-    pose: Option<PoseJson>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PoseJson {
-    position: [f64; 3],
-    #[serde(default = "identity")]
-    quaternion: [f64; 4],
-}
-
-fn identity() -> [f64; 4] {
-    [1.0, 0.0, 0.0, 0.0]
-}
-
-/// Solves one batch line; the error carries the id when it could be read.
-fn solve_line(line: &str, deltalab: &Robot) -> (serde_json::Value, Result<HiddenFk>) {
-    let value: serde_json::Value = match serde_json::from_str(line) {
-        Ok(v) => v,
-        Err(e) => {
-            return (
-                serde_json::Value::Null,
-                Err(anyhow::anyhow!("malformed JSON line: {e}")),
-            );
-        }
-    };
-    let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
-    let result = (|| -> Result<HiddenFk> {
-        let input: BatchLine = serde_json::from_value(value)
-            .map_err(|e| anyhow::anyhow!("invalid batch line: {e}"))?;
-        let robot = match &input.robot {
-            Some(f) => f.build()?,
-            None => deltalab.clone(),
-        };
-        if input.legs.len() != 3 {
-            bail!("expected 3 legs, got {}", input.legs.len());
-        }
-        let triple = LegTriple::from_one_based([input.legs[0], input.legs[1], input.legs[2]])?;
-        match (&input.directions, &input.pose) {
-            (Some(d), None) => {
-                if d.len() != 3 {
-                    bail!("expected 3 directions, got {}", d.len());
-                }
-                let dirs = [0, 1, 2].map(|m| Vector3::from(d[m]));
-                Ok(hidden::solve(&robot, triple, &dirs)?)
-            }
-            (None, Some(p)) => {
-                let pose = Pose::try_from_parts(p.position, p.quaternion)?;
-                Ok(hidden::solve_at_pose(&robot, triple, &pose)?)
-            }
-            _ => bail!("a batch line needs exactly one of `directions` and `pose`"),
-        }
-    })();
-    (id, result)
-}
-
 fn render_line(line: &str, deltalab: &Robot) -> String {
-    let (id, result) = solve_line(line, deltalab);
-    match result {
+    let (id, problem) = batch::parse_line(line);
+    match problem.and_then(|p| p.solve(deltalab)) {
         Ok(fk) => serde_json::to_string(&FkJson::new(id, &fk, None, None))
             .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}")),
         Err(e) => serde_json::json!({"id": id, "error": format!("{e:#}")}).to_string(),
