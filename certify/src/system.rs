@@ -1,0 +1,191 @@
+//! Square systems `f : ℝᴺ → ℝᴺ` and `f : ℂᴺ → ℂᴺ` as seen by the Krawczyk test.
+//!
+//! A system supplies *interval extensions*: for every box `X`, `eval(X) ⊇ {f(x) : x ∈ X}` and
+//! `jacobian(X) ⊇ {f'(x) : x ∈ X}` (component-wise). This is the only property the proofs use;
+//! with the outward-rounded arithmetic of this crate, any straight-line evaluation of a polynomial
+//! on intervals has it. The point methods are plain floating point and only steer the search
+//! (Newton refinement, preconditioner); they never enter a proof.
+//!
+//! The value at the expansion point, `f(y)`, must be enclosed rigorously too: the Krawczyk
+//! code obtains it as `eval([y, y])` on the degenerate box, never from `eval_point`.
+
+use num_complex::Complex64;
+
+use crate::complex::ComplexInterval;
+use crate::linalg::{CIMatrix, CIVector, IMatrix, IVector, civec_point, ivec_point};
+
+/// A square real system `f : ℝᴺ → ℝᴺ` with interval extensions of `f` and of its Jacobian.
+///
+/// ```
+/// use legsight_certify::{Interval, IntervalSystem};
+/// /// f(x) = x² − 2.
+/// struct Sqrt2;
+/// impl IntervalSystem<1> for Sqrt2 {
+///     fn eval(&self, x: &[Interval; 1]) -> [Interval; 1] {
+///         [x[0].sqr() - Interval::point(2.0)]
+///     }
+///     fn jacobian(&self, x: &[Interval; 1]) -> [[Interval; 1]; 1] {
+///         [[x[0].scale(2.0)]]
+///     }
+/// }
+/// let f = Sqrt2.eval(&[Interval::point(1.5)]);
+/// assert!(f[0].contains(0.25));
+/// ```
+pub trait IntervalSystem<const N: usize> {
+    /// Interval extension of `f`: must contain `f(x)` for every `x ∈ X`.
+    fn eval(&self, x: &IVector<N>) -> IVector<N>;
+
+    /// Interval extension of the Jacobian, `J[i][j] ⊇ {∂fᵢ/∂xⱼ(x) : x ∈ X}`.
+    fn jacobian(&self, x: &IVector<N>) -> IMatrix<N>;
+
+    /// Floating-point `f(x)` (not rigorous). Default: midpoint of `eval([x, x])`.
+    fn eval_point(&self, x: &[f64; N]) -> [f64; N] {
+        let v = self.eval(&ivec_point(x));
+        core::array::from_fn(|i| v[i].mid())
+    }
+
+    /// Floating-point Jacobian (not rigorous). Default: midpoints of `jacobian([x, x])`.
+    fn jacobian_point(&self, x: &[f64; N]) -> [[f64; N]; N] {
+        let j = self.jacobian(&ivec_point(x));
+        core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
+    }
+}
+
+/// A square complex-analytic system `f : ℂᴺ → ℂᴺ` (e.g. polynomial) with rectangular complex
+/// interval extensions of `f` and of its complex Jacobian `∂fᵢ/∂zⱼ`.
+///
+/// The real form over `ℝ²ᴺ` is [`RealForm`]; the certification routines work directly in complex
+/// arithmetic, which is the same operator (see [`crate::krawczyk`]).
+pub trait ComplexIntervalSystem<const N: usize> {
+    /// Interval extension of `f` on rectangles.
+    fn eval(&self, z: &CIVector<N>) -> CIVector<N>;
+
+    /// Interval extension of the complex Jacobian `J[i][j] ⊇ {∂fᵢ/∂zⱼ(z) : z ∈ Z}`.
+    fn jacobian(&self, z: &CIVector<N>) -> CIMatrix<N>;
+
+    /// Floating-point `f(z)` (not rigorous). Default: midpoint of `eval({z})`.
+    fn eval_point(&self, z: &[Complex64; N]) -> [Complex64; N] {
+        let v = self.eval(&civec_point(z));
+        core::array::from_fn(|i| v[i].mid())
+    }
+
+    /// Floating-point Jacobian (not rigorous). Default: midpoints of `jacobian({z})`.
+    fn jacobian_point(&self, z: &[Complex64; N]) -> [[Complex64; N]; N] {
+        let j = self.jacobian(&civec_point(z));
+        core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
+    }
+
+    /// `true` only if `f(z̄) = conj(f(z))` for all `z` (e.g. a polynomial system with real
+    /// coefficients). Enables the realness proofs of [`crate::certificate`]; answering `true`
+    /// wrongly makes `ProvedReal` unsound. Default `false`.
+    fn has_real_coefficients(&self) -> bool {
+        false
+    }
+}
+
+/// The real form of a complex system: `ℂᴺ ≅ ℝᴹ` with `M = 2N`, coordinates interleaved as
+/// `x = (Re z₁, Im z₁, Re z₂, Im z₂, …)` and `F = (Re f₁, Im f₁, …)`.
+///
+/// For analytic `f`, the Cauchy–Riemann equations give each 2×2 block of the real Jacobian as
+/// `∂(Re fᵢ, Im fᵢ)/∂(Re zⱼ, Im zⱼ) = [[a, −b], [b, a]]` where `a + ib = ∂fᵢ/∂zⱼ`; the adaptor
+/// builds exactly that from the complex interval Jacobian. `M ≠ 2N` is a compile-time error.
+///
+/// ```
+/// use legsight_certify::{ComplexIntervalSystem, ComplexInterval, Interval, IntervalSystem, RealForm};
+/// use num_complex::Complex64;
+/// /// f(z) = z² + 1.
+/// struct Zsq;
+/// impl ComplexIntervalSystem<1> for Zsq {
+///     fn eval(&self, z: &[ComplexInterval; 1]) -> [ComplexInterval; 1] {
+///         [z[0].sqr() + Complex64::new(1.0, 0.0)]
+///     }
+///     fn jacobian(&self, z: &[ComplexInterval; 1]) -> [[ComplexInterval; 1]; 1] {
+///         [[z[0].scale(2.0)]]
+///     }
+/// }
+/// let real = RealForm::new(&Zsq);
+/// let j = IntervalSystem::<2>::jacobian(&real, &[Interval::point(0.0), Interval::point(1.0)]);
+/// assert!(j[0][1].contains(-2.0) && j[1][0].contains(2.0)); // [[0, -2], [2, 0]]
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct RealForm<'a, S, const N: usize> {
+    sys: &'a S,
+}
+
+impl<'a, S: ComplexIntervalSystem<N>, const N: usize> RealForm<'a, S, N> {
+    /// Wrap a complex system.
+    pub fn new(sys: &'a S) -> Self {
+        RealForm { sys }
+    }
+
+    /// The wrapped complex system.
+    pub fn inner(&self) -> &'a S {
+        self.sys
+    }
+}
+
+/// Real coordinates `(Re z₁, Im z₁, …)` → complex vector (M = 2N).
+fn to_complex_iv<const N: usize, const M: usize>(x: &IVector<M>) -> CIVector<N> {
+    core::array::from_fn(|k| ComplexInterval::new(x[2 * k], x[2 * k + 1]))
+}
+
+impl<S: ComplexIntervalSystem<N>, const N: usize, const M: usize> IntervalSystem<M>
+    for RealForm<'_, S, N>
+{
+    fn eval(&self, x: &IVector<M>) -> IVector<M> {
+        const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
+        let f = self.sys.eval(&to_complex_iv::<N, M>(x));
+        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
+    }
+
+    fn jacobian(&self, x: &IVector<M>) -> IMatrix<M> {
+        const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
+        let j = self.sys.jacobian(&to_complex_iv::<N, M>(x));
+        core::array::from_fn(|r| {
+            core::array::from_fn(|c| {
+                let d = j[r / 2][c / 2];
+                match (r % 2, c % 2) {
+                    (0, 0) | (1, 1) => d.re,
+                    (0, _) => -d.im,
+                    _ => d.im,
+                }
+            })
+        })
+    }
+
+    fn eval_point(&self, x: &[f64; M]) -> [f64; M] {
+        const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
+        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let f = self.sys.eval_point(&z);
+        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
+    }
+
+    fn jacobian_point(&self, x: &[f64; M]) -> [[f64; M]; M] {
+        const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
+        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let j = self.sys.jacobian_point(&z);
+        core::array::from_fn(|r| {
+            core::array::from_fn(|c| {
+                let d = j[r / 2][c / 2];
+                match (r % 2, c % 2) {
+                    (0, 0) | (1, 1) => d.re,
+                    (0, _) => -d.im,
+                    _ => d.im,
+                }
+            })
+        })
+    }
+}
+
+/// Interleave a complex vector as real coordinates `(Re z₁, Im z₁, …)` for [`RealForm`]
+/// (`M = 2N`, checked at compile time).
+pub fn complex_to_real<const N: usize, const M: usize>(z: &[Complex64; N]) -> [f64; M] {
+    const { assert!(M == 2 * N, "complex_to_real needs M = 2N") };
+    core::array::from_fn(|i| if i % 2 == 0 { z[i / 2].re } else { z[i / 2].im })
+}
+
+/// Inverse of [`complex_to_real`] for boxes: real intervals → rectangles.
+pub fn real_box_to_complex<const N: usize, const M: usize>(x: &IVector<M>) -> CIVector<N> {
+    const { assert!(M == 2 * N, "real_box_to_complex needs M = 2N") };
+    to_complex_iv::<N, M>(x)
+}
