@@ -96,6 +96,11 @@ fn bench(c: &mut Criterion) {
     let (sys, approx) = random_system(7);
     let cert = certify_complex(&sys, &approx, &opts);
     assert!(cert.status.is_unique(), "{cert:?}");
+    eprintln!(
+        "iterations: {}, width {:e}",
+        cert.iterations,
+        cert.enclosure[0].width()
+    );
     c.bench_function("certify one root, 3 complex quadrics", |b| {
         b.iter(|| certify_complex(black_box(&sys), black_box(&approx), &opts))
     });

@@ -36,13 +36,46 @@ pub struct Interval {
 /// Round a computed lower endpoint outward (one ulp down). NaN stays NaN.
 #[inline(always)]
 fn down(x: f64) -> f64 {
-    x.next_down()
+    // Fast path (finite, nonzero): step the bit pattern one ulp towards -∞. Same result as
+    // `f64::next_down`, which handles the rare cases (0, ±∞, NaN).
+    if x.is_finite() && x != 0.0 {
+        let b = x.to_bits();
+        f64::from_bits(if x > 0.0 { b - 1 } else { b + 1 })
+    } else {
+        x.next_down()
+    }
 }
 
 /// Round a computed upper endpoint outward (one ulp up). NaN stays NaN.
 #[inline(always)]
 fn up(x: f64) -> f64 {
-    x.next_up()
+    if x.is_finite() && x != 0.0 {
+        let b = x.to_bits();
+        f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+    } else {
+        x.next_up()
+    }
+}
+
+/// Outward rounding of a computed sum or difference, keeping a computed 0: with gradual
+/// underflow, `x ± y` rounds to 0 only when it is exactly 0. Keeping exact zeros exact also
+/// avoids subnormal endpoints (`next_up(0)`), which are very slow on x86.
+#[inline(always)]
+fn down_sum(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { down(x) }
+}
+
+/// Upward counterpart of [`down_sum`].
+#[inline(always)]
+fn up_sum(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { up(x) }
+}
+
+/// `true` if the computed product or quotient `p` of `x` and `y` is 0 although the exact value
+/// is not (underflow): both operands nonzero (for a quotient, pass a finite divisor).
+#[inline(always)]
+fn underflowed(p: f64, x: f64, y: f64) -> bool {
+    p == 0.0 && x != 0.0 && y != 0.0
 }
 
 /// Product of two endpoints in the interval sense: `0 · ∞ = 0` (the infinite endpoint is a
@@ -110,6 +143,27 @@ impl Interval {
         Interval {
             lo: down(mid - rad),
             hi: up(mid + rad),
+        }
+    }
+
+    /// `(m, r)` with `self ⊆ [m − r, m + r]` for bounded intervals (`m` is not clamped into the
+    /// interval, unlike [`mid`](Interval::mid)); `m` is not finite for unbounded or empty input.
+    #[inline(always)]
+    pub fn mid_rad_parts(self) -> (f64, f64) {
+        // Any finite m works as long as r bounds the distances: fl(m − lo) is within half an ulp
+        // of the exact difference, so one ulp up bounds it (a computed 0 is exact). Infinite or
+        // NaN endpoints make m non-finite, which callers detect.
+        let m = 0.5 * self.lo + 0.5 * self.hi;
+        let r = (m - self.lo).max(self.hi - m);
+        (m, up_sum(r))
+    }
+
+    /// `[mid − rad ↓, mid + rad ↑]` for finite `mid`, `rad ≥ 0` (crate-internal, no checks).
+    #[inline(always)]
+    pub(crate) fn from_mid_rad_rounded(mid: f64, rad: f64) -> Interval {
+        Interval {
+            lo: down_sum(mid - rad),
+            hi: up_sum(mid + rad),
         }
     }
 
@@ -297,7 +351,8 @@ impl Interval {
         }
         let (m, g) = (self.mig(), self.mag());
         let lo = if m == 0.0 { 0.0 } else { down(m * m).max(0.0) };
-        Interval { lo, hi: up(g * g) }
+        let hi = if g == 0.0 { 0.0 } else { up(g * g) };
+        Interval { lo, hi }
     }
 
     /// `{x^n : x ∈ self}` for an integer exponent, by binary powering of outward-rounded endpoint
@@ -343,7 +398,11 @@ impl Interval {
         };
         Interval {
             lo,
-            hi: up(self.hi.sqrt()),
+            hi: if self.hi == 0.0 {
+                0.0
+            } else {
+                up(self.hi.sqrt())
+            },
         }
     }
 
@@ -366,18 +425,25 @@ impl Interval {
         if !c.is_finite() || self.is_empty() {
             return Interval::EMPTY;
         }
-        if c > 0.0 {
-            Interval {
-                lo: down(c * self.lo),
-                hi: up(c * self.hi),
-            }
-        } else if c < 0.0 {
-            Interval {
-                lo: down(c * self.hi),
-                hi: up(c * self.lo),
-            }
-        } else {
-            Interval::ZERO
+        if c == 0.0 {
+            return Interval::ZERO;
+        }
+        // Branch-free on the sign of c: the extremes of {c·lo, c·hi}.
+        let p = c * self.lo;
+        let q = c * self.hi;
+        let lo = p.min(q);
+        let hi = p.max(q);
+        if lo != 0.0 && hi != 0.0 {
+            return Interval {
+                lo: down(lo),
+                hi: up(hi),
+            };
+        }
+        // A computed 0 is exact iff it comes from a zero endpoint (c ≠ 0); else it underflowed.
+        let uf = underflowed(p, c, self.lo) || underflowed(q, c, self.hi);
+        Interval {
+            lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
+            hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
         }
     }
 }
@@ -457,7 +523,12 @@ impl Add for Interval {
     /// `[lo₁ + lo₂ ↓, hi₁ + hi₂ ↑]`.
     #[inline(always)]
     fn add(self, rhs: Interval) -> Interval {
-        Interval::raw(down(self.lo + rhs.lo), up(self.hi + rhs.hi))
+        // No NaN check needed: for valid operands an endpoint sum is NaN only if an operand is
+        // empty, and then both are (−∞ + ∞ would need lo = +∞ or hi = −∞, which are invalid).
+        Interval {
+            lo: down_sum(self.lo + rhs.lo),
+            hi: up_sum(self.hi + rhs.hi),
+        }
     }
 }
 
@@ -466,7 +537,11 @@ impl Sub for Interval {
     /// `[lo₁ - hi₂ ↓, hi₁ - lo₂ ↑]`.
     #[inline(always)]
     fn sub(self, rhs: Interval) -> Interval {
-        Interval::raw(down(self.lo - rhs.hi), up(self.hi - rhs.lo))
+        // As for `add`, NaN arises only from empty operands (then in both endpoints).
+        Interval {
+            lo: down_sum(self.lo - rhs.hi),
+            hi: up_sum(self.hi - rhs.lo),
+        }
     }
 }
 
@@ -483,10 +558,23 @@ impl Mul for Interval {
         let b = emul(self.lo, rhs.hi);
         let c = emul(self.hi, rhs.lo);
         let d = emul(self.hi, rhs.hi);
-        // Always widen, even a computed 0: it may be an underflowed non-zero product.
+        let lo = a.min(b).min(c.min(d));
+        let hi = a.max(b).max(c.max(d));
+        if lo != 0.0 && hi != 0.0 {
+            return Interval {
+                lo: down(lo),
+                hi: up(hi),
+            };
+        }
+        // A computed zero extreme is exact (kept, no subnormal widening) unless some product of
+        // nonzero endpoints underflowed to 0.
+        let uf = underflowed(a, self.lo, rhs.lo)
+            || underflowed(b, self.lo, rhs.hi)
+            || underflowed(c, self.hi, rhs.lo)
+            || underflowed(d, self.hi, rhs.hi);
         Interval {
-            lo: down(a.min(b).min(c.min(d))),
-            hi: up(a.max(b).max(c.max(d))),
+            lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
+            hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
         }
     }
 }
@@ -515,9 +603,23 @@ impl Div for Interval {
         let b = q(self.lo, rhs.hi);
         let c = q(self.hi, rhs.lo);
         let d = q(self.hi, rhs.hi);
+        let lo = a.min(b).min(c.min(d));
+        let hi = a.max(b).max(c.max(d));
+        if lo != 0.0 && hi != 0.0 {
+            return Interval {
+                lo: down(lo),
+                hi: up(hi),
+            };
+        }
+        // x/y = 0 is exact for x = 0 or y = ±∞ (a limit); otherwise a computed 0 underflowed.
+        let fin = |y: f64| if y.is_finite() { y } else { 0.0 };
+        let uf = underflowed(a, self.lo, fin(rhs.lo))
+            || underflowed(b, self.lo, fin(rhs.hi))
+            || underflowed(c, self.hi, fin(rhs.lo))
+            || underflowed(d, self.hi, fin(rhs.hi));
         Interval {
-            lo: down(a.min(b).min(c.min(d))),
-            hi: up(a.max(b).max(c.max(d))),
+            lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
+            hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
         }
     }
 }
@@ -608,8 +710,13 @@ mod tests {
         assert!((Interval::EMPTY * Interval::ONE).is_empty());
         assert!((Interval::ONE * f64::NAN).is_empty());
         assert!(Interval::EMPTY.sqrt().is_empty());
-        let z = Interval::ZERO * Interval::ENTIRE;
-        assert!(z.contains(0.0) && z.mag() < 1e-300);
+        assert_eq!(Interval::ZERO * Interval::ENTIRE, Interval::ZERO);
+        let tiny = Interval::point(1e-200);
+        let u = tiny * -tiny; // underflows to -0: must still enclose -1e-400
+        assert!(u.lo() < 0.0 && u.hi() >= 0.0);
+        let v = Interval::new(0.0, 1e-200).unwrap() * Interval::new(-1e-200, 1.0).unwrap();
+        assert!(v.lo() < 0.0);
+        assert!((tiny / Interval::point(1e200)).lo() < (tiny / Interval::point(1e200)).hi());
         let half = iv(1.0, f64::INFINITY);
         assert!((half * iv(0.0, 1.0)).lo() <= 0.0);
         assert_eq!((half * iv(0.0, 1.0)).hi(), f64::INFINITY);

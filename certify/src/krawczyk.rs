@@ -77,11 +77,15 @@ pub fn krawczyk_with<S: IntervalSystem<N>, const N: usize>(
         return Err(KrawczykError::PointOutsideBox);
     }
     let m = identity_minus_pmat_imat(c, &sys.jacobian(x));
-    let d: IVector<N> = core::array::from_fn(|i| x[i] - y[i]);
-    let md = imat_ivec(&m, &d);
-    Ok(core::array::from_fn(|i| {
-        (Interval::point(y[i]) - cf[i]) + md[i]
-    }))
+    let mut d = [Interval::ZERO; N];
+    for i in 0..N {
+        d[i] = x[i] - y[i];
+    }
+    let mut k = imat_ivec(&m, &d);
+    for i in 0..N {
+        k[i] = (Interval::point(y[i]) - cf[i]) + k[i];
+    }
+    Ok(k)
 }
 
 /// The Krawczyk operator `K(X)` for a point `y ∈ X` and preconditioner `C`.
@@ -174,11 +178,15 @@ pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
         return Err(KrawczykError::PointOutsideBox);
     }
     let m = identity_minus_cpmat_cimat(c, &sys.jacobian(z));
-    let d: CIVector<N> = core::array::from_fn(|i| z[i] - y[i]);
-    let md = cimat_civec(&m, &d);
-    Ok(core::array::from_fn(|i| {
-        (ComplexInterval::point(y[i]) - cf[i]) + md[i]
-    }))
+    let mut d = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        d[i] = z[i] - y[i];
+    }
+    let mut k = cimat_civec(&m, &d);
+    for i in 0..N {
+        k[i] = (ComplexInterval::point(y[i]) - cf[i]) + k[i];
+    }
+    Ok(k)
 }
 
 /// The complex Krawczyk operator `K(Z) = y − C f(y) + (I − C F'(Z))(Z − y)` on rectangles.

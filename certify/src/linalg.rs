@@ -5,9 +5,10 @@
 //! (1 to 6) of the systems this crate is meant for. Matrices are row-major: `m[i][j]` is row `i`,
 //! column `j`.
 //!
-//! Products of a point matrix `C` with interval data use point-times-interval multiplication
-//! (two rounded products per entry instead of four), which is both faster and tighter than
-//! promoting `C` to degenerate intervals.
+//! Products of a point matrix `C` with interval data are computed as rigorous
+//! midpoint–radius dot products ([`dot`], [`cdot`]): plain floating-point sums with one
+//! a-priori error bound (Higham's `γₙ`) added at the end, which is several times faster than
+//! outward rounding every operation and only marginally wider.
 
 use num_complex::Complex64;
 
@@ -22,6 +23,150 @@ pub type IMatrix<const N: usize> = [[Interval; N]; N];
 pub type CIVector<const N: usize> = [ComplexInterval; N];
 /// `N × N` complex interval matrix (row-major).
 pub type CIMatrix<const N: usize> = [[ComplexInterval; N]; N];
+
+/// Unit roundoff `u = 2⁻⁵³` of round-to-nearest binary64.
+const U: f64 = f64::EPSILON / 2.0;
+
+/// Rigorous enclosure of `a + Σ_{j<n} cⱼ·xⱼ` (points `cⱼ`, intervals `xⱼ`) by midpoint–radius
+/// accumulation, with a single outward rounding at the end instead of one per operation.
+///
+/// With `xⱼ ⊆ [mⱼ − rⱼ, mⱼ + rⱼ]`, the exact set lies in `μ ± ρ`, `μ = a + Σ cⱼmⱼ`,
+/// `ρ = Σ|cⱼ|rⱼ`. In round-to-nearest the computed `μ̃` satisfies
+/// `|μ̃ − μ| ≤ γₙ₊₁·T + n·2⁻¹⁰⁷⁴` with `T = |a| + Σ|cⱼ||mⱼ|` and `γₖ = ku/(1 − ku)`
+/// (Higham, *Accuracy and Stability*, §3.1, plus underflow of the products). `T` and `ρ` are sums
+/// of non-negative terms, so their computed values are low by at most a factor `(1 + γ₂ₙ₊₁)`
+/// plus underflow. With `g = 4(n + 2)u ≥ γ₂ₙ₊₂ + 3u`, the radius
+/// `R = fl(fl(ρ̃ + fl(T̃·g))·(1 + g)) + (n + 2)·2⁻¹⁰²²` bounds all of it, including the roundings
+/// of its own evaluation. The result is `[μ̃ − R ↓, μ̃ + R ↑]`. Non-finite intermediate values
+/// (unbounded or empty inputs, overflow) fall back to plain interval arithmetic.
+#[inline(always)]
+fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval {
+    let mut mu = a;
+    let mut t = a.abs();
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (c, x) = term(j);
+        let (m, r) = x.mid_rad_parts();
+        mu += c * m;
+        t += c.abs() * m.abs();
+        rho += c.abs() * r;
+    }
+    let g = 4.0 * (n as f64 + 2.0) * U;
+    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
+    if mu.is_finite() && rad.is_finite() {
+        Interval::from_mid_rad_rounded(mu, rad)
+    } else {
+        let mut s = Interval::point(a);
+        for j in 0..n {
+            let (c, x) = term(j);
+            s = s + x.scale(c);
+        }
+        s
+    }
+}
+
+/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation:
+/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ|m_y| + rₓr_y>`; the rounding analysis of
+/// [`mr_dot`] applies with `g = 4(n + 4)u` (each radius term takes at most five roundings).
+#[inline(always)]
+fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> Interval {
+    let mut mu = a;
+    let mut t = a.abs();
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (x, y) = term(j);
+        let (mx, rx) = x.mid_rad_parts();
+        let (my, ry) = y.mid_rad_parts();
+        mu += mx * my;
+        t += (mx * my).abs();
+        rho += mx.abs() * ry + rx * (my.abs() + ry);
+    }
+    let g = 4.0 * (n as f64 + 4.0) * U;
+    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
+    if mu.is_finite() && rad.is_finite() {
+        Interval::from_mid_rad_rounded(mu, rad)
+    } else {
+        let mut s = Interval::point(a);
+        for j in 0..n {
+            let (x, y) = term(j);
+            s = s + x * y;
+        }
+        s
+    }
+}
+
+/// Rigorous enclosure of `a + Σ_{j<n} zⱼ·wⱼ` for rectangles (rectangular products, mid-rad
+/// accumulation; crate-internal).
+#[inline(always)]
+pub(crate) fn cdot_ii_with(
+    a: Complex64,
+    n: usize,
+    term: impl Fn(usize) -> (ComplexInterval, ComplexInterval),
+) -> ComplexInterval {
+    let re = mr_dot_ii(a.re, 2 * n, |j| {
+        let (z, w) = term(j / 2);
+        if j % 2 == 0 {
+            (z.re, w.re)
+        } else {
+            (-z.im, w.im)
+        }
+    });
+    let im = mr_dot_ii(a.im, 2 * n, |j| {
+        let (z, w) = term(j / 2);
+        if j % 2 == 0 {
+            (z.re, w.im)
+        } else {
+            (z.im, w.re)
+        }
+    });
+    ComplexInterval::new(re, im)
+}
+
+/// Rigorous enclosure of `a + Σⱼ cⱼ xⱼ` for points `cⱼ` and intervals `xⱼ` (mid-rad dot product,
+/// see the module docs).
+///
+/// ```
+/// use legsight_certify::{Interval, linalg::dot};
+/// let x = [Interval::new(1.0, 2.0).unwrap(), Interval::point(0.1)];
+/// let d = dot(0.5, &[2.0, -3.0], &x);
+/// assert!(d.contains(0.5 + 2.0 * 1.0 - 0.3) && d.contains(0.5 + 2.0 * 2.0 - 0.3));
+/// ```
+pub fn dot<const N: usize>(a: f64, c: &[f64; N], x: &IVector<N>) -> Interval {
+    mr_dot(a, N, |j| (c[j], x[j]))
+}
+
+/// Rigorous enclosure of `a + Σⱼ cⱼ zⱼ` for complex points `cⱼ` and rectangles `zⱼ`:
+/// real part `Re a + Σ (Re cⱼ·Re zⱼ − Im cⱼ·Im zⱼ)`, imaginary part
+/// `Im a + Σ (Re cⱼ·Im zⱼ + Im cⱼ·Re zⱼ)`, each a real mid-rad dot product of length `2N`.
+pub fn cdot<const N: usize>(a: Complex64, c: &[Complex64; N], z: &CIVector<N>) -> ComplexInterval {
+    cdot_with(a, N, |j| (c[j], z[j]))
+}
+
+/// Closure form of [`cdot`] over `n` terms (crate-internal, for strided data).
+#[inline(always)]
+pub(crate) fn cdot_with(
+    a: Complex64,
+    n: usize,
+    term: impl Fn(usize) -> (Complex64, ComplexInterval),
+) -> ComplexInterval {
+    let re = mr_dot(a.re, 2 * n, |j| {
+        let (c, z) = term(j / 2);
+        if j % 2 == 0 {
+            (c.re, z.re)
+        } else {
+            (-c.im, z.im)
+        }
+    });
+    let im = mr_dot(a.im, 2 * n, |j| {
+        let (c, z) = term(j / 2);
+        if j % 2 == 0 {
+            (c.re, z.im)
+        } else {
+            (c.im, z.re)
+        }
+    });
+    ComplexInterval::new(re, im)
+}
 
 /// The degenerate interval vector `[x, x]` (component-wise [`Interval::point`]).
 #[inline]
@@ -50,55 +195,44 @@ pub fn civec_mid<const N: usize>(x: &CIVector<N>) -> [Complex64; N] {
 /// `C v` for a point matrix `C` and an interval vector `v`.
 #[inline]
 pub fn pmat_ivec<const N: usize>(c: &[[f64; N]; N], v: &IVector<N>) -> IVector<N> {
-    core::array::from_fn(|i| {
-        let mut s = v[0].scale(c[i][0]);
-        for j in 1..N {
-            s = s + v[j].scale(c[i][j]);
-        }
-        s
-    })
+    let mut out = [Interval::ZERO; N];
+    for i in 0..N {
+        out[i] = mr_dot(0.0, N, |j| (c[i][j], v[j]));
+    }
+    out
 }
 
 /// `I − C A` for a point matrix `C` and an interval matrix `A` (the Krawczyk slope factor).
 #[inline]
 pub fn identity_minus_pmat_imat<const N: usize>(c: &[[f64; N]; N], a: &IMatrix<N>) -> IMatrix<N> {
-    core::array::from_fn(|i| {
-        core::array::from_fn(|k| {
-            let mut s = if i == k {
-                Interval::ONE
-            } else {
-                Interval::ZERO
-            };
-            for j in 0..N {
-                s = s - a[j][k].scale(c[i][j]);
-            }
-            s
-        })
-    })
+    let mut out = [[Interval::ZERO; N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = if i == k { 1.0 } else { 0.0 };
+            out[i][k] = mr_dot(d, N, |j| (-c[i][j], a[j][k]));
+        }
+    }
+    out
 }
 
 /// `A v` for an interval matrix and an interval vector.
 #[inline]
 pub fn imat_ivec<const N: usize>(a: &IMatrix<N>, v: &IVector<N>) -> IVector<N> {
-    core::array::from_fn(|i| {
-        let mut s = a[i][0] * v[0];
-        for j in 1..N {
-            s = s + a[i][j] * v[j];
-        }
-        s
-    })
+    let mut out = [Interval::ZERO; N];
+    for i in 0..N {
+        out[i] = mr_dot_ii(0.0, N, |j| (a[i][j], v[j]));
+    }
+    out
 }
 
 /// `C v` for a complex point matrix and a complex interval vector.
 #[inline]
 pub fn cpmat_civec<const N: usize>(c: &[[Complex64; N]; N], v: &CIVector<N>) -> CIVector<N> {
-    core::array::from_fn(|i| {
-        let mut s = v[0].mul_point(c[i][0]);
-        for j in 1..N {
-            s = s + v[j].mul_point(c[i][j]);
-        }
-        s
-    })
+    let mut out = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        out[i] = cdot_with(Complex64::new(0.0, 0.0), N, |j| (c[i][j], v[j]));
+    }
+    out
 }
 
 /// `I − C A` for a complex point matrix `C` and a complex interval matrix `A`.
@@ -107,31 +241,24 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
     c: &[[Complex64; N]; N],
     a: &CIMatrix<N>,
 ) -> CIMatrix<N> {
-    core::array::from_fn(|i| {
-        core::array::from_fn(|k| {
-            let mut s = if i == k {
-                ComplexInterval::ONE
-            } else {
-                ComplexInterval::ZERO
-            };
-            for j in 0..N {
-                s = s - a[j][k].mul_point(c[i][j]);
-            }
-            s
-        })
-    })
+    let mut out = [[ComplexInterval::ZERO; N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = Complex64::new(if i == k { 1.0 } else { 0.0 }, 0.0);
+            out[i][k] = cdot_with(d, N, |j| (-c[i][j], a[j][k]));
+        }
+    }
+    out
 }
 
 /// `A v` for a complex interval matrix and vector (rectangular products).
 #[inline]
 pub fn cimat_civec<const N: usize>(a: &CIMatrix<N>, v: &CIVector<N>) -> CIVector<N> {
-    core::array::from_fn(|i| {
-        let mut s = a[i][0] * v[0];
-        for j in 1..N {
-            s = s + a[i][j] * v[j];
-        }
-        s
-    })
+    let mut out = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        out[i] = cdot_ii_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j]));
+    }
+    out
 }
 
 /// `C v` for point data (plain floating point, not rigorous).
@@ -209,7 +336,7 @@ pub fn inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
     inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
 }
 
-/// Inverse of a complex point matrix (Gauss–Jordan, partial pivoting on `|aᵢⱼ|`); same failure
+/// Inverse of a complex point matrix (Gauss–Jordan, partial pivoting on `|Re aᵢⱼ| + |Im aᵢⱼ|`); same failure
 /// rules as [`inverse`].
 pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Complex64; N]; N]> {
     let zero = Complex64::new(0.0, 0.0);
@@ -222,7 +349,7 @@ pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Comp
             if !(m[i][j].re.is_finite() && m[i][j].im.is_finite()) {
                 return None;
             }
-            scale = scale.max(m[i][j].norm());
+            scale = scale.max(m[i][j].re.abs() + m[i][j].im.abs());
         }
     }
     if scale == 0.0 || !scale.is_finite() {
@@ -232,11 +359,11 @@ pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Comp
     for col in 0..N {
         let mut piv = col;
         for r in col + 1..N {
-            if m[r][col].norm_sqr() > m[piv][col].norm_sqr() {
+            if m[r][col].l1_norm() > m[piv][col].l1_norm() {
                 piv = r;
             }
         }
-        if m[piv][col].norm() <= tol {
+        if m[piv][col].l1_norm() <= tol {
             return None;
         }
         m.swap(col, piv);

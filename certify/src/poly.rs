@@ -14,7 +14,7 @@
 use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
-use crate::linalg::{CIMatrix, CIVector};
+use crate::linalg::{CIMatrix, CIVector, cdot, cdot_ii_with, cdot_with};
 use crate::system::ComplexIntervalSystem;
 
 /// A square system of `N` quadratic polynomials in `N` complex unknowns (Bézout number `2ᴺ`).
@@ -109,29 +109,27 @@ impl<const N: usize> ComplexQuadraticSystem<N> {
 
 impl<const N: usize> ComplexIntervalSystem<N> for ComplexQuadraticSystem<N> {
     fn eval(&self, z: &CIVector<N>) -> CIVector<N> {
-        core::array::from_fn(|i| {
-            let mut acc = ComplexInterval::point(self.constant[i]);
+        let mut out = [ComplexInterval::ZERO; N];
+        for i in 0..N {
+            let mut inner = [ComplexInterval::ZERO; N];
             for j in 0..N {
-                let mut inner = ComplexInterval::point(self.lin[i][j]);
-                for k in j..N {
-                    inner = inner + z[k].mul_point(self.quad[i][j][k]);
-                }
-                acc = acc + z[j] * inner;
+                inner[j] = cdot_with(self.lin[i][j], N - j, |t| {
+                    (self.quad[i][j][j + t], z[j + t])
+                });
             }
-            acc
-        })
+            out[i] = cdot_ii_with(self.constant[i], N, |j| (z[j], inner[j]));
+        }
+        out
     }
 
     fn jacobian(&self, z: &CIVector<N>) -> CIMatrix<N> {
-        core::array::from_fn(|i| {
-            core::array::from_fn(|m| {
-                let mut s = ComplexInterval::point(self.lin[i][m]);
-                for k in 0..N {
-                    s = s + z[k].mul_point(self.deriv[i][m][k]);
-                }
-                s
-            })
-        })
+        let mut out = [[ComplexInterval::ZERO; N]; N];
+        for i in 0..N {
+            for m in 0..N {
+                out[i][m] = cdot(self.lin[i][m], &self.deriv[i][m], z);
+            }
+        }
+        out
     }
 
     fn eval_point(&self, z: &[Complex64; N]) -> [Complex64; N] {
