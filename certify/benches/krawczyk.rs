@@ -1,5 +1,7 @@
 //! Certification of solutions of 3-variable complex quadratic systems (6 real unknowns).
 
+#![allow(clippy::needless_range_loop)]
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -372,7 +372,7 @@ impl Interval {
     }
 
     fn powi_pos(self, n: u32) -> Interval {
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             // Even power: monotone in |x| on [mig, mag].
             let lo = pow_nonneg(Interval::raw(self.mig(), self.mig()), n).lo;
             let hi = pow_nonneg(Interval::raw(self.mag(), self.mag()), n).hi;

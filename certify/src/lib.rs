@@ -34,6 +34,8 @@
 //! assert!(check_solution_set(&certs, 2).complete);
 //! ```
 #![deny(missing_docs)]
+// Small fixed-size linear algebra reads best with explicit indices over several arrays.
+#![allow(clippy::needless_range_loop)]
 
 pub mod certificate;
 pub mod complex;
