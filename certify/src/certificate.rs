@@ -4,8 +4,8 @@
 //!
 //! 1. Up to [`CertifyOptions::newton_steps`] floating-point Newton steps refine the
 //!    approximation to `y` (a step is kept only if it is finite).
-//! 2. `C ≈ f'(y)⁻¹` by Gauss–Jordan elimination; failure gives
-//!    [`NotProvedReason::Singular`]. `c ⊇ C f(y)` is enclosed from the rigorous `f([y, y])`.
+//! 2. `C ≈ f'(y)⁻¹` by Gauss–Jordan elimination (the inverse of the last Newton step is reused:
+//!    the test is valid for any `C`); failure gives [`NotProvedReason::Singular`]. `c ⊇ C f(y)` is enclosed from the rigorous `f([y, y])`.
 //! 3. *ε-inflation*: the first box is `X₀ = y + [−r, r]ᴺ` with
 //!    `r = radius_factor · ‖c‖∞ + abs_floor + rel_floor · ‖y‖∞` (the Newton step size times a
 //!    factor plus a tiny floor). While `K(Xₖ) ⊄ interior(Xₖ)`, the next box is
@@ -228,6 +228,9 @@ pub fn certify<S: IntervalSystem<N>, const N: usize>(
             break;
         }
         y = ny;
+        if step >= opts.newton_steps {
+            break; // keep C from the last Jacobian: saves a Jacobian and an inverse
+        }
     }
     let cf = match newton_term(sys, &y, &c) {
         Ok(cf) => cf,
@@ -361,6 +364,9 @@ pub fn certify_complex<S: ComplexIntervalSystem<N>, const N: usize>(
             break;
         }
         y = ny;
+        if step >= opts.newton_steps {
+            break;
+        }
     }
     let cf = match newton_term_complex(sys, &y, &c) {
         Ok(cf) => cf,

@@ -153,6 +153,9 @@ impl Interval {
         // Any finite m works as long as r bounds the distances: fl(m − lo) is within half an ulp
         // of the exact difference, so one ulp up bounds it (a computed 0 is exact). Infinite or
         // NaN endpoints make m non-finite, which callers detect.
+        if self.lo == self.hi {
+            return (self.lo, 0.0); // point intervals (the empty set fails the test: NaN ≠ NaN)
+        }
         let m = 0.5 * self.lo + 0.5 * self.hi;
         let r = (m - self.lo).max(self.hi - m);
         (m, up_sum(r))

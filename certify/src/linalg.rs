@@ -41,20 +41,13 @@ const U: f64 = f64::EPSILON / 2.0;
 /// (unbounded or empty inputs, overflow) fall back to plain interval arithmetic.
 #[inline(always)]
 fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval {
-    let mut mu = a;
-    let mut t = a.abs();
-    let mut rho = 0.0;
-    for j in 0..n {
+    let fast = mr_core(a, n, |j| {
         let (c, x) = term(j);
         let (m, r) = x.mid_rad_parts();
-        mu += c * m;
-        t += c.abs() * m.abs();
-        rho += c.abs() * r;
-    }
-    let g = 4.0 * (n as f64 + 2.0) * U;
-    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
-    if mu.is_finite() && rad.is_finite() {
-        Interval::from_mid_rad_rounded(mu, rad)
+        (c, m, r)
+    });
+    if let Some(v) = fast {
+        v
     } else {
         let mut s = Interval::point(a);
         for j in 0..n {
@@ -63,6 +56,94 @@ fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval
         }
         s
     }
+}
+
+/// The arithmetic of [`mr_dot`] on pre-split terms `(cⱼ, mⱼ, rⱼ)` with `xⱼ ⊆ [mⱼ ± rⱼ]`;
+/// `None` if an intermediate value is not finite.
+#[inline(always)]
+fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<Interval> {
+    let mut mu = a;
+    let mut t = a.abs();
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (c, m, r) = term(j);
+        mu += c * m;
+        t += c.abs() * m.abs();
+        rho += c.abs() * r;
+    }
+    let g = 4.0 * (n as f64 + 2.0) * U;
+    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
+    (mu.is_finite() && rad.is_finite()).then(|| Interval::from_mid_rad_rounded(mu, rad))
+}
+
+/// Incremental form of the complex mid-rad dot product `a + Σ cⱼ·zⱼ` (points `cⱼ`, rectangles
+/// `zⱼ` given by their mid-rad parts), for callers with irregular index sets. Same error analysis
+/// as [`mr_dot`], with `n` the number of real terms per part (two per complex term).
+#[derive(Clone, Copy)]
+pub(crate) struct CMrAcc {
+    mu_re: f64,
+    t_re: f64,
+    rho_re: f64,
+    mu_im: f64,
+    t_im: f64,
+    rho_im: f64,
+    n: usize,
+}
+
+impl CMrAcc {
+    /// Start at the point `a`.
+    #[inline(always)]
+    pub(crate) fn new(a: Complex64) -> Self {
+        CMrAcc {
+            mu_re: a.re,
+            t_re: a.re.abs(),
+            rho_re: 0.0,
+            mu_im: a.im,
+            t_im: a.im.abs(),
+            rho_im: 0.0,
+            n: 0,
+        }
+    }
+
+    /// Add `c·z` with `z.re ⊆ [mr ± rr]`, `z.im ⊆ [mi ± ri]`.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, c: Complex64, (mr, rr, mi, ri): (f64, f64, f64, f64)) {
+        let (ar, ai) = (c.re.abs(), c.im.abs());
+        self.mu_re += c.re * mr - c.im * mi;
+        self.t_re += ar * mr.abs() + ai * mi.abs();
+        self.rho_re += ar * rr + ai * ri;
+        self.mu_im += c.re * mi + c.im * mr;
+        self.t_im += ar * mi.abs() + ai * mr.abs();
+        self.rho_im += ar * ri + ai * rr;
+        self.n += 2;
+    }
+
+    /// The enclosure, or `None` if an intermediate value is not finite.
+    #[inline(always)]
+    pub(crate) fn finish(self) -> Option<ComplexInterval> {
+        let g = 4.0 * (self.n as f64 + 2.0) * U;
+        let e = (self.n as f64 + 2.0) * f64::MIN_POSITIVE;
+        let rad_re = (self.rho_re + self.t_re * g) * (1.0 + g) + e;
+        let rad_im = (self.rho_im + self.t_im * g) * (1.0 + g) + e;
+        (self.mu_re.is_finite()
+            && self.mu_im.is_finite()
+            && rad_re.is_finite()
+            && rad_im.is_finite())
+        .then(|| {
+            ComplexInterval::new(
+                Interval::from_mid_rad_rounded(self.mu_re, rad_re),
+                Interval::from_mid_rad_rounded(self.mu_im, rad_im),
+            )
+        })
+    }
+}
+
+/// Mid-rad parts `(m_re, r_re, m_im, r_im)` of a rectangle.
+#[inline(always)]
+pub(crate) fn cmr_parts(z: ComplexInterval) -> (f64, f64, f64, f64) {
+    let (a, b) = z.re.mid_rad_parts();
+    let (c, d) = z.im.mid_rad_parts();
+    (a, b, c, d)
 }
 
 /// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation:
@@ -241,11 +322,42 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
     c: &[[Complex64; N]; N],
     a: &CIMatrix<N>,
 ) -> CIMatrix<N> {
+    // Split every entry of `a` into mid-rad parts once (not once per row of `c`).
+    let mut mre = [[0.0; N]; N];
+    let mut rre = [[0.0; N]; N];
+    let mut mim = [[0.0; N]; N];
+    let mut rim = [[0.0; N]; N];
+    for j in 0..N {
+        for k in 0..N {
+            (mre[j][k], rre[j][k]) = a[j][k].re.mid_rad_parts();
+            (mim[j][k], rim[j][k]) = a[j][k].im.mid_rad_parts();
+        }
+    }
     let mut out = [[ComplexInterval::ZERO; N]; N];
     for i in 0..N {
         for k in 0..N {
-            let d = Complex64::new(if i == k { 1.0 } else { 0.0 }, 0.0);
-            out[i][k] = cdot_with(d, N, |j| (-c[i][j], a[j][k]));
+            let d = if i == k { 1.0 } else { 0.0 };
+            // Re(−c·a) = −Re c·Re a + Im c·Im a;  Im(−c·a) = −Re c·Im a − Im c·Re a.
+            let re = mr_core(d, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                if t % 2 == 0 {
+                    (-cc.re, mre[j][k], rre[j][k])
+                } else {
+                    (cc.im, mim[j][k], rim[j][k])
+                }
+            });
+            let im = mr_core(0.0, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                if t % 2 == 0 {
+                    (-cc.re, mim[j][k], rim[j][k])
+                } else {
+                    (-cc.im, mre[j][k], rre[j][k])
+                }
+            });
+            out[i][k] = match (re, im) {
+                (Some(re), Some(im)) => ComplexInterval::new(re, im),
+                _ => cdot_with(Complex64::new(d, 0.0), N, |j| (-c[i][j], a[j][k])),
+            };
         }
     }
     out

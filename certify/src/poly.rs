@@ -7,14 +7,15 @@
 //!
 //! Only the upper triangle (`j ≤ k`) of each `Qᵢ` is used, so every coefficient of `f` and of its
 //! derivative is a floating-point number exactly (doubling is exact), and the interval
-//! evaluation `fᵢ(Z) = Σⱼ Zⱼ (Σ_{k ≥ j} Qᵢⱼₖ Zₖ + Lᵢⱼ) + cᵢ` encloses the exact polynomial with
-//! these coefficients. (If the coefficients were themselves rounded from some other data, the
+//! evaluation `fᵢ(Z) = cᵢ + Σⱼ Lᵢⱼ Zⱼ + Σ_{j≤k} Qᵢⱼₖ (ZⱼZₖ)` (products enclosed once, then a
+//! mid-rad dot product with point coefficients) encloses the exact polynomial with these
+//! coefficients. (If the coefficients were themselves rounded from some other data, the
 //! proofs are about the rounded system.)
 
 use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
-use crate::linalg::{CIMatrix, CIVector, cdot, cdot_ii_with, cdot_with};
+use crate::linalg::{CIMatrix, CIVector, CMrAcc, cdot, cdot_ii_with, cmr_parts};
 use crate::system::ComplexIntervalSystem;
 
 /// A square system of `N` quadratic polynomials in `N` complex unknowns (Bézout number `2ᴺ`).
@@ -86,6 +87,19 @@ impl<const N: usize> ComplexQuadraticSystem<N> {
         }
     }
 
+    /// Plain interval evaluation of `fᵢ` (fallback when mid-rad values overflow).
+    fn eval_slow(&self, i: usize, z: &CIVector<N>) -> ComplexInterval {
+        let mut acc = ComplexInterval::point(self.constant[i]);
+        for j in 0..N {
+            let mut inner = ComplexInterval::point(self.lin[i][j]);
+            for k in j..N {
+                inner = inner + z[k].mul_point(self.quad[i][j][k]);
+            }
+            acc = acc + z[j] * inner;
+        }
+        acc
+    }
+
     /// `true` if every coefficient is real.
     pub fn is_real(&self) -> bool {
         self.real
@@ -109,15 +123,29 @@ impl<const N: usize> ComplexQuadraticSystem<N> {
 
 impl<const N: usize> ComplexIntervalSystem<N> for ComplexQuadraticSystem<N> {
     fn eval(&self, z: &CIVector<N>) -> CIVector<N> {
+        // fᵢ = cᵢ + Σⱼ Lᵢⱼ zⱼ + Σ_{j≤k} Qᵢⱼₖ (zⱼzₖ): the products zⱼzₖ are enclosed once for all i,
+        // then each fᵢ is one mid-rad dot product with point coefficients.
+        let mut zz = [[(0.0, 0.0, 0.0, 0.0); N]; N];
+        let mut zp = [(0.0, 0.0, 0.0, 0.0); N];
+        for j in 0..N {
+            zp[j] = cmr_parts(z[j]);
+            for k in j..N {
+                zz[j][k] = cmr_parts(cdot_ii_with(Complex64::new(0.0, 0.0), 1, |_| (z[j], z[k])));
+            }
+        }
         let mut out = [ComplexInterval::ZERO; N];
         for i in 0..N {
-            let mut inner = [ComplexInterval::ZERO; N];
+            let mut acc = CMrAcc::new(self.constant[i]);
             for j in 0..N {
-                inner[j] = cdot_with(self.lin[i][j], N - j, |t| {
-                    (self.quad[i][j][j + t], z[j + t])
-                });
+                acc.add(self.lin[i][j], zp[j]);
+                for k in j..N {
+                    acc.add(self.quad[i][j][k], zz[j][k]);
+                }
             }
-            out[i] = cdot_ii_with(self.constant[i], N, |j| (z[j], inner[j]));
+            out[i] = match acc.finish() {
+                Some(v) => v,
+                None => self.eval_slow(i, z),
+            };
         }
         out
     }
