@@ -1,0 +1,556 @@
+//! Fixed-size interval vectors and matrices (`[Interval; N]`, `[[Interval; N]; N]`) and the
+//! point matrix inverse used as the Krawczyk preconditioner.
+//!
+//! Sizes are const generics: everything lives on the stack and loops unroll for the small `N`
+//! (1 to 6) of the systems this crate is meant for. Matrices are row-major: `m[i][j]` is row `i`,
+//! column `j`.
+//!
+//! Products of a point matrix `C` with interval data are computed as rigorous
+//! midpoint–radius dot products ([`dot`], [`cdot`]): plain floating-point sums with one
+//! a-priori error bound (Higham's `γₙ`) added at the end, which is several times faster than
+//! outward rounding every operation and only marginally wider.
+
+use num_complex::Complex64;
+
+use crate::complex::ComplexInterval;
+use crate::interval::Interval;
+
+/// Interval vector of length `N`.
+pub type IVector<const N: usize> = [Interval; N];
+/// `N × N` interval matrix (row-major).
+pub type IMatrix<const N: usize> = [[Interval; N]; N];
+/// Complex interval vector of length `N`.
+pub type CIVector<const N: usize> = [ComplexInterval; N];
+/// `N × N` complex interval matrix (row-major).
+pub type CIMatrix<const N: usize> = [[ComplexInterval; N]; N];
+
+/// Unit roundoff `u = 2⁻⁵³` of round-to-nearest binary64.
+const U: f64 = f64::EPSILON / 2.0;
+
+/// Rigorous enclosure of `a + Σ_{j<n} cⱼ·xⱼ` (points `cⱼ`, intervals `xⱼ`) by midpoint–radius
+/// accumulation, with a single outward rounding at the end instead of one per operation.
+///
+/// With `xⱼ ⊆ [mⱼ − rⱼ, mⱼ + rⱼ]`, the exact set lies in `μ ± ρ`, `μ = a + Σ cⱼmⱼ`,
+/// `ρ = Σ|cⱼ|rⱼ`. In round-to-nearest the computed `μ̃` satisfies
+/// `|μ̃ − μ| ≤ γₙ₊₁·T + n·2⁻¹⁰⁷⁴` with `T = |a| + Σ|cⱼ||mⱼ|` and `γₖ = ku/(1 − ku)`
+/// (Higham, *Accuracy and Stability*, §3.1, plus underflow of the products). `T` and `ρ` are sums
+/// of non-negative terms, so their computed values are low by at most a factor `(1 + γ₂ₙ₊₁)`
+/// plus underflow. With `g = 4(n + 2)u ≥ γ₂ₙ₊₂ + 3u`, the radius
+/// `R = fl(fl(ρ̃ + fl(T̃·g))·(1 + g)) + (n + 2)·2⁻¹⁰²²` bounds all of it, including the roundings
+/// of its own evaluation. The result is `[μ̃ − R ↓, μ̃ + R ↑]`. Non-finite intermediate values
+/// (unbounded or empty inputs, overflow) fall back to plain interval arithmetic.
+#[inline(always)]
+fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval {
+    let fast = mr_core(a, n, |j| {
+        let (c, x) = term(j);
+        let (m, r) = x.mid_rad_parts();
+        (c, m, r)
+    });
+    if let Some(v) = fast {
+        v
+    } else {
+        let mut s = Interval::point(a);
+        for j in 0..n {
+            let (c, x) = term(j);
+            s = s + x.scale(c);
+        }
+        s
+    }
+}
+
+/// The arithmetic of [`mr_dot`] on pre-split terms `(cⱼ, mⱼ, rⱼ)` with `xⱼ ⊆ [mⱼ ± rⱼ]`;
+/// `None` if an intermediate value is not finite.
+#[inline(always)]
+fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<Interval> {
+    let mut mu = a;
+    let mut t = a.abs();
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (c, m, r) = term(j);
+        mu += c * m;
+        t += c.abs() * m.abs();
+        rho += c.abs() * r;
+    }
+    let g = 4.0 * (n as f64 + 2.0) * U;
+    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
+    (mu.is_finite() && rad.is_finite()).then(|| Interval::from_mid_rad_rounded(mu, rad))
+}
+
+/// Incremental form of the complex mid-rad dot product `a + Σ cⱼ·zⱼ` (points `cⱼ`, rectangles
+/// `zⱼ` given by their mid-rad parts), for callers with irregular index sets. Same error analysis
+/// as [`mr_dot`], with `n` the number of real terms per part (two per complex term).
+#[derive(Clone, Copy)]
+pub(crate) struct CMrAcc {
+    mu_re: f64,
+    t_re: f64,
+    rho_re: f64,
+    mu_im: f64,
+    t_im: f64,
+    rho_im: f64,
+    n: usize,
+}
+
+impl CMrAcc {
+    /// Start at the point `a`.
+    #[inline(always)]
+    pub(crate) fn new(a: Complex64) -> Self {
+        CMrAcc {
+            mu_re: a.re,
+            t_re: a.re.abs(),
+            rho_re: 0.0,
+            mu_im: a.im,
+            t_im: a.im.abs(),
+            rho_im: 0.0,
+            n: 0,
+        }
+    }
+
+    /// Add `c·z` with `z.re ⊆ [mr ± rr]`, `z.im ⊆ [mi ± ri]`.
+    #[inline(always)]
+    pub(crate) fn add(&mut self, c: Complex64, (mr, rr, mi, ri): (f64, f64, f64, f64)) {
+        let (ar, ai) = (c.re.abs(), c.im.abs());
+        self.mu_re += c.re * mr - c.im * mi;
+        self.t_re += ar * mr.abs() + ai * mi.abs();
+        self.rho_re += ar * rr + ai * ri;
+        self.mu_im += c.re * mi + c.im * mr;
+        self.t_im += ar * mi.abs() + ai * mr.abs();
+        self.rho_im += ar * ri + ai * rr;
+        self.n += 2;
+    }
+
+    /// The enclosure, or `None` if an intermediate value is not finite.
+    #[inline(always)]
+    pub(crate) fn finish(self) -> Option<ComplexInterval> {
+        let g = 4.0 * (self.n as f64 + 2.0) * U;
+        let e = (self.n as f64 + 2.0) * f64::MIN_POSITIVE;
+        let rad_re = (self.rho_re + self.t_re * g) * (1.0 + g) + e;
+        let rad_im = (self.rho_im + self.t_im * g) * (1.0 + g) + e;
+        (self.mu_re.is_finite()
+            && self.mu_im.is_finite()
+            && rad_re.is_finite()
+            && rad_im.is_finite())
+        .then(|| {
+            ComplexInterval::new(
+                Interval::from_mid_rad_rounded(self.mu_re, rad_re),
+                Interval::from_mid_rad_rounded(self.mu_im, rad_im),
+            )
+        })
+    }
+}
+
+/// Mid-rad parts `(m_re, r_re, m_im, r_im)` of a rectangle.
+#[inline(always)]
+pub(crate) fn cmr_parts(z: ComplexInterval) -> (f64, f64, f64, f64) {
+    let (a, b) = z.re.mid_rad_parts();
+    let (c, d) = z.im.mid_rad_parts();
+    (a, b, c, d)
+}
+
+/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation:
+/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ|m_y| + rₓr_y>`; the rounding analysis of
+/// [`mr_dot`] applies with `g = 4(n + 4)u` (each radius term takes at most five roundings).
+#[inline(always)]
+fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> Interval {
+    let mut mu = a;
+    let mut t = a.abs();
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (x, y) = term(j);
+        let (mx, rx) = x.mid_rad_parts();
+        let (my, ry) = y.mid_rad_parts();
+        mu += mx * my;
+        t += (mx * my).abs();
+        rho += mx.abs() * ry + rx * (my.abs() + ry);
+    }
+    let g = 4.0 * (n as f64 + 4.0) * U;
+    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
+    if mu.is_finite() && rad.is_finite() {
+        Interval::from_mid_rad_rounded(mu, rad)
+    } else {
+        let mut s = Interval::point(a);
+        for j in 0..n {
+            let (x, y) = term(j);
+            s = s + x * y;
+        }
+        s
+    }
+}
+
+/// Rigorous enclosure of `a + Σ_{j<n} zⱼ·wⱼ` for rectangles (rectangular products, mid-rad
+/// accumulation; crate-internal).
+#[inline(always)]
+pub(crate) fn cdot_ii_with(
+    a: Complex64,
+    n: usize,
+    term: impl Fn(usize) -> (ComplexInterval, ComplexInterval),
+) -> ComplexInterval {
+    let re = mr_dot_ii(a.re, 2 * n, |j| {
+        let (z, w) = term(j / 2);
+        if j % 2 == 0 {
+            (z.re, w.re)
+        } else {
+            (-z.im, w.im)
+        }
+    });
+    let im = mr_dot_ii(a.im, 2 * n, |j| {
+        let (z, w) = term(j / 2);
+        if j % 2 == 0 {
+            (z.re, w.im)
+        } else {
+            (z.im, w.re)
+        }
+    });
+    ComplexInterval::new(re, im)
+}
+
+/// Rigorous enclosure of `a + Σⱼ cⱼ xⱼ` for points `cⱼ` and intervals `xⱼ` (mid-rad dot product,
+/// see the module docs).
+///
+/// ```
+/// use legsight_certify::{Interval, linalg::dot};
+/// let x = [Interval::new(1.0, 2.0).unwrap(), Interval::point(0.1)];
+/// let d = dot(0.5, &[2.0, -3.0], &x);
+/// assert!(d.contains(0.5 + 2.0 * 1.0 - 0.3) && d.contains(0.5 + 2.0 * 2.0 - 0.3));
+/// ```
+pub fn dot<const N: usize>(a: f64, c: &[f64; N], x: &IVector<N>) -> Interval {
+    mr_dot(a, N, |j| (c[j], x[j]))
+}
+
+/// Rigorous enclosure of `a + Σⱼ cⱼ zⱼ` for complex points `cⱼ` and rectangles `zⱼ`:
+/// real part `Re a + Σ (Re cⱼ·Re zⱼ − Im cⱼ·Im zⱼ)`, imaginary part
+/// `Im a + Σ (Re cⱼ·Im zⱼ + Im cⱼ·Re zⱼ)`, each a real mid-rad dot product of length `2N`.
+pub fn cdot<const N: usize>(a: Complex64, c: &[Complex64; N], z: &CIVector<N>) -> ComplexInterval {
+    cdot_with(a, N, |j| (c[j], z[j]))
+}
+
+/// Closure form of [`cdot`] over `n` terms (crate-internal, for strided data).
+#[inline(always)]
+pub(crate) fn cdot_with(
+    a: Complex64,
+    n: usize,
+    term: impl Fn(usize) -> (Complex64, ComplexInterval),
+) -> ComplexInterval {
+    let re = mr_dot(a.re, 2 * n, |j| {
+        let (c, z) = term(j / 2);
+        if j % 2 == 0 {
+            (c.re, z.re)
+        } else {
+            (-c.im, z.im)
+        }
+    });
+    let im = mr_dot(a.im, 2 * n, |j| {
+        let (c, z) = term(j / 2);
+        if j % 2 == 0 {
+            (c.re, z.im)
+        } else {
+            (c.im, z.re)
+        }
+    });
+    ComplexInterval::new(re, im)
+}
+
+/// The degenerate interval vector `[x, x]` (component-wise [`Interval::point`]).
+#[inline]
+pub fn ivec_point<const N: usize>(x: &[f64; N]) -> IVector<N> {
+    core::array::from_fn(|i| Interval::point(x[i]))
+}
+
+/// The degenerate complex interval vector `{z}`.
+#[inline]
+pub fn civec_point<const N: usize>(z: &[Complex64; N]) -> CIVector<N> {
+    core::array::from_fn(|i| ComplexInterval::point(z[i]))
+}
+
+/// Component-wise midpoint.
+#[inline]
+pub fn ivec_mid<const N: usize>(x: &IVector<N>) -> [f64; N] {
+    core::array::from_fn(|i| x[i].mid())
+}
+
+/// Component-wise midpoint.
+#[inline]
+pub fn civec_mid<const N: usize>(x: &CIVector<N>) -> [Complex64; N] {
+    core::array::from_fn(|i| x[i].mid())
+}
+
+/// `C v` for a point matrix `C` and an interval vector `v`.
+#[inline]
+pub fn pmat_ivec<const N: usize>(c: &[[f64; N]; N], v: &IVector<N>) -> IVector<N> {
+    let mut out = [Interval::ZERO; N];
+    for i in 0..N {
+        out[i] = mr_dot(0.0, N, |j| (c[i][j], v[j]));
+    }
+    out
+}
+
+/// `I − C A` for a point matrix `C` and an interval matrix `A` (the Krawczyk slope factor).
+#[inline]
+pub fn identity_minus_pmat_imat<const N: usize>(c: &[[f64; N]; N], a: &IMatrix<N>) -> IMatrix<N> {
+    let mut out = [[Interval::ZERO; N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = if i == k { 1.0 } else { 0.0 };
+            out[i][k] = mr_dot(d, N, |j| (-c[i][j], a[j][k]));
+        }
+    }
+    out
+}
+
+/// `A v` for an interval matrix and an interval vector.
+#[inline]
+pub fn imat_ivec<const N: usize>(a: &IMatrix<N>, v: &IVector<N>) -> IVector<N> {
+    let mut out = [Interval::ZERO; N];
+    for i in 0..N {
+        out[i] = mr_dot_ii(0.0, N, |j| (a[i][j], v[j]));
+    }
+    out
+}
+
+/// `C v` for a complex point matrix and a complex interval vector.
+#[inline]
+pub fn cpmat_civec<const N: usize>(c: &[[Complex64; N]; N], v: &CIVector<N>) -> CIVector<N> {
+    let mut out = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        out[i] = cdot_with(Complex64::new(0.0, 0.0), N, |j| (c[i][j], v[j]));
+    }
+    out
+}
+
+/// `I − C A` for a complex point matrix `C` and a complex interval matrix `A`.
+#[inline]
+pub fn identity_minus_cpmat_cimat<const N: usize>(
+    c: &[[Complex64; N]; N],
+    a: &CIMatrix<N>,
+) -> CIMatrix<N> {
+    // Split every entry of `a` into mid-rad parts once (not once per row of `c`).
+    let mut mre = [[0.0; N]; N];
+    let mut rre = [[0.0; N]; N];
+    let mut mim = [[0.0; N]; N];
+    let mut rim = [[0.0; N]; N];
+    for j in 0..N {
+        for k in 0..N {
+            (mre[j][k], rre[j][k]) = a[j][k].re.mid_rad_parts();
+            (mim[j][k], rim[j][k]) = a[j][k].im.mid_rad_parts();
+        }
+    }
+    let mut out = [[ComplexInterval::ZERO; N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = if i == k { 1.0 } else { 0.0 };
+            // Re(−c·a) = −Re c·Re a + Im c·Im a;  Im(−c·a) = −Re c·Im a − Im c·Re a.
+            let re = mr_core(d, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                if t % 2 == 0 {
+                    (-cc.re, mre[j][k], rre[j][k])
+                } else {
+                    (cc.im, mim[j][k], rim[j][k])
+                }
+            });
+            let im = mr_core(0.0, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                if t % 2 == 0 {
+                    (-cc.re, mim[j][k], rim[j][k])
+                } else {
+                    (-cc.im, mre[j][k], rre[j][k])
+                }
+            });
+            out[i][k] = match (re, im) {
+                (Some(re), Some(im)) => ComplexInterval::new(re, im),
+                _ => cdot_with(Complex64::new(d, 0.0), N, |j| (-c[i][j], a[j][k])),
+            };
+        }
+    }
+    out
+}
+
+/// `A v` for a complex interval matrix and vector (rectangular products).
+#[inline]
+pub fn cimat_civec<const N: usize>(a: &CIMatrix<N>, v: &CIVector<N>) -> CIVector<N> {
+    let mut out = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        out[i] = cdot_ii_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j]));
+    }
+    out
+}
+
+/// `C v` for point data (plain floating point, not rigorous).
+#[inline]
+pub fn mat_vec<const N: usize>(c: &[[f64; N]; N], v: &[f64; N]) -> [f64; N] {
+    core::array::from_fn(|i| (0..N).map(|j| c[i][j] * v[j]).sum())
+}
+
+/// `C v` for complex point data (plain floating point, not rigorous).
+#[inline]
+pub fn cmat_vec<const N: usize>(c: &[[Complex64; N]; N], v: &[Complex64; N]) -> [Complex64; N] {
+    core::array::from_fn(|i| (0..N).map(|j| c[i][j] * v[j]).sum())
+}
+
+/// Inverse of a point matrix by Gauss–Jordan elimination with partial pivoting.
+///
+/// Returns `None` when `a` has a non-finite entry, is zero, or a pivot falls below
+/// `N · ε · max|aᵢⱼ|` (numerically singular: the condition number is beyond about `1/(Nε)`), or the
+/// result is not finite. The inverse is only an approximation: the Krawczyk test is valid for
+/// any preconditioner, so no rigour is needed here.
+///
+/// ```
+/// use legsight_certify::linalg::inverse;
+/// let a = [[4.0, 7.0], [2.0, 6.0]];
+/// let c = inverse(&a).unwrap();
+/// assert!((c[0][0] - 0.6).abs() < 1e-15 && (c[1][0] + 0.2).abs() < 1e-15);
+/// assert!(inverse(&[[1.0, 2.0], [2.0, 4.0]]).is_none());
+/// ```
+pub fn inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
+    let mut m = *a;
+    let mut inv = [[0.0; N]; N];
+    let mut scale = 0.0f64;
+    for i in 0..N {
+        inv[i][i] = 1.0;
+        for j in 0..N {
+            if !m[i][j].is_finite() {
+                return None;
+            }
+            scale = scale.max(m[i][j].abs());
+        }
+    }
+    if scale == 0.0 {
+        return None;
+    }
+    let tol = scale * (N as f64) * f64::EPSILON;
+    for col in 0..N {
+        let mut piv = col;
+        for r in col + 1..N {
+            if m[r][col].abs() > m[piv][col].abs() {
+                piv = r;
+            }
+        }
+        if m[piv][col].abs() <= tol {
+            return None;
+        }
+        m.swap(col, piv);
+        inv.swap(col, piv);
+        let p = 1.0 / m[col][col];
+        for j in 0..N {
+            m[col][j] *= p;
+            inv[col][j] *= p;
+        }
+        for r in 0..N {
+            if r != col {
+                let f = m[r][col];
+                if f != 0.0 {
+                    for j in 0..N {
+                        m[r][j] -= f * m[col][j];
+                        inv[r][j] -= f * inv[col][j];
+                    }
+                }
+            }
+        }
+    }
+    inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
+}
+
+/// Inverse of a complex point matrix (Gauss–Jordan, partial pivoting on `|Re aᵢⱼ| + |Im aᵢⱼ|`); same failure
+/// rules as [`inverse`].
+pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Complex64; N]; N]> {
+    let zero = Complex64::new(0.0, 0.0);
+    let mut m = *a;
+    let mut inv = [[zero; N]; N];
+    let mut scale = 0.0f64;
+    for i in 0..N {
+        inv[i][i] = Complex64::new(1.0, 0.0);
+        for j in 0..N {
+            if !(m[i][j].re.is_finite() && m[i][j].im.is_finite()) {
+                return None;
+            }
+            scale = scale.max(m[i][j].re.abs() + m[i][j].im.abs());
+        }
+    }
+    if scale == 0.0 || !scale.is_finite() {
+        return None;
+    }
+    let tol = scale * (N as f64) * f64::EPSILON;
+    for col in 0..N {
+        let mut piv = col;
+        for r in col + 1..N {
+            if m[r][col].l1_norm() > m[piv][col].l1_norm() {
+                piv = r;
+            }
+        }
+        if m[piv][col].l1_norm() <= tol {
+            return None;
+        }
+        m.swap(col, piv);
+        inv.swap(col, piv);
+        let p = m[col][col].inv();
+        for j in 0..N {
+            m[col][j] *= p;
+            inv[col][j] *= p;
+        }
+        for r in 0..N {
+            if r != col {
+                let f = m[r][col];
+                if f != zero {
+                    for j in 0..N {
+                        let (mc, ic) = (m[col][j], inv[col][j]);
+                        m[r][j] -= f * mc;
+                        inv[r][j] -= f * ic;
+                    }
+                }
+            }
+        }
+    }
+    inv.iter()
+        .flatten()
+        .all(|v| v.re.is_finite() && v.im.is_finite())
+        .then_some(inv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_roundtrip() {
+        let a = [[2.0, -1.0, 0.5], [0.3, 4.0, 1.0], [-1.0, 0.2, 3.0]];
+        let c = inverse(&a).unwrap();
+        for i in 0..3 {
+            for k in 0..3 {
+                let s: f64 = (0..3).map(|j| c[i][j] * a[j][k]).sum();
+                assert!((s - if i == k { 1.0 } else { 0.0 }).abs() < 1e-14);
+            }
+        }
+        assert!(inverse(&[[f64::NAN]]).is_none());
+        assert!(inverse(&[[0.0]]).is_none());
+    }
+
+    #[test]
+    fn complex_inverse_roundtrip() {
+        let z = |a, b| Complex64::new(a, b);
+        let a = [[z(1.0, 2.0), z(0.0, -1.0)], [z(3.0, 0.5), z(-2.0, 1.0)]];
+        let c = inverse_complex(&a).unwrap();
+        for i in 0..2 {
+            for k in 0..2 {
+                let s: Complex64 = (0..2).map(|j| c[i][j] * a[j][k]).sum();
+                let e = if i == k { 1.0 } else { 0.0 };
+                assert!((s - z(e, 0.0)).norm() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn interval_products_enclose_point_products() {
+        let c = [[1.0, 2.0], [-3.0, 0.5]];
+        let v = [0.1, -0.7];
+        let r = pmat_ivec(&c, &ivec_point(&v));
+        let p = mat_vec(&c, &v);
+        assert!(r[0].contains(p[0]) && r[1].contains(p[1]));
+        let m = identity_minus_pmat_imat(
+            &c,
+            &[
+                [Interval::ONE, Interval::ZERO],
+                [Interval::ZERO, Interval::ONE],
+            ],
+        );
+        assert!(m[0][0].contains(0.0) && m[1][0].contains(3.0));
+        assert!(imat_ivec(&m, &ivec_point(&v))[0].contains(-2.0 * -0.7));
+    }
+}
