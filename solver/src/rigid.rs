@@ -12,7 +12,7 @@ pub fn fit_triangle(platform: &[Vector3<f64>; 3], base: &[Vector3<f64>; 3]) -> O
         let a = x[1] - x[0];
         let n = a.cross(&(x[2] - x[0]));
         let (an, nn) = (a.norm(), n.norm());
-        if !(an > 0.0 && nn > 1e-300) || !nn.is_finite() {
+        if !(an > 0.0 && nn > 1e-300 && nn.is_finite()) {
             return None;
         }
         let e1 = a / an;

@@ -26,7 +26,7 @@ pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
     let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
     let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
     let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-    if !(det.norm() > 0.0) || !det.is_finite() {
+    if !det.is_finite() || det.norm() == 0.0 {
         return None;
     }
     let inv_det = det.inv();
