@@ -35,6 +35,19 @@ fn bench(c: &mut Criterion) {
     c.bench_function("roots_into degree 8 (typical)", |b| {
         b.iter(|| roots_into(black_box(&typical), black_box(&mut out)).unwrap())
     });
+    // Reference under the same machine load: nalgebra's general eigensolver on the same
+    // (unbalanced) companion matrix (it returns on this input; it hangs on x^8-1 and others).
+    let mut m = nalgebra::DMatrix::<f64>::zeros(8, 8);
+    for j in 0..8 {
+        m[(0, j)] = -typical[7 - j] / typical[8];
+    }
+    for i in 1..8 {
+        m[(i, i - 1)] = 1.0;
+    }
+    c.bench_function(
+        "nalgebra complex_eigenvalues degree 8 (typical, reference)",
+        |b| b.iter(|| black_box(&m).clone().complex_eigenvalues()),
+    );
     let mut x8m1 = [0.0; 9];
     x8m1[0] = -1.0;
     x8m1[8] = 1.0;
