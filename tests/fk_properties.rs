@@ -11,12 +11,13 @@
 //! three platform points lie on the observed lines at the reported `t`, and `physical` agrees
 //! with the signs of `t` and the leg range.
 //!
-//! **Known defect, excluded here.** When the three observed directions are nearly coplanar
-//! (`|det(u_i, u_j, u_k)| < 1e-3`) some solutions lie near infinity (`|t| ~ L / det`); the solver
-//! then loses them, reports duplicated real solutions or unconverged complex ones and flags
-//! `clustered` (about 1 DeltaLab case in 3000). On those instances only (a) is checked; the
-//! failing reproducer is `near_coplanar_directions_known_defect` (ignored; run it with
-//! `cargo test --test fk_properties -- --ignored`).
+//! **Solutions near infinity.** When the three observed directions are nearly coplanar
+//! (`|det(u_i, u_j, u_k)| < 1e-3`) some solutions lie near infinity (`|t| ~ L / det`). The solver
+//! computes the octic in double-double there and polishes those solutions in projective
+//! coordinates, but it may still fail to separate two of them; it must then flag `clustered`.
+//! Only on such flagged near-coplanar instances is the full check relaxed to (a). The reproducer
+//! that once lost solutions and duplicated real ones is kept as
+//! `near_coplanar_directions_regression`.
 //!
 //! Case counts are moderate by default (debug builds); set `PROPTEST_CASES` to run more (it
 //! replaces both counts, e.g. `PROPTEST_CASES=20000 cargo test --release --test fk_properties`).
@@ -62,7 +63,9 @@ fn check(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<(), TestCaseErro
     let det = nalgebra::Matrix3::from_columns(&fk.system.directions)
         .determinant()
         .abs();
-    if det >= NEAR_COPLANAR {
+    // Nearly coplanar directions put solutions near infinity; there the solver may be unable to
+    // separate them, and must then say so (`clustered`). Everything else gets the full check.
+    if det >= NEAR_COPLANAR || !fk.clustered {
         check_solution_set(&fk, robot)
             .map_err(|e| TestCaseError::fail(format!("{e}; |det u| = {det:e}; {}", ctx())))?;
     }
@@ -244,8 +247,7 @@ fn section_v_passes_the_checks() {
 /// solution: we report 6 "real" solutions (one of them three times) and an unconverged complex
 /// pair with residual 4e-6, flagged `clustered`, and lose the 4 solutions near infinity.
 #[test]
-#[ignore = "known solver defect: solutions near infinity (nearly coplanar directions)"]
-fn near_coplanar_directions_known_defect() {
+fn near_coplanar_directions_regression() {
     let robot = Robot::deltalab();
     let legs = LegTriple::from_one_based([1, 3, 4]).unwrap();
     let pose = Pose::try_from_parts(

@@ -24,6 +24,7 @@ use crate::companion;
 use crate::error::{Result, SolverError};
 use crate::kinematics::inverse;
 use crate::legs::LegTriple;
+use crate::poly::{Mag, Poly};
 use crate::pose::Pose;
 use crate::rigid::fit_triangle;
 use crate::robot::Robot;
@@ -31,7 +32,7 @@ use nalgebra::Vector3;
 use num_complex::Complex64;
 pub use octic::Elimination;
 use polish::l1;
-pub use polish::{Polished, polish};
+pub use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective};
 pub use system::{HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
@@ -43,8 +44,14 @@ pub const REAL_TOLERANCE: f64 = 1e-7;
 /// Distance (normalised units, relative) under which two polished solutions count as one.
 pub const COINCIDENCE_TOLERANCE: f64 = 1e-8;
 
-/// Relative size under which the octic's leading coefficient counts as zero (solutions at infinity).
-pub const INFINITY_TOLERANCE: f64 = 1e-24;
+/// Bound factor `gamma` on the rounding error of an octic coefficient computed in `f64`,
+/// relative to its magnitude `sum |terms|` ([`crate::poly::Mag`]): `|err_k| <= gamma M_k`.
+pub const OCTIC_GAMMA: f64 = 64.0 * f64::EPSILON;
+
+/// Relative coefficient error `gamma M_k / |c_k|` above which the octic is recomputed in
+/// double-double arithmetic (cancellation, e.g. nearly coplanar directions, which push
+/// solutions towards infinity).
+pub const EXTENDED_THRESHOLD: f64 = 1e-10;
 
 /// Newton iterations allowed in polishing.
 const POLISH_ITERATIONS: usize = 20;
@@ -186,17 +193,45 @@ fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
     }
 }
 
+/// The octic's coefficients, accurate to about `f64` precision each, and their noise floors
+/// (below which a coefficient is indistinguishable from zero). The `f64` coefficients are kept
+/// when the magnitude bound shows that none lost more than 6 of its digits; otherwise the octic
+/// is recomputed in double-double arithmetic.
+fn accurate_octic(sys: &HiddenSystem, el: &mut Elimination) -> (Poly<f64>, [f64; 9], bool) {
+    let mag = el.octic_in::<Mag>(sys);
+    let f = el.octic;
+    let worst = (0..=8).fold(0.0f64, |w, k| {
+        let m = mag.c[k].0;
+        if m == 0.0 {
+            w
+        } else {
+            w.max(OCTIC_GAMMA * m / f.c[k].abs())
+        }
+    });
+    if worst <= EXTENDED_THRESHOLD {
+        return (f, mag.c.map(|m| OCTIC_GAMMA * m.0), false);
+    }
+    el.extend(sys);
+    (
+        el.octic,
+        mag.c.map(|m| OCTIC_GAMMA * f64::EPSILON * m.0),
+        true,
+    )
+}
+
 fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
-    let el = Elimination::new(sys, e);
-    let coeffs = el.octic.coeffs();
-    let max = el.octic.max_abs();
+    let mut el = Elimination::new(sys, e);
+    let (octic, noise, _extended) = accurate_octic(sys, &mut el);
+    let coeffs = octic.coeffs();
+    let max = octic.max_abs();
     if !(max.is_finite()) || max == 0.0 {
         return Err(SolverError::Degenerate(
             "the octic of the hidden robot vanishes identically (degenerate observation)".into(),
         ));
     }
+    // Leading coefficients at their noise floor are zero: those solutions are at infinity.
     let mut deg = 8;
-    while deg > 0 && coeffs[deg].abs() <= INFINITY_TOLERANCE * max {
+    while deg > 0 && coeffs[deg].abs() <= noise[deg] {
         deg -= 1;
     }
     let mut roots = [Complex64::new(0.0, 0.0); 8];
@@ -210,7 +245,12 @@ fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
     let mut ok = true;
     for root in &roots[..n] {
         let t0 = el.back_substitute(*root);
-        let p = polish(sys, t0, POLISH_ITERATIONS);
+        let size = t0.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+        let p = if size > PROJECTIVE_THRESHOLD {
+            polish_projective(sys, t0, POLISH_ITERATIONS)
+        } else {
+            polish(sys, t0, POLISH_ITERATIONS)
+        };
         ok &= p.converged;
         let (p, _) = snap_real(sys, p);
         ok &= p.converged;

@@ -16,11 +16,11 @@
 
 use super::polish::l1;
 use super::system::{HiddenSystem, Quadric};
-use crate::poly::Poly;
+use crate::poly::{Dd, Poly, Scalar};
 use num_complex::Complex64;
 
 /// The elimination of a [`HiddenSystem`] towards one of its three unknowns.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Elimination {
     /// Index (0..3) of the eliminated-to unknown `t_e`.
     pub e: usize,
@@ -38,6 +38,8 @@ pub struct Elimination {
     y: Poly,
     /// The octic `N(t_e)`, ascending coefficients.
     pub octic: Poly,
+    /// The same pieces in double-double arithmetic, once [`Elimination::extend`] was called.
+    extended: Option<Box<Parts<Dd>>>,
 }
 
 /// The quadric of the stored pair `(m, n)` seen with its variables swapped: `(n, m)`.
@@ -51,51 +53,111 @@ fn swapped(q: &Quadric) -> Quadric {
     }
 }
 
+/// The polynomial pieces of the elimination, in any coefficient arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Parts<T> {
+    beta_j: Poly<T>,
+    d_j: Poly<T>,
+    beta_k: Poly<T>,
+    d_k: Poly<T>,
+    p: Poly<T>,
+    q: Poly<T>,
+    r: Poly<T>,
+    x: Poly<T>,
+    y: Poly<T>,
+    octic: Poly<T>,
+}
+
+/// The quadrics `(e, j)`, `(e, k)`, `(j, k)` (first variable first) and the pair `(j, k)`.
+fn oriented(sys: &HiddenSystem, e: usize) -> (Quadric, Quadric, Quadric, (usize, usize)) {
+    let [q01, q02, q12] = sys.quadrics;
+    match e {
+        0 => (q01, q02, q12, (1, 2)),
+        1 => (swapped(&q01), q12, q02, (0, 2)),
+        _ => (swapped(&q02), swapped(&q12), q01, (0, 1)),
+    }
+}
+
+/// The formulas of the module docs, evaluated in the arithmetic `T`.
+fn parts<T: Scalar>(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> Parts<T> {
+    let line = |q: &Quadric| -> (Poly<T>, Poly<T>) {
+        // beta = c t_e + g_n ; gamma = t_e^2 + 2 g_m t_e + k ; D = beta^2 - gamma.
+        let beta = Poly::<T>::linear(q.gn, q.c);
+        let gamma = Poly::<T>::quadratic(q.k, 2.0 * q.gm, 1.0);
+        (beta, beta * beta - gamma)
+    };
+    let (beta_j, d_j) = line(ej);
+    let (beta_k, d_k) = line(ek);
+    let c = jk.c;
+    let p = beta_j * beta_j + d_j + beta_k * beta_k + d_k - (beta_j * beta_k).scale(2.0 * c)
+        + beta_j.scale(2.0 * jk.gm)
+        - beta_k.scale(2.0 * jk.gn)
+        + Poly::constant(jk.k);
+    let q = beta_j.scale(2.0) - beta_k.scale(2.0 * c) + Poly::constant(2.0 * jk.gm);
+    let r = beta_k.scale(2.0) - beta_j.scale(2.0 * c) - Poly::constant(2.0 * jk.gn);
+    let s = -2.0 * c;
+    let djdk = d_j * d_k;
+    let x = p * p + djdk.scale(s * s) - q * q * d_j - r * r * d_k;
+    let y = p.scale(2.0 * s) - (q * r).scale(2.0);
+    let octic = x * x - y * y * djdk;
+    Parts {
+        beta_j,
+        d_j,
+        beta_k,
+        d_k,
+        p,
+        q,
+        r,
+        x,
+        y,
+        octic,
+    }
+}
+
 impl Elimination {
-    /// Builds the elimination towards `t_e` (`e` in 0..3).
+    /// Builds the elimination towards `t_e` (`e` in 0..3), in `f64`.
     pub fn new(sys: &HiddenSystem, e: usize) -> Self {
-        let [q01, q02, q12] = sys.quadrics;
-        // (e, j), (e, k), (j, k) with the first variable of each pair first.
-        let (ej, ek, jk, pair) = match e {
-            0 => (q01, q02, q12, (1, 2)),
-            1 => (swapped(&q01), q12, q02, (0, 2)),
-            _ => (swapped(&q02), swapped(&q12), q01, (0, 1)),
-        };
-        let line = |q: &Quadric| -> (Poly, Poly) {
-            // beta = c t_e + g_n ; gamma = t_e^2 + 2 g_m t_e + k ; D = beta^2 - gamma.
-            let beta = Poly::linear(q.gn, q.c);
-            let gamma = Poly::quadratic(q.k, 2.0 * q.gm, 1.0);
-            (beta, beta * beta - gamma)
-        };
-        let (beta_j, d_j) = line(&ej);
-        let (beta_k, d_k) = line(&ek);
-        let c = jk.c;
-        let p = beta_j * beta_j + d_j + beta_k * beta_k + d_k - (beta_j * beta_k).scale(2.0 * c)
-            + beta_j.scale(2.0 * jk.gm)
-            - beta_k.scale(2.0 * jk.gn)
-            + Poly::constant(jk.k);
-        let q = beta_j.scale(2.0) - beta_k.scale(2.0 * c) + Poly::constant(2.0 * jk.gm);
-        let r = beta_k.scale(2.0) - beta_j.scale(2.0 * c) - Poly::constant(2.0 * jk.gn);
-        let s = -2.0 * c;
-        let djdk = d_j * d_k;
-        let x = p * p + djdk.scale(s * s) - q * q * d_j - r * r * d_k;
-        let y = p.scale(2.0 * s) - (q * r).scale(2.0);
-        let octic = x * x - y * y * djdk;
+        let (ej, ek, jk, pair) = oriented(sys, e);
+        let p = parts::<f64>(&ej, &ek, &jk);
         Self {
             e,
             jk: pair,
-            beta_j,
-            d_j,
-            beta_k,
-            d_k,
-            p,
-            q,
-            r,
-            s,
-            x,
-            y,
-            octic,
+            beta_j: p.beta_j,
+            d_j: p.d_j,
+            beta_k: p.beta_k,
+            d_k: p.d_k,
+            p: p.p,
+            q: p.q,
+            r: p.r,
+            s: -2.0 * jk.c,
+            x: p.x,
+            y: p.y,
+            octic: p.octic,
+            extended: None,
         }
+    }
+
+    /// Recomputes every piece in double-double arithmetic: the octic's coefficients are then
+    /// replaced by their double-double values rounded to `f64` (free of the cancellation of the
+    /// `f64` computation), and back-substitution evaluates the pieces in complex double-double.
+    pub fn extend(&mut self, sys: &HiddenSystem) {
+        let (ej, ek, jk, _) = oriented(sys, self.e);
+        let p = parts::<Dd>(&ej, &ek, &jk);
+        self.octic = p.octic.to_f64();
+        self.extended = Some(Box::new(p));
+    }
+
+    /// Whether [`Elimination::extend`] was called.
+    pub fn is_extended(&self) -> bool {
+        self.extended.is_some()
+    }
+
+    /// The octic of the same elimination computed in the arithmetic `T`: [`crate::poly::Dd`] for
+    /// coefficients free of cancellation, [`crate::poly::Mag`] for the magnitudes that bound the
+    /// rounding error of the `f64` coefficients.
+    pub fn octic_in<T: Scalar>(&self, sys: &HiddenSystem) -> Poly<T> {
+        let (ej, ek, jk, _) = oriented(sys, self.e);
+        parts::<T>(&ej, &ek, &jk).octic
     }
 
     /// Rational back-substitution from a root `t_e` of the octic to all three unknowns, in the
@@ -103,15 +165,22 @@ impl Elimination {
     /// `P + S w = 0`, e.g. `Q = R = 0`), the sign pair `(+-sqrt D_j, +-sqrt D_k)` that best
     /// satisfies the `(j, k)` quadric is taken instead; Newton polishing follows in every case.
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
-        let bj = self.beta_j.eval_complex(te);
-        let bk = self.beta_k.eval_complex(te);
-        let dj = self.d_j.eval_complex(te);
-        let dk = self.d_k.eval_complex(te);
-        let p = self.p.eval_complex(te);
-        let q = self.q.eval_complex(te);
-        let r = self.r.eval_complex(te);
-        let x = self.x.eval_complex(te);
-        let y = self.y.eval_complex(te);
+        let [bj, bk, dj, dk, p, q, r, x, y] = match &self.extended {
+            Some(e) => [e.beta_j, e.beta_k, e.d_j, e.d_k, e.p, e.q, e.r, e.x, e.y]
+                .map(|poly| poly.eval_complex_dd(te)),
+            None => [
+                self.beta_j,
+                self.beta_k,
+                self.d_j,
+                self.d_k,
+                self.p,
+                self.q,
+                self.r,
+                self.x,
+                self.y,
+            ]
+            .map(|poly| poly.eval_complex(te)),
+        };
         let scale = 1.0 + l1(dj) + l1(dk);
         let mut sj_sk = None;
         if l1(y) > 1e-10 * l1(x).max(1e-30) {
