@@ -151,10 +151,13 @@ impl DdComplex {
     pub fn to_complex(self) -> Complex64 {
         Complex64::new(self.re.to_f64(), self.im.to_f64())
     }
+}
 
-    /// `a + b i` times `c + d i`.
+impl Mul for DdComplex {
+    type Output = DdComplex;
+    /// `(a + b i)(c + d i) = (ac - bd) + (ad + bc) i`.
     #[inline]
-    pub fn mul(self, o: DdComplex) -> DdComplex {
+    fn mul(self, o: DdComplex) -> DdComplex {
         DdComplex {
             re: self.re * o.re - self.im * o.im,
             im: self.re * o.im + self.im * o.re,
@@ -304,7 +307,7 @@ impl Poly<Dd> {
             im: Dd::ZERO,
         };
         for &c in self.c[..=self.deg].iter().rev() {
-            acc = acc.mul(z);
+            acc = acc * z;
             acc.re = acc.re + c;
         }
         acc.to_complex()

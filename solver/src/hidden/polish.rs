@@ -129,9 +129,9 @@ fn solve4(mut a: [[Complex64; 4]; 4], mut b: [Complex64; 4]) -> Option<[Complex6
             if f == Complex64::new(0.0, 0.0) {
                 continue;
             }
-            for c in col..4 {
-                let v = a[col][c];
-                a[r][c] -= f * v;
+            let pivot_row = a[col];
+            for (dst, v) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
+                *dst -= f * v;
             }
             let v = b[col];
             b[r] -= f * v;
