@@ -3,7 +3,7 @@
 use crate::args::{Common, parse_directions, parse_legs, parse_pose};
 use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
-use legsight_solver::hidden::{self, HiddenFk};
+use legsight_solver::hidden::{self, CertifiedFk, HiddenFk};
 use legsight_solver::{Robot, batch};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -24,6 +24,9 @@ pub struct FkArgs {
     /// JSON-lines input file (or /dev/stdin): one problem a line, one JSON line out a line.
     #[arg(long, conflicts_with_all = ["legs", "pose", "directions"])]
     pub batch: Option<String>,
+    /// Prove each solution with an interval (Krawczyk) certificate and the solution set complete.
+    #[arg(long)]
+    pub certify: bool,
     /// Lines per parallel chunk in batch mode (bounds memory).
     #[arg(long, default_value_t = 4096, hide = true)]
     pub chunk: usize,
@@ -59,16 +62,26 @@ pub fn run(a: &FkArgs) -> Result<()> {
         }
         _ => bail!("give either --pose or --directions"),
     };
-    let doc = FkJson::new(serde_json::Value::Null, &fk, None, None);
+    let cert = a.certify.then(|| hidden::certify(&fk));
     if a.common.json {
-        emit(&serde_json::to_string_pretty(&doc)?)
+        emit(&serde_json::to_string_pretty(&fk_json(
+            serde_json::Value::Null,
+            &fk,
+            cert.as_ref(),
+        ))?)
     } else {
-        emit(&table(&fk))
+        emit(&table(&fk, cert.as_ref()))
     }
 }
 
+/// The JSON document of one solve, with `certified` / `complete` filled when certified.
+fn fk_json(id: serde_json::Value, fk: &HiddenFk, cert: Option<&CertifiedFk>) -> FkJson {
+    let flags = cert.map(|c| c.certified_flags());
+    FkJson::new(id, fk, flags.as_deref(), cert.map(|c| c.complete))
+}
+
 /// The human-readable table of one solve.
-pub fn table(fk: &HiddenFk) -> String {
+pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -90,10 +103,11 @@ pub fn table(fk: &HiddenFk) -> String {
     let [l0, l1, l2] = fk.legs.one_based();
     let _ = writeln!(
         o,
-        "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8} {:>8}",
+        "{:>2}  {:<4} {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8} {:>8}",
         "#",
         "real",
         "phys",
+        "cert",
         format!("t{l0} (m)"),
         format!("t{l1} (m)"),
         format!("t{l2} (m)"),
@@ -116,10 +130,15 @@ pub fn table(fk: &HiddenFk) -> String {
         };
         let _ = writeln!(
             o,
-            "{:>2}  {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8.1e} {:>8.1e}",
+            "{:>2}  {:<4} {:<4} {:<4} {:>20} {:>20} {:>20}  {:<26} {:<34} {:>8.1e} {:>8.1e}",
             i + 1,
             if s.real { "yes" } else { "no" },
             if s.physical { "yes" } else { "no" },
+            match cert {
+                None => "-",
+                Some(c) if c.per_solution[i].certified => "yes",
+                Some(_) => "no",
+            },
             complex(s.t[0].re, s.t[0].im),
             complex(s.t[1].re, s.t[1].im),
             complex(s.t[2].re, s.t[2].im),
@@ -129,14 +148,35 @@ pub fn table(fk: &HiddenFk) -> String {
             s.rcond
         );
     }
+    if let Some(c) = cert {
+        for (i, p) in c.per_solution.iter().enumerate() {
+            if let Some(r) = &p.reason {
+                let _ = writeln!(o, "solution {} not certified: {r}", i + 1);
+            }
+        }
+        match &c.incomplete {
+            None => {
+                let _ = writeln!(
+                    o,
+                    "solution set proved complete: 8 disjoint certified boxes (Bezout bound 8)"
+                );
+            }
+            Some(why) => {
+                let _ = writeln!(o, "solution set not proved complete: {why}");
+            }
+        }
+    }
     o
 }
 
-fn render_line(line: &str, deltalab: &Robot) -> String {
+fn render_line(line: &str, deltalab: &Robot, certify: bool) -> String {
     let (id, problem) = batch::parse_line(line);
     match problem.and_then(|p| p.solve(deltalab)) {
-        Ok(fk) => serde_json::to_string(&FkJson::new(id, &fk, None, None))
-            .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}")),
+        Ok(fk) => {
+            let cert = certify.then(|| hidden::certify(&fk));
+            serde_json::to_string(&fk_json(id, &fk, cert.as_ref()))
+                .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}"))
+        }
         Err(e) => serde_json::json!({"id": id, "error": format!("{e:#}")}).to_string(),
     }
 }
@@ -168,7 +208,7 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
         }
         let rendered: Vec<String> = chunk
             .par_iter()
-            .map(|l| render_line(l, &deltalab))
+            .map(|l| render_line(l, &deltalab, a.certify))
             .collect();
         for r in rendered {
             writeln!(out, "{r}")?;

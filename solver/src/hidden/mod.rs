@@ -15,6 +15,7 @@
 //! separates them, the solutions are genuinely (nearly) coincident — a Type 2 singularity of the
 //! hidden robot — and the result says so ([`HiddenFk::clustered`], small [`HiddenSolution::rcond`]).
 
+pub mod certified;
 pub mod octic;
 pub mod polish;
 pub mod redundant;
@@ -32,7 +33,8 @@ use num_complex::Complex64;
 pub use octic::Elimination;
 use polish::l1;
 pub use polish::{Polished, polish};
-pub use system::{HiddenSystem, Quadric};
+pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
+pub use system::{HiddenInput, HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
 pub const BEZOUT_BOUND: usize = 8;

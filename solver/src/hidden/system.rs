@@ -81,6 +81,20 @@ impl Quadric {
     }
 }
 
+/// The floating-point inputs of a hidden forward problem, exactly as given (metres, directions
+/// before normalisation). Kept so that a certificate can be proved for the exact system built
+/// from them ([`crate::hidden::certified`]), not only for the rounded normalised coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HiddenInput {
+    /// Base points `A_m` (m) of the observed legs.
+    pub base: [Vector3<f64>; 3],
+    /// Platform-frame points `P_m` (m) of the observed legs.
+    pub platform: [Vector3<f64>; 3],
+    /// Observed directions `u_m` as given (finite, non-zero, unit within
+    /// [`DIRECTION_NORM_TOLERANCE`]); the geometry uses `u_m / |u_m|`.
+    pub directions: [Vector3<f64>; 3],
+}
+
 /// A hidden 3-UPS forward problem: three observed lines and the platform triangle, normalised.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HiddenSystem {
@@ -96,6 +110,8 @@ pub struct HiddenSystem {
     pub quadrics: [Quadric; 3],
     /// Robot scale `L` (m).
     pub scale: f64,
+    /// The unrounded inputs (metres, directions as given).
+    pub input: HiddenInput,
 }
 
 impl HiddenSystem {
@@ -130,6 +146,11 @@ impl HiddenSystem {
             let d2 = (platform[m] - platform[n]).norm_squared();
             Quadric::between(&base[m], &dirs[m], &base[n], &dirs[n], d2)
         });
+        let input = HiddenInput {
+            base: legs.0.map(|i| robot.base_point(i)),
+            platform: legs.0.map(|i| robot.platform_point(i)),
+            directions: *directions,
+        };
         Ok(Self {
             legs,
             base,
@@ -137,6 +158,7 @@ impl HiddenSystem {
             platform,
             quadrics,
             scale: l,
+            input,
         })
     }
 

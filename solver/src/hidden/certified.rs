@@ -1,0 +1,412 @@
+//! Certified hidden forward model: interval proofs for the solutions of [`super::solve`].
+//!
+//! # What is proved
+//!
+//! For each reported solution, the Krawczyk test of [`legsight_certify`] (over `C^3`, outward
+//! rounded interval arithmetic) is run around it. A solution is **certified** when
+//!
+//! 1. a box `X` passed `K(X) ⊆ interior(X)`: the three quadrics have **exactly one** zero in `X`,
+//!    and it is simple (the Jacobian is nonsingular on `X`);
+//! 2. its realness is proved and agrees with the solver's `real` flag: *proved real* (the box
+//!    contains its own complex conjugate, or the conjugation-symmetric hull of the box passes
+//!    the Krawczyk test; with real coefficients the unique zero then equals its conjugate), or
+//!    *proved non-real* (an imaginary interval of the box excludes 0);
+//! 3. its box is disjoint from the box of every other proved solution (so two reported
+//!    solutions are never certified as the same zero).
+//!
+//! The solution set is **proved complete** ([`CertifiedFk::complete`]) when there are 8
+//! reported solutions and all 8 are certified: 8 pairwise disjoint boxes each holding one simple
+//! zero are 8 distinct isolated zeros of three quadrics in `C^3`, and the (refined) Bézout
+//! theorem allows at most `2^3 = 8` (counting every component of the zero set, also at
+//! infinity), so there is no other solution, real or complex, finite or at infinity, and none of
+//! the 8 is a multiple root.
+//!
+//! # Which system the proof is about
+//!
+//! The coefficients are **not** taken from the floating-point [`super::Quadric`]s (which are
+//! rounded twice: normalisation of the directions and division by the robot scale). They are
+//! recomputed here as intervals from the floating-point *inputs* kept in
+//! [`super::HiddenInput`] — base points and platform points in metres and the observed
+//! directions as given — for the exact unit directions `u_m / |u_m|` and the exact real value of
+//! the f64 scale `L`:
+//!
+//! `c = u_m·u_n / (|u_m| |u_n|)`, `g_m = w·u_m / (|u_m| L)`, `g_n = w·u_n / (|u_n| L)`,
+//! `k = (|w|^2 - |P_m - P_n|^2) / L^2`, `w = A_m - A_n`.
+//!
+//! Every interval operation is outward rounded, so the Krawczyk test holds for *every* system
+//! whose coefficients lie in these intervals, in particular for the exact geometry defined by the
+//! f64 inputs. Boxes are reported in metres (`t = L τ`, again outward rounded). What is *not*
+//! covered: the rounding that produced the inputs themselves (e.g. directions computed from a
+//! pose by inverse kinematics, or parsed from decimal text): the proof is about the problem
+//! with exactly those f64 numbers. Nothing is claimed about poses (the rigid fit of a real
+//! solution is plain floating point), about physical feasibility, or about solutions that could
+//! not be certified (near-double roots, clusters): they come back with `certified = false` and a
+//! reason, and then completeness is not claimed.
+//!
+//! ```
+//! use legsight_solver::{hidden, LegTriple, Pose, Robot};
+//! let robot = Robot::deltalab();
+//! let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+//! let fk = hidden::solve_at_pose(&robot, legs, &Pose::from_position(-0.1, 0.1, 0.3)).unwrap();
+//! let cert = hidden::certify(&fk);
+//! assert!(cert.complete);
+//! for (s, c) in fk.solutions.iter().zip(&cert.per_solution) {
+//!     assert!(c.certified);
+//!     let b = c.enclosure.unwrap(); // metres
+//!     assert!((0..3).all(|m| b[m].contains(s.t[m])));
+//! }
+//! ```
+
+use super::system::{HiddenSystem, PAIRS};
+use super::{BEZOUT_BOUND, HiddenFk};
+use legsight_certify::linalg::{CIMatrix, CIVector};
+use legsight_certify::{
+    CertStatus, ComplexCertificate, ComplexInterval, ComplexIntervalSystem, CertifyOptions,
+    Interval, NotProvedReason, Realness, SolutionSetReport, certify_complex, check_solution_set,
+    complex_boxes_disjoint,
+};
+use nalgebra::Vector3;
+use num_complex::Complex64;
+use std::fmt;
+
+/// One rigidity quadric `τ_m^2 + τ_n^2 - 2 c τ_m τ_n + 2 g_m τ_m - 2 g_n τ_n + k` with interval
+/// coefficients that enclose the exact ones (normalised units `τ = t / L`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntervalQuadric {
+    /// Encloses `c = u_m·u_n / (|u_m||u_n|)`.
+    pub c: Interval,
+    /// Encloses `g_m`.
+    pub gm: Interval,
+    /// Encloses `g_n`.
+    pub gn: Interval,
+    /// Encloses `k`.
+    pub k: Interval,
+}
+
+/// The three quadrics of a hidden problem with rigorous interval coefficients: a
+/// [`ComplexIntervalSystem<3>`] whose interval extensions hold for every coefficient value in
+/// the intervals, hence for the exact system built from the f64 inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CertifiedSystem {
+    /// The quadrics for the variable pairs [`PAIRS`].
+    pub quadrics: [IntervalQuadric; 3],
+    /// Midpoints `(c, g_m, g_n, k)` for the (non-rigorous) point evaluations.
+    mid: [[f64; 4]; 3],
+    /// Robot scale `L` (m): `t = L τ`.
+    pub scale: f64,
+}
+
+fn ivec(v: &Vector3<f64>) -> [Interval; 3] {
+    [
+        Interval::point(v.x),
+        Interval::point(v.y),
+        Interval::point(v.z),
+    ]
+}
+
+fn isub(a: &[Interval; 3], b: &[Interval; 3]) -> [Interval; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn idot(a: &[Interval; 3], b: &[Interval; 3]) -> Interval {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn inorm2(a: &[Interval; 3]) -> Interval {
+    a[0].sqr() + a[1].sqr() + a[2].sqr()
+}
+
+/// `z · a` for a complex rectangle and a real interval.
+#[inline(always)]
+fn mulr(z: ComplexInterval, a: Interval) -> ComplexInterval {
+    ComplexInterval::new(z.re * a, z.im * a)
+}
+
+impl CertifiedSystem {
+    /// Encloses the exact coefficients of the problem defined by `sys.input` (see the
+    /// [module docs](self)).
+    pub fn new(sys: &HiddenSystem) -> Self {
+        let inp = &sys.input;
+        let l = Interval::point(sys.scale);
+        let l2 = l.sqr();
+        let a = inp.base.each_ref().map(ivec);
+        let p = inp.platform.each_ref().map(ivec);
+        let u = inp.directions.each_ref().map(ivec);
+        let n2 = u.each_ref().map(inorm2);
+        let quadrics = PAIRS.map(|(m, n)| {
+            let w = isub(&a[m], &a[n]);
+            let d = isub(&p[m], &p[n]);
+            IntervalQuadric {
+                c: idot(&u[m], &u[n]) / (n2[m] * n2[n]).sqrt(),
+                gm: idot(&w, &u[m]) / (n2[m].sqrt() * l),
+                gn: idot(&w, &u[n]) / (n2[n].sqrt() * l),
+                k: (inorm2(&w) - inorm2(&d)) / l2,
+            }
+        });
+        let mid = quadrics.map(|q| [q.c.mid(), q.gm.mid(), q.gn.mid(), q.k.mid()]);
+        Self {
+            quadrics,
+            mid,
+            scale: sys.scale,
+        }
+    }
+
+    /// Whether every coefficient interval is bounded (false for degenerate inputs).
+    pub fn is_bounded(&self) -> bool {
+        self.quadrics
+            .iter()
+            .all(|q| [q.c, q.gm, q.gn, q.k].iter().all(|v| v.is_bounded()))
+    }
+}
+
+impl ComplexIntervalSystem<3> for CertifiedSystem {
+    fn eval(&self, z: &CIVector<3>) -> CIVector<3> {
+        core::array::from_fn(|i| {
+            let (m, n) = PAIRS[i];
+            let q = &self.quadrics[i];
+            let (zm, zn) = (z[m], z[n]);
+            zm.sqr() + zn.sqr() + (mulr(zm, q.gm) - mulr(zn, q.gn) - mulr(zm * zn, q.c)).scale(2.0)
+                + ComplexInterval::from(q.k)
+        })
+    }
+
+    fn jacobian(&self, z: &CIVector<3>) -> CIMatrix<3> {
+        let mut j = [[ComplexInterval::ZERO; 3]; 3];
+        for (i, &(m, n)) in PAIRS.iter().enumerate() {
+            let q = &self.quadrics[i];
+            j[i][m] = (z[m] - mulr(z[n], q.c) + ComplexInterval::from(q.gm)).scale(2.0);
+            j[i][n] = (z[n] - mulr(z[m], q.c) - ComplexInterval::from(q.gn)).scale(2.0);
+        }
+        j
+    }
+
+    fn eval_point(&self, z: &[Complex64; 3]) -> [Complex64; 3] {
+        core::array::from_fn(|i| {
+            let (m, n) = PAIRS[i];
+            let [c, gm, gn, k] = self.mid[i];
+            let (zm, zn) = (z[m], z[n]);
+            zm * zm + zn * zn + (zm * gm - zn * gn - zm * zn * c) * 2.0 + k
+        })
+    }
+
+    fn jacobian_point(&self, z: &[Complex64; 3]) -> [[Complex64; 3]; 3] {
+        let mut j = [[Complex64::new(0.0, 0.0); 3]; 3];
+        for (i, &(m, n)) in PAIRS.iter().enumerate() {
+            let [c, gm, gn, _] = self.mid[i];
+            j[i][m] = (z[m] - z[n] * c + gm) * 2.0;
+            j[i][n] = (z[n] - z[m] * c - gn) * 2.0;
+        }
+        j
+    }
+
+    /// Every system in the coefficient intervals has real coefficients (they are real
+    /// intervals), so `f(conj z) = conj f(z)` holds for the exact system.
+    fn has_real_coefficients(&self) -> bool {
+        true
+    }
+}
+
+/// Why a solution is not certified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotCertified {
+    /// The Krawczyk test did not prove a unique zero near the solution.
+    NotProved(NotProvedReason),
+    /// A unique zero was proved but neither its realness nor its non-realness.
+    RealnessUnknown,
+    /// The proved realness contradicts the solver's `real` flag.
+    RealnessDisagrees {
+        /// What the solver reported.
+        reported_real: bool,
+    },
+    /// The proved box intersects the proved box of another solution (0-based index): both may
+    /// hold the same zero, so neither is certified as a distinct solution.
+    Overlaps {
+        /// The other solution.
+        other: usize,
+    },
+}
+
+impl fmt::Display for NotCertified {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NotCertified::NotProved(NotProvedReason::Singular) => {
+                write!(f, "singular Jacobian (double or clustered root)")
+            }
+            NotCertified::NotProved(NotProvedReason::NoContraction) => write!(
+                f,
+                "no box passed the Krawczyk test (near-double root, cluster or poor approximation)"
+            ),
+            NotCertified::NotProved(NotProvedReason::NonFinite) => {
+                write!(f, "non-finite approximation or coefficients")
+            }
+            NotCertified::RealnessUnknown => {
+                write!(f, "unique zero proved, but not whether it is real")
+            }
+            NotCertified::RealnessDisagrees { reported_real } => write!(
+                f,
+                "unique zero proved {}, but the solver reports it {}",
+                if *reported_real { "non-real" } else { "real" },
+                if *reported_real { "real" } else { "complex" }
+            ),
+            NotCertified::Overlaps { other } => write!(
+                f,
+                "its box overlaps the box of solution {} (possibly the same zero)",
+                other + 1
+            ),
+        }
+    }
+}
+
+/// The certificate of one solution of a [`HiddenFk`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolutionCertificate {
+    /// Proved: exactly one zero in [`enclosure`](Self::enclosure), realness proved and equal
+    /// to the solver's flag, box disjoint from every other proved box.
+    pub certified: bool,
+    /// Outcome of the Krawczyk test.
+    pub status: CertStatus,
+    /// What is proved about realness (`Unknown` unless `status` is `Unique`).
+    pub realness: Realness,
+    /// The box (metres, `t_m` as rectangles) proved to hold exactly one zero; `None` when the
+    /// Krawczyk test failed. For a proved-real zero the imaginary parts are `[0, 0]`.
+    pub enclosure: Option<[ComplexInterval; 3]>,
+    /// Why not certified (`None` iff `certified`).
+    pub reason: Option<NotCertified>,
+}
+
+/// Why a solution set is not proved complete.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Incomplete {
+    /// The solver reported fewer than 8 finite solutions.
+    TooFewSolutions {
+        /// Finite solutions reported.
+        found: usize,
+        /// Solutions the solver placed at infinity.
+        at_infinity: usize,
+    },
+    /// Some solutions are not certified.
+    Uncertified {
+        /// How many.
+        count: usize,
+    },
+}
+
+impl fmt::Display for Incomplete {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Incomplete::TooFewSolutions { found, at_infinity } => write!(
+                f,
+                "only {found} finite solutions of the Bezout bound 8 ({at_infinity} at infinity)"
+            ),
+            Incomplete::Uncertified { count } => {
+                write!(f, "{count} of 8 solutions not certified")
+            }
+        }
+    }
+}
+
+/// Certificates of all solutions of a [`HiddenFk`] and the completeness verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CertifiedFk {
+    /// One certificate per solution, in the order of [`HiddenFk::solutions`].
+    pub per_solution: Vec<SolutionCertificate>,
+    /// Proved complete: 8 solutions, all certified (hence 8 distinct simple zeros in disjoint
+    /// boxes, the Bézout bound): the three quadrics have no other zero.
+    pub complete: bool,
+    /// Why not complete (`None` iff `complete`).
+    pub incomplete: Option<Incomplete>,
+    /// The crate-level check of the raw certificates against the Bézout bound 8 (ignores
+    /// realness).
+    pub report: SolutionSetReport,
+}
+
+impl CertifiedFk {
+    /// Per-solution `certified` flags (for [`HiddenFk::solutions`] order).
+    pub fn certified_flags(&self) -> Vec<bool> {
+        self.per_solution.iter().map(|c| c.certified).collect()
+    }
+
+    /// Number of certified solutions.
+    pub fn n_certified(&self) -> usize {
+        self.per_solution.iter().filter(|c| c.certified).count()
+    }
+}
+
+/// Certifies every solution of `fk` with the default [`CertifyOptions`] (see the
+/// [module docs](self) for what is proved).
+pub fn certify(fk: &HiddenFk) -> CertifiedFk {
+    certify_with(fk, &CertifyOptions::default())
+}
+
+/// [`certify`] with explicit Krawczyk options.
+pub fn certify_with(fk: &HiddenFk, opts: &CertifyOptions) -> CertifiedFk {
+    let sys = CertifiedSystem::new(&fk.system);
+    let l = fk.system.scale;
+    let certs: Vec<ComplexCertificate<3>> = fk
+        .solutions
+        .iter()
+        .map(|s| certify_complex(&sys, &s.t.map(|v| v / l), opts))
+        .collect();
+    let mut per: Vec<SolutionCertificate> = fk
+        .solutions
+        .iter()
+        .zip(&certs)
+        .map(|(s, c)| {
+            let (enclosure, reason) = match c.status {
+                CertStatus::NotProved(r) => (None, Some(NotCertified::NotProved(r))),
+                CertStatus::Unique => {
+                    let reason = match (s.real, c.realness) {
+                        (true, Realness::ProvedReal) | (false, Realness::ProvedNonReal) => None,
+                        (_, Realness::Unknown) => Some(NotCertified::RealnessUnknown),
+                        (r, _) => Some(NotCertified::RealnessDisagrees { reported_real: r }),
+                    };
+                    let b = c
+                        .enclosure
+                        .map(|z| ComplexInterval::new(z.re.scale(l), z.im.scale(l)));
+                    (Some(b), reason)
+                }
+            };
+            SolutionCertificate {
+                certified: false,
+                status: c.status,
+                realness: c.realness,
+                enclosure,
+                reason,
+            }
+        })
+        .collect();
+    for i in 0..certs.len() {
+        for j in i + 1..certs.len() {
+            if certs[i].status.is_unique()
+                && certs[j].status.is_unique()
+                && !complex_boxes_disjoint(&certs[i].enclosure, &certs[j].enclosure)
+            {
+                per[i].reason.get_or_insert(NotCertified::Overlaps { other: j });
+                per[j].reason.get_or_insert(NotCertified::Overlaps { other: i });
+            }
+        }
+    }
+    for p in &mut per {
+        p.certified = p.reason.is_none();
+    }
+    let report = check_solution_set(&certs, BEZOUT_BOUND);
+    let n_cert = per.iter().filter(|p| p.certified).count();
+    let incomplete = if fk.solutions.len() < BEZOUT_BOUND {
+        Some(Incomplete::TooFewSolutions {
+            found: fk.solutions.len(),
+            at_infinity: fk.at_infinity,
+        })
+    } else if n_cert < fk.solutions.len() || !report.complete {
+        Some(Incomplete::Uncertified {
+            count: fk.solutions.len() - n_cert,
+        })
+    } else {
+        None
+    };
+    CertifiedFk {
+        complete: incomplete.is_none(),
+        per_solution: per,
+        incomplete,
+        report,
+    }
+}
