@@ -43,7 +43,14 @@ fn without_certify_fields_are_null() {
 
 #[test]
 fn human_table_has_cert_column_and_completeness_line() {
-    let (ok, out, err) = legsight(&["fk", "--legs", "1,2,4", "--pose", "-0.1,0.1,0.3", "--certify"]);
+    let (ok, out, err) = legsight(&[
+        "fk",
+        "--legs",
+        "1,2,4",
+        "--pose",
+        "-0.1,0.1,0.3",
+        "--certify",
+    ]);
     assert!(ok, "{err}");
     assert!(out.contains("cert"), "{out}");
     assert!(out.contains("solution set proved complete"), "{out}");
@@ -54,7 +61,8 @@ fn human_table_has_cert_column_and_completeness_line() {
 
 #[test]
 fn batch_with_certify() {
-    let path = std::env::temp_dir().join(format!("legsight_cli_certify_{}.jsonl", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("legsight_cli_certify_{}.jsonl", std::process::id()));
     let lines = [
         r#"{"id": 1, "legs": [1,2,4], "pose": {"position": [-0.1, 0.1, 0.3], "quaternion": [1, 0, 0, 0]}}"#,
         r#"{"id": "bad", "legs": [1,2,9], "pose": {"position": [0, 0, 0.3], "quaternion": [1, 0, 0, 0]}}"#,
@@ -66,7 +74,10 @@ fn batch_with_certify() {
     let (ok2, out2, _) = legsight(&["fk", "--batch", p]);
     std::fs::remove_file(&path).ok();
     assert!(ok && ok2, "{err}");
-    let docs: Vec<Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let docs: Vec<Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(docs.len(), 3);
     assert_eq!(docs[0]["id"], 1);
     assert_eq!(docs[0]["complete"], Value::Bool(true));
@@ -80,7 +91,10 @@ fn batch_with_certify() {
             assert!(sols.iter().all(|s| s["certified"] == Value::Bool(true)));
         }
     }
-    let plain: Vec<Value> = out2.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let plain: Vec<Value> = out2
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert!(plain[0]["complete"].is_null());
     assert!(plain[0]["solutions"][0]["certified"].is_null());
 }

@@ -110,10 +110,23 @@ fn random_deltalab_instances_are_sound_and_mostly_complete() {
         let legs = triples[case % 20].as_triple().unwrap();
         let fk = hidden::solve_at_pose(&robot, legs, &pose).unwrap();
         let cert = hidden::certify(&fk);
-        complete += check(&fk, &cert, &format!("deltalab case {case}")) as usize;
+        let ok = check(&fk, &cert, &format!("deltalab case {case}"));
+        if !ok {
+            let why: Vec<String> = cert
+                .per_solution
+                .iter()
+                .zip(&fk.solutions)
+                .filter_map(|(c, s)| c.reason.map(|r| format!("{r} (rcond {:.1e})", s.rcond)))
+                .collect();
+            eprintln!("deltalab case {case} not complete: {why:?}");
+        }
+        complete += ok as usize;
     }
     let rate = complete as f64 / n as f64;
-    eprintln!("DeltaLab: {complete}/{n} proved complete ({:.2}%)", 100.0 * rate);
+    eprintln!(
+        "DeltaLab: {complete}/{n} proved complete ({:.2}%)",
+        100.0 * rate
+    );
     assert!(rate >= 0.95, "completeness rate {rate}");
 }
 
@@ -135,7 +148,10 @@ fn random_general_robots_are_sound_and_mostly_complete() {
         complete += check(&fk, &cert, &format!("general case {case}")) as usize;
     }
     let rate = complete as f64 / solved as f64;
-    eprintln!("general robots: {complete}/{solved} proved complete ({:.2}%)", 100.0 * rate);
+    eprintln!(
+        "general robots: {complete}/{solved} proved complete ({:.2}%)",
+        100.0 * rate
+    );
     assert!(solved >= n * 9 / 10);
     assert!(rate >= 0.95, "completeness rate {rate}");
 }
@@ -169,6 +185,7 @@ fn near_double_root_is_never_falsely_certified() {
     let mut g = Lcg(5);
     let mut found = 0;
     let mut attempts = 0;
+    let mut closest = f64::INFINITY;
     while found < 3 && attempts < 400 {
         attempts += 1;
         let p0 = random_pose(&mut g, (0.25, 0.45));
@@ -177,9 +194,8 @@ fn near_double_root_is_never_falsely_certified() {
         let d1 = kinematics::inverse(&robot, &p1).unwrap().directions;
         let u0 = legs.0.map(|i| d0[i]);
         let u1 = legs.0.map(|i| d1[i]);
-        let count = |s: f64| {
-            hidden::solve(&robot, legs, &directions_at(&u0, &u1, s)).map(|fk| fk.n_real())
-        };
+        let count =
+            |s: f64| hidden::solve(&robot, legs, &directions_at(&u0, &u1, s)).map(|fk| fk.n_real());
         let (Ok(n0), Ok(n1)) = (count(0.0), count(1.0)) else {
             continue;
         };
@@ -209,6 +225,9 @@ fn near_double_root_is_never_falsely_certified() {
             let cert = hidden::certify(&fk);
             check(&fk, &cert, &format!("near-double s={s}"));
             if let Some((i, j, d)) = closest_real_pair(&fk) {
+                if d > 0.0 {
+                    closest = closest.min(d);
+                }
                 let (a, b) = (&cert.per_solution[i], &cert.per_solution[j]);
                 eprintln!(
                     "s={s:.17}: n_real={} closest real pair {d:.2e} m, certified {}/{}, complete {}",
@@ -232,6 +251,11 @@ fn near_double_root_is_never_falsely_certified() {
         }
     }
     assert!(found >= 1, "no transition of the real count found");
+    eprintln!("closest distinct real pair reached: {closest:.2e} m");
+    assert!(
+        closest < 1e-6,
+        "the bisection did not reach a near-double root"
+    );
 }
 
 #[test]
@@ -289,6 +313,9 @@ fn section_v_boxes_are_tight_in_metres() {
     assert!(cert.complete);
     for c in &cert.per_solution {
         let b = c.enclosure.unwrap();
-        assert!(b.iter().all(|z| z.re.width() < 1e-12 && z.im.width() < 1e-12));
+        assert!(
+            b.iter()
+                .all(|z| z.re.width() < 1e-12 && z.im.width() < 1e-12)
+        );
     }
 }

@@ -61,7 +61,7 @@ use super::system::{HiddenSystem, PAIRS};
 use super::{BEZOUT_BOUND, HiddenFk};
 use legsight_certify::linalg::{CIMatrix, CIVector};
 use legsight_certify::{
-    CertStatus, ComplexCertificate, ComplexInterval, ComplexIntervalSystem, CertifyOptions,
+    CertStatus, CertifyOptions, ComplexCertificate, ComplexInterval, ComplexIntervalSystem,
     Interval, NotProvedReason, Realness, SolutionSetReport, certify_complex, check_solution_set,
     complex_boxes_disjoint,
 };
@@ -165,7 +165,9 @@ impl ComplexIntervalSystem<3> for CertifiedSystem {
             let (m, n) = PAIRS[i];
             let q = &self.quadrics[i];
             let (zm, zn) = (z[m], z[n]);
-            zm.sqr() + zn.sqr() + (mulr(zm, q.gm) - mulr(zn, q.gn) - mulr(zm * zn, q.c)).scale(2.0)
+            zm.sqr()
+                + zn.sqr()
+                + (mulr(zm, q.gm) - mulr(zn, q.gn) - mulr(zm * zn, q.c)).scale(2.0)
                 + ComplexInterval::from(q.k)
         })
     }
@@ -332,20 +334,42 @@ impl CertifiedFk {
     }
 }
 
-/// Certifies every solution of `fk` with the default [`CertifyOptions`] (see the
-/// [module docs](self) for what is proved).
+/// Options of the second attempt on a solution whose first certification failed: more Newton
+/// steps (a near-double root's approximation is less accurate) and more ε-inflations.
+pub const RETRY_OPTIONS: CertifyOptions = CertifyOptions {
+    newton_steps: 4,
+    radius_factor: 8.0,
+    abs_floor: 1.4210854715202004e-14, // 2^-46
+    rel_floor: 1.4210854715202004e-14,
+    max_iterations: 24,
+    tighten_steps: 0,
+};
+
+/// Certifies every solution of `fk` with the default [`CertifyOptions`], retrying a failed
+/// solution once with [`RETRY_OPTIONS`] (see the [module docs](self) for what is proved).
 pub fn certify(fk: &HiddenFk) -> CertifiedFk {
-    certify_with(fk, &CertifyOptions::default())
+    certify_with(fk, &CertifyOptions::default(), Some(&RETRY_OPTIONS))
 }
 
-/// [`certify`] with explicit Krawczyk options.
-pub fn certify_with(fk: &HiddenFk, opts: &CertifyOptions) -> CertifiedFk {
+/// [`certify`] with explicit Krawczyk options for the first attempt and the optional retry.
+pub fn certify_with(
+    fk: &HiddenFk,
+    opts: &CertifyOptions,
+    retry: Option<&CertifyOptions>,
+) -> CertifiedFk {
     let sys = CertifiedSystem::new(&fk.system);
     let l = fk.system.scale;
     let certs: Vec<ComplexCertificate<3>> = fk
         .solutions
         .iter()
-        .map(|s| certify_complex(&sys, &s.t.map(|v| v / l), opts))
+        .map(|s| {
+            let approx = s.t.map(|v| v / l);
+            let first = certify_complex(&sys, &approx, opts);
+            match retry {
+                Some(r) if !first.status.is_unique() => certify_complex(&sys, &approx, r),
+                _ => first,
+            }
+        })
         .collect();
     let mut per: Vec<SolutionCertificate> = fk
         .solutions
@@ -381,8 +405,12 @@ pub fn certify_with(fk: &HiddenFk, opts: &CertifyOptions) -> CertifiedFk {
                 && certs[j].status.is_unique()
                 && !complex_boxes_disjoint(&certs[i].enclosure, &certs[j].enclosure)
             {
-                per[i].reason.get_or_insert(NotCertified::Overlaps { other: j });
-                per[j].reason.get_or_insert(NotCertified::Overlaps { other: i });
+                per[i]
+                    .reason
+                    .get_or_insert(NotCertified::Overlaps { other: j });
+                per[j]
+                    .reason
+                    .get_or_insert(NotCertified::Overlaps { other: i });
             }
         }
     }

@@ -28,12 +28,12 @@ use crate::legs::LegTriple;
 use crate::pose::Pose;
 use crate::rigid::fit_triangle;
 use crate::robot::Robot;
+pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
 use nalgebra::Vector3;
 use num_complex::Complex64;
 pub use octic::Elimination;
 use polish::l1;
 pub use polish::{Polished, polish};
-pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
 pub use system::{HiddenInput, HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
