@@ -356,13 +356,13 @@ fn francis_qr(h: &mut [f64], n: usize, out: &mut [Complex64]) -> Result<(), Comp
             // Shift data: x, y the trailing diagonal entries, w the product of the off-diagonals
             // of the trailing 2x2 block; shifts sum x + y, product x y - w.
             let (mut x, mut y, w);
-            if its > 0 && its % 20 == 0 {
+            if its > 0 && its.is_multiple_of(20) {
                 // Exceptional shift from the top of the window.
                 let s = h[(l + 1) * n + l].abs() + h[(l + 2) * n + l + 1].abs();
                 x = h[l * n + l] + 0.75 * s;
                 y = x;
                 w = -0.4375 * s * s;
-            } else if its > 0 && its % 10 == 0 {
+            } else if its > 0 && its.is_multiple_of(10) {
                 // Exceptional shift from the bottom of the window.
                 let s = h[nn * n + nn - 1].abs() + h[(nn - 1) * n + nn - 2].abs();
                 x = h[nn * n + nn] + 0.75 * s;
@@ -1002,7 +1002,7 @@ mod tests {
                 4 => -10.0f64..10.0,
                 1 => Just(0.0),
                 1 => -1e6f64..1e6,
-                1 => (-1e-6f64..1e-6),
+                1 => -1e-6f64..1e-6,
             ], 1..=(MAX_DEGREE + 1)),
         ) {
             let n = cf.len() - 1;

@@ -32,6 +32,7 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// let legs = inverse(&Robot::deltalab(), &Pose::from_position(0.0, 0.0, 0.3)).unwrap();
 /// assert!((legs.directions[0].norm() - 1.0).abs() < 1e-15);
 /// ```
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
 pub fn inverse(robot: &Robot, pose: &Pose) -> Result<LegState> {
     let mut platform_points = [Vector3::zeros(); LEG_COUNT];
     let mut lengths = [0.0; LEG_COUNT];

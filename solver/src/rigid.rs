@@ -7,12 +7,13 @@ use nalgebra::{Matrix3, Vector3};
 /// orthonormal frame `(e_1, e_2, e_3)` of triangle `X` (`e_1` along `X_1 - X_0`, `e_3` along the
 /// normal `(X_1 - X_0) x (X_2 - X_0)`), and `p = mean(B) - R mean(P)`. Exact when the two
 /// triangles are congruent; `None` for a collinear triangle.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
 pub fn fit_triangle(platform: &[Vector3<f64>; 3], base: &[Vector3<f64>; 3]) -> Option<Pose> {
     let frame = |x: &[Vector3<f64>; 3]| -> Option<Matrix3<f64>> {
         let a = x[1] - x[0];
         let n = a.cross(&(x[2] - x[0]));
         let (an, nn) = (a.norm(), n.norm());
-        if !(an > 0.0 && nn > 1e-300) || !nn.is_finite() {
+        if !(an > 0.0 && nn > 1e-300 && nn.is_finite()) {
             return None;
         }
         let e1 = a / an;

@@ -284,7 +284,6 @@ fn recover(
             }
             distinct.len()
         })
-        .map(|(e, a)| (e, a))
         .expect("three attempts");
     Ok((best.1.sols, best.1.at_infinity, best.0, true, true))
 }

@@ -21,6 +21,7 @@ pub struct Polished {
 type C3 = [[Complex64; 3]; 3];
 
 /// Inverse of a complex 3x3 matrix by the adjugate, with its determinant.
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
 pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
     let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
     let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
