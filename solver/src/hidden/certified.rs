@@ -14,6 +14,10 @@
 //! 3. its box is disjoint from the box of every other proved solution (so two reported
 //!    solutions are never certified as the same zero).
 //!
+//! A complex solution whose conjugate partner lies in the conjugate of its proved box gets the
+//! conjugate box without a second Krawczyk run (real coefficients: `conj(X)` holds exactly one
+//! zero, the conjugate of the one in `X`).
+//!
 //! The solution set is **proved complete** ([`CertifiedFk::complete`]) when there are 8
 //! reported solutions and all 8 are certified: 8 pairwise disjoint boxes each holding one simple
 //! zero are 8 distinct isolated zeros of three quadrics in `C^3`, and the (refined) Bézout
@@ -359,18 +363,36 @@ pub fn certify_with(
 ) -> CertifiedFk {
     let sys = CertifiedSystem::new(&fk.system);
     let l = fk.system.scale;
-    let certs: Vec<ComplexCertificate<3>> = fk
-        .solutions
-        .iter()
-        .map(|s| {
-            let approx = s.t.map(|v| v / l);
-            let first = certify_complex(&sys, &approx, opts);
-            match retry {
-                Some(r) if !first.status.is_unique() => certify_complex(&sys, &approx, r),
-                _ => first,
+    let approx: Vec<[Complex64; 3]> = fk.solutions.iter().map(|s| s.t.map(|v| v / l)).collect();
+    let mut slots: Vec<Option<ComplexCertificate<3>>> = vec![None; approx.len()];
+    for i in 0..approx.len() {
+        if slots[i].is_some() {
+            continue;
+        }
+        let first = certify_complex(&sys, &approx[i], opts);
+        let cert = match retry {
+            Some(r) if !first.status.is_unique() => certify_complex(&sys, &approx[i], r),
+            _ => first,
+        };
+        // Conjugate partner for free: the coefficients are real, so if `X` holds exactly one
+        // zero `z`, `conj(X)` holds exactly one zero, `conj(z)`, and it lies in `conj(K(X))`.
+        if cert.status.is_unique() && cert.realness == Realness::ProvedNonReal {
+            let conj = cert.enclosure.map(|z| z.conj());
+            if let Some(j) = (i + 1..approx.len()).find(|&j| {
+                slots[j].is_none()
+                    && !fk.solutions[j].real
+                    && (0..3).all(|m| conj[m].contains(approx[j][m]))
+            }) {
+                slots[j] = Some(ComplexCertificate {
+                    enclosure: conj,
+                    iterations: 0,
+                    ..cert
+                });
             }
-        })
-        .collect();
+        }
+        slots[i] = Some(cert);
+    }
+    let certs: Vec<ComplexCertificate<3>> = slots.into_iter().flatten().collect();
     let mut per: Vec<SolutionCertificate> = fk
         .solutions
         .iter()
