@@ -15,6 +15,7 @@
 //! separates them, the solutions are genuinely (nearly) coincident — a Type 2 singularity of the
 //! hidden robot — and the result says so ([`HiddenFk::clustered`], small [`HiddenSolution::rcond`]).
 
+pub mod certified;
 pub mod octic;
 pub mod polish;
 pub mod redundant;
@@ -28,12 +29,13 @@ use crate::poly::{Mag, Poly};
 use crate::pose::Pose;
 use crate::rigid::fit_triangle;
 use crate::robot::Robot;
+pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
 use nalgebra::Vector3;
 use num_complex::Complex64;
 pub use octic::Elimination;
 use polish::l1;
 pub use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective};
-pub use system::{HiddenSystem, Quadric};
+pub use system::{HiddenInput, HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
 pub const BEZOUT_BOUND: usize = 8;
