@@ -399,15 +399,17 @@ mod tests {
 
     proptest! {
         #[test]
-        fn error_free_transforms_are_exact(a in -1e10f64..1e10, b in -1e10f64..1e10) {
+        fn error_free_transforms_are_exact(ia in -(1i64 << 52)..(1i64 << 52), ib in -(1i64 << 52)..(1i64 << 52)) {
+            // a, b on the grid 2^-20, so a + b and a * b are exact integers on the grids
+            // 2^-20 and 2^-40 in i128.
+            let (a, b) = (ia as f64 * 2f64.powi(-20), ib as f64 * 2f64.powi(-20));
             let (s, e) = two_sum(a, b);
             prop_assert_eq!(s, a + b);
-            // s + e == a + b exactly: check through the double-double sum of the parts.
-            let (s2, e2) = two_sum(s - a, -b);
-            prop_assert_eq!(s2 + e2 + e, 0.0);
+            let on = |v: f64, k: i32| (v * 2f64.powi(k)) as i128;
+            prop_assert_eq!(on(s, 20) + on(e, 20), ia as i128 + ib as i128);
             let (p, f) = two_prod(a, b);
             prop_assert_eq!(p, a * b);
-            prop_assert_eq!(a.mul_add(b, -p), f);
+            prop_assert_eq!(on(p, 40) + on(f, 40), ia as i128 * ib as i128);
         }
 
         #[test]

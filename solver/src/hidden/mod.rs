@@ -462,8 +462,13 @@ mod tests {
             for s in &fk.solutions {
                 assert!(s.residual < 1e-10, "case {case} residual {}", s.residual);
             }
-            let (_, d) = fk.nearest_to(&pose).expect("a real solution");
-            assert!(d < 1e-9, "case {case}: true pose lost ({d})");
+            let (i, d) = fk.nearest_to(&pose).expect("a real solution");
+            // Accuracy degrades as eps / rcond near a double root (a Type 2 singularity).
+            let tol = 1e-9f64.max(1e-14 / fk.solutions[i].rcond);
+            assert!(
+                d < tol,
+                "case {case}: true pose lost ({d}, tolerance {tol})"
+            );
         }
         eprintln!("{n} cases: {recovered} recovered, {clustered} clustered");
         assert_eq!(clustered, 0);
