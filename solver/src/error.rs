@@ -29,6 +29,9 @@ pub enum SolverError {
     /// An iterative method did not converge within its iteration cap.
     #[error("no convergence: {0}")]
     NoConvergence(String),
+    /// A picture or data file could not be drawn or written.
+    #[error("output: {0}")]
+    Output(String),
 }
 
 /// Shorthand for results of this crate.

@@ -11,18 +11,27 @@
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 //! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
-//! - [`rigid`]: rigid fits of platform points.
+//! - [`rigid`]: rigid fits of platform points;
+//! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free
+//!   proximity measure;
+//! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
+//! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
+//! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font.
 #![deny(missing_docs)]
 
+pub mod accuracy;
 pub mod companion;
 pub mod error;
 pub mod hidden;
 pub mod kinematics;
 pub mod legs;
+pub mod map;
+pub mod plot;
 pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
+pub mod singularity;
 
 pub use error::{Result, SolverError};
 pub use legs::{LegSet, LegTriple};
