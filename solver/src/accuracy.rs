@@ -474,10 +474,19 @@ mod tests {
             let c = maximise_on_circle(&a, &b, rho);
             assert!((c.norm() - rho).abs() < 1e-12 * rho);
             let got = (a + b * c).norm();
-            let mut scan = 0.0f64;
-            for i in 0..20000 {
-                let t = i as f64 * std::f64::consts::TAU / 20000.0;
-                scan = scan.max((a + b * Vector2::new(t.cos(), t.sin()) * rho).norm());
+            let f = |t: f64| (a + b * Vector2::new(t.cos(), t.sin()) * rho).norm();
+            // Dense scan, then a finer scan around the best coarse point.
+            let step = std::f64::consts::TAU / 720.0;
+            let (mut scan, mut at) = (0.0f64, 0.0);
+            for i in 0..720 {
+                let t = i as f64 * step;
+                if f(t) > scan {
+                    (scan, at) = (f(t), t);
+                }
+            }
+            for i in 0..=400 {
+                let t = at - step + i as f64 * step / 200.0;
+                scan = scan.max(f(t));
             }
             assert!(got >= scan - 1e-12 * (1.0 + scan), "case {case}: {got} < {scan}");
         }
