@@ -1,1 +1,58 @@
-//! Plots (in progress).
+//! Plots without C libraries: plotters' bitmap and SVG backends with a shipped font.
+//!
+//! One module for every figure of the toolkit:
+//! - [`register_font`]: registers the shipped DejaVu Sans (`assets/DejaVuSans.ttf`, Bitstream
+//!   Vera / DejaVu licence in `assets/DejaVuSans-LICENSE.txt`) as the `sans-serif` family;
+//!   idempotent, called by every drawing function;
+//! - [`Heatmap`] / [`draw_heatmap`]: a cell map with a colour bar (linear or log scale,
+//!   saturation at the ends stated in the bar's label), grey `NaN` cells and an overlay of
+//!   marked points (e.g. a singularity locus);
+//! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis.
+//!
+//! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
+
+mod heatmap;
+mod lines;
+
+pub use heatmap::{ColourScale, Heatmap, draw_heatmap};
+pub use lines::{LinePlot, Series, draw_line_plot};
+
+use crate::error::{Result, SolverError};
+use plotters::style::FontStyle;
+use std::sync::OnceLock;
+
+/// The shipped font (DejaVu Sans).
+pub static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Font family name used by all plots.
+pub const FONT_FAMILY: &str = "sans-serif";
+
+/// Registers [`FONT_TTF`] as [`FONT_FAMILY`] (normal and bold styles). Safe to call often.
+///
+/// ```
+/// legsight_solver::plot::register_font().unwrap();
+/// ```
+pub fn register_font() -> Result<()> {
+    static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            plotters::style::register_font(FONT_FAMILY, style, FONT_TTF)
+                .map_err(|_| "the shipped font is not a valid TTF".to_string())?;
+        }
+        Ok(())
+    })
+    .clone()
+    .map_err(SolverError::Output)
+}
+
+/// Converts any drawing error into [`SolverError::Output`].
+pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> SolverError {
+    SolverError::Output(format!("drawing failed: {e:?}"))
+}
+
+/// Whether the path asks for SVG.
+pub(crate) fn is_svg(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+}

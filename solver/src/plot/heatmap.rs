@@ -1,0 +1,363 @@
+//! Heatmaps with a colour bar and a point overlay.
+
+use super::{FONT_FAMILY, draw_err, is_svg, register_font};
+use crate::error::{Result, SolverError};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// How values map to colours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ColourScale {
+    /// Linear between the ends.
+    Linear,
+    /// Logarithmic between the ends (both must be positive).
+    Log,
+}
+
+/// A heatmap over a regular grid of cell centres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Heatmap {
+    /// Title above the plot.
+    pub title: String,
+    /// Label of the `x` axis.
+    pub x_label: String,
+    /// Label of the `y` axis.
+    pub y_label: String,
+    /// Label of the colour bar (the unit of the values).
+    pub value_label: String,
+    /// Cell-centre `x` values (increasing, at least 1).
+    pub xs: Vec<f64>,
+    /// Cell-centre `y` values (increasing, at least 1).
+    pub ys: Vec<f64>,
+    /// `xs.len() * ys.len()` values, row-major (`y` outer). `NaN` cells are drawn grey.
+    pub values: Vec<f64>,
+    /// Colour scale.
+    pub scale: ColourScale,
+    /// Colour range; values outside saturate (`+inf` takes the top colour). `None`: from the
+    /// finite values (for a log scale the upper end is capped at 50 times the median, so that
+    /// blow-ups near singularities do not flatten the rest of the map).
+    pub range: Option<(f64, f64)>,
+    /// Points drawn over the map (e.g. a singularity locus), in data coordinates.
+    pub overlay: Vec<(f64, f64)>,
+    /// Legend text of the overlay (drawn under the plot when the overlay is not empty).
+    pub overlay_label: String,
+    /// Picture size in pixels.
+    pub size: (u32, u32),
+}
+
+impl Heatmap {
+    /// The colour range actually used: `(lo, hi, saturated_below, saturated_above)`.
+    pub fn colour_range(&self) -> Result<(f64, f64, bool, bool)> {
+        let mut finite: Vec<f64> = self
+            .values
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite() && (self.scale == ColourScale::Linear || *v > 0.0))
+            .collect();
+        let (lo, hi) = match self.range {
+            Some(r) => r,
+            None => {
+                if finite.is_empty() {
+                    return Err(SolverError::InvalidParameter(
+                        "heatmap has no finite value to colour".into(),
+                    ));
+                }
+                finite.sort_by(f64::total_cmp);
+                let (min, max) = (finite[0], finite[finite.len() - 1]);
+                let median = finite[finite.len() / 2];
+                match self.scale {
+                    ColourScale::Linear => (min, max),
+                    ColourScale::Log => (min, max.min(50.0 * median)),
+                }
+            }
+        };
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo, lo + lo.abs().max(1e-300))
+        };
+        if self.scale == ColourScale::Log && !(lo > 0.0) {
+            return Err(SolverError::InvalidParameter(
+                "a log colour scale needs a positive range".into(),
+            ));
+        }
+        let below = self.values.iter().any(|v| *v < lo);
+        let above = self.values.iter().any(|v| *v > hi);
+        Ok((lo, hi, below, above))
+    }
+
+    fn unit(&self, v: f64, lo: f64, hi: f64) -> f64 {
+        let t = match self.scale {
+            ColourScale::Linear => (v - lo) / (hi - lo),
+            ColourScale::Log => (v.ln() - lo.ln()) / (hi.ln() - lo.ln()),
+        };
+        if t.is_nan() { 1.0 } else { t.clamp(0.0, 1.0) }
+    }
+}
+
+fn colour(t: f64) -> RGBColor {
+    ViridisRGB::get_color(t as f32)
+}
+
+fn cell_edges(c: &[f64]) -> Vec<f64> {
+    let n = c.len();
+    if n == 1 {
+        return vec![c[0] - 0.5, c[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(c[0] - 0.5 * (c[1] - c[0]));
+    for i in 0..n - 1 {
+        e.push(0.5 * (c[i] + c[i + 1]));
+    }
+    e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+    e
+}
+
+/// Draws `map` to `path` (PNG, or SVG when the name ends in `.svg`).
+pub fn draw_heatmap(map: &Heatmap, path: &Path) -> Result<()> {
+    register_font()?;
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    if nx == 0 || ny == 0 || map.values.len() != nx * ny {
+        return Err(SolverError::InvalidParameter(format!(
+            "heatmap needs {nx} x {ny} = {} values, got {}",
+            nx * ny,
+            map.values.len()
+        )));
+    }
+    if is_svg(path) {
+        let root = SVGBackend::new(path, map.size).into_drawing_area();
+        draw_on(map, &root)?;
+        root.present().map_err(draw_err)
+    } else {
+        let root = BitMapBackend::new(path, map.size).into_drawing_area();
+        draw_on(map, &root)?;
+        root.present().map_err(draw_err)
+    }
+}
+
+fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> Result<()> {
+    let (lo, hi, below, above) = map.colour_range()?;
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    let (w, h) = map.size;
+    root.fill(&WHITE).map_err(draw_err)?;
+    let font = |s: u32| (FONT_FAMILY, s).into_font();
+    let base = (h as f64 / 40.0).clamp(11.0, 20.0) as u32;
+    let (title_area, body) = root.split_vertically(base * 2 + 10);
+    title_area
+        .draw(&Text::new(
+            map.title.clone(),
+            (10, 6),
+            font(base + 3).color(&BLACK),
+        ))
+        .map_err(draw_err)?;
+    let legend_h = if map.overlay.is_empty() { 0 } else { base + 12 };
+    let (body, legend) = body.split_vertically(h - (base * 2 + 10) - legend_h);
+    let bar_w = (w as f64 * 0.2).max(120.0) as u32;
+    let (plot_area, bar_area) = body.split_horizontally(w - bar_w);
+
+    let xe = cell_edges(&map.xs);
+    let ye = cell_edges(&map.ys);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(8)
+        .x_label_area_size(base * 3)
+        .y_label_area_size(base * 4)
+        .build_cartesian_2d(xe[0]..xe[nx], ye[0]..ye[ny])
+        .map_err(draw_err)?;
+    let grey = RGBColor(190, 190, 190);
+    chart
+        .draw_series((0..ny).flat_map(|iy| {
+            let xe = &xe;
+            let ye = &ye;
+            (0..nx).map(move |ix| {
+                let v = map.values[iy * nx + ix];
+                let c = if v.is_nan() {
+                    grey
+                } else {
+                    colour(map.unit(v, lo, hi))
+                };
+                Rectangle::new([(xe[ix], ye[iy]), (xe[ix + 1], ye[iy + 1])], c.filled())
+            })
+        }))
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(map.x_label.clone())
+        .y_desc(map.y_label.clone())
+        .label_style(font(base))
+        .axis_desc_style(font(base + 1))
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&|v| format!("{v:.2}"))
+        .y_label_formatter(&|v| format!("{v:.2}"))
+        .draw()
+        .map_err(draw_err)?;
+    let dot = (w.min(h) as f64 / 400.0).clamp(1.0, 3.0) as i32;
+    chart
+        .draw_series(
+            map.overlay
+                .iter()
+                .map(|&(x, y)| Circle::new((x, y), dot, RED.filled())),
+        )
+        .map_err(draw_err)?;
+
+    // Colour bar.
+    let label = format!(
+        "{}{}{}",
+        map.value_label,
+        if above {
+            format!(", > {} saturated", fmt_tick(hi))
+        } else {
+            String::new()
+        },
+        if below {
+            format!(", < {} saturated", fmt_tick(lo))
+        } else {
+            String::new()
+        }
+    );
+    let steps = 200;
+    match map.scale {
+        ColourScale::Linear => {
+            let mut bar = ChartBuilder::on(&bar_area)
+                .margin_top(8)
+                .margin_bottom(base * 3 + 8)
+                .margin_right(8)
+                .y_label_area_size(base * 4)
+                .build_cartesian_2d(0.0..1.0, lo..hi)
+                .map_err(draw_err)?;
+            bar.draw_series((0..steps).map(|i| {
+                let (a, b) = (
+                    lo + (hi - lo) * i as f64 / steps as f64,
+                    lo + (hi - lo) * (i + 1) as f64 / steps as f64,
+                );
+                Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
+            }))
+            .map_err(draw_err)?;
+            bar.configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_desc(label)
+                .label_style(font(base))
+                .axis_desc_style(font(base))
+                .y_label_formatter(&|v| fmt_tick(*v))
+                .draw()
+                .map_err(draw_err)?;
+        }
+        ColourScale::Log => {
+            let mut bar = ChartBuilder::on(&bar_area)
+                .margin_top(8)
+                .margin_bottom(base * 3 + 8)
+                .margin_right(8)
+                .y_label_area_size(base * 4)
+                .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())
+                .map_err(draw_err)?;
+            let (l0, l1) = (lo.ln(), hi.ln());
+            bar.draw_series((0..steps).map(|i| {
+                let a = (l0 + (l1 - l0) * i as f64 / steps as f64).exp();
+                let b = (l0 + (l1 - l0) * (i + 1) as f64 / steps as f64).exp();
+                Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
+            }))
+            .map_err(draw_err)?;
+            bar.configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_desc(label)
+                .label_style(font(base))
+                .axis_desc_style(font(base))
+                .y_label_formatter(&|v| fmt_tick(*v))
+                .draw()
+                .map_err(draw_err)?;
+        }
+    }
+
+    if !map.overlay.is_empty() {
+        legend
+            .draw(&Circle::new((20, (base / 2 + 4) as i32), 4, RED.filled()))
+            .map_err(draw_err)?;
+        legend
+            .draw(&Text::new(
+                map.overlay_label.clone(),
+                (32, 2),
+                font(base).color(&BLACK),
+            ))
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// Compact tick labels: 3 significant digits.
+fn fmt_tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e4).contains(&a) {
+        format!("{v:.1e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.1}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(scale: ColourScale) -> Heatmap {
+        let xs: Vec<f64> = (0..20).map(|i| i as f64 * 0.01).collect();
+        let ys: Vec<f64> = (0..10).map(|i| i as f64 * 0.02).collect();
+        let mut values = Vec::new();
+        for y in &ys {
+            for x in &xs {
+                values.push(1.0 + 100.0 * x * y);
+            }
+        }
+        values[3] = f64::NAN;
+        values[7] = f64::INFINITY;
+        Heatmap {
+            title: "test".into(),
+            x_label: "x (m)".into(),
+            y_label: "y (m)".into(),
+            value_label: "value".into(),
+            xs,
+            ys,
+            values,
+            scale,
+            range: None,
+            overlay: vec![(0.05, 0.05)],
+            overlay_label: "marked".into(),
+            size: (480, 360),
+        }
+    }
+
+    #[test]
+    fn draws_png_and_svg() {
+        let dir = std::env::temp_dir().join(format!("legsight-heatmap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (scale, name) in [(ColourScale::Log, "a.png"), (ColourScale::Linear, "b.svg")] {
+            let p = dir.join(name);
+            draw_heatmap(&sample(scale), &p).unwrap();
+            assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+        }
+        let mut bad = sample(ColourScale::Log);
+        bad.values.pop();
+        assert!(draw_heatmap(&bad, &dir.join("c.png")).is_err());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn range_saturates_honestly() {
+        let m = sample(ColourScale::Log);
+        let (lo, hi, below, above) = m.colour_range().unwrap();
+        assert_eq!(lo, 1.0);
+        assert!(hi > lo && above && !below);
+        assert_eq!(fmt_tick(0.0123), "0.012");
+        assert_eq!(fmt_tick(12345.0), "1.2e4");
+    }
+}
