@@ -37,6 +37,10 @@ impl Common {
 pub enum Command {
     /// Hidden-robot forward geometry: all 8 assembly modes for three observed leg directions.
     Fk(crate::commands::fk::FkArgs),
+    /// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
+    Accuracy(crate::commands::accuracy::AccuracyArgs),
+    /// Accuracy map over an (x, y) grid at fixed z and orientation (Fig. 4), CSV and PNG.
+    Map(crate::commands::map::MapArgs),
 }
 
 /// Parses a leg set `1,2,4`.

@@ -312,7 +312,8 @@ impl AccuracyMap {
             ),
             x_label: "x (m)".into(),
             y_label: "y (m)".into(),
-            value_label: "max position error (mm, log scale)".into(),
+            value_label: "max position error in mm, log scale".into(),
+            bar_caption: "mm".into(),
             xs: s.x.values(),
             ys: s.y.values(),
             values: self

@@ -1,6 +1,8 @@
 //! One module per command.
 
+pub mod accuracy;
 pub mod fk;
+pub mod map;
 
 use crate::args::{Cli, Command};
 use anyhow::Result;
@@ -9,5 +11,7 @@ use anyhow::Result;
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fk(a) => fk::run(&a),
+        Command::Accuracy(a) => accuracy::run(&a),
+        Command::Map(a) => map::run(&a),
     }
 }

@@ -4,6 +4,7 @@ use super::{FONT_FAMILY, draw_err, is_svg, register_font};
 use crate::error::{Result, SolverError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// How values map to colours.
@@ -24,8 +25,11 @@ pub struct Heatmap {
     pub x_label: String,
     /// Label of the `y` axis.
     pub y_label: String,
-    /// Label of the colour bar (the unit of the values).
+    /// What the colours show, for the legend line under the plot (e.g. "max position error in
+    /// mm, log scale"); saturation of the colour range is appended.
     pub value_label: String,
+    /// Short caption above the colour bar (the unit, e.g. "mm").
+    pub bar_caption: String,
     /// Cell-centre `x` values (increasing, at least 1).
     pub xs: Vec<f64>,
     /// Cell-centre `y` values (increasing, at least 1).
@@ -151,9 +155,13 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
             font(base + 3).color(&BLACK),
         ))
         .map_err(draw_err)?;
-    let legend_h = if map.overlay.is_empty() { 0 } else { base + 12 };
+    let legend_h = if map.overlay.is_empty() {
+        base + 12
+    } else {
+        2 * base + 20
+    };
     let (body, legend) = body.split_vertically(h - (base * 2 + 10) - legend_h);
-    let bar_w = (w as f64 * 0.2).max(120.0) as u32;
+    let bar_w = (base * 9).max(110);
     let (plot_area, bar_area) = body.split_horizontally(w - bar_w);
 
     let xe = cell_edges(&map.xs);
@@ -189,8 +197,8 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
         .axis_desc_style(font(base + 1))
         .x_labels(7)
         .y_labels(7)
-        .x_label_formatter(&|v| format!("{v:.2}"))
-        .y_label_formatter(&|v| format!("{v:.2}"))
+        .x_label_formatter(&|v| axis_tick(*v))
+        .y_label_formatter(&|v| axis_tick(*v))
         .draw()
         .map_err(draw_err)?;
     let dot = (w.min(h) as f64 / 400.0).clamp(1.0, 3.0) as i32;
@@ -203,16 +211,17 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
         .map_err(draw_err)?;
 
     // Colour bar.
+    let bar_caption = map.bar_caption.clone();
     let label = format!(
-        "{}{}{}",
+        "colour: {}{}{}; grey: undefined",
         map.value_label,
         if above {
-            format!(", > {} saturated", fmt_tick(hi))
+            format!(", saturated above {}", fmt_tick(hi))
         } else {
             String::new()
         },
         if below {
-            format!(", < {} saturated", fmt_tick(lo))
+            format!(", saturated below {}", fmt_tick(lo))
         } else {
             String::new()
         }
@@ -221,10 +230,11 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
     match map.scale {
         ColourScale::Linear => {
             let mut bar = ChartBuilder::on(&bar_area)
+                .caption(bar_caption, font(base))
                 .margin_top(8)
                 .margin_bottom(base * 3 + 8)
-                .margin_right(8)
-                .y_label_area_size(base * 4)
+                .margin_left(4)
+                .set_label_area_size(LabelAreaPosition::Right, base * 7)
                 .build_cartesian_2d(0.0..1.0, lo..hi)
                 .map_err(draw_err)?;
             bar.draw_series((0..steps).map(|i| {
@@ -238,53 +248,90 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
             bar.configure_mesh()
                 .disable_mesh()
                 .disable_x_axis()
-                .y_desc(label)
                 .label_style(font(base))
-                .axis_desc_style(font(base))
+                .y_labels(8)
                 .y_label_formatter(&|v| fmt_tick(*v))
                 .draw()
                 .map_err(draw_err)?;
         }
         ColourScale::Log => {
+            // Linear coordinate in log10 space with 1-2-5 key points.
+            let (l0, l1) = (lo.log10(), hi.log10());
+            let mut ticks = Vec::new();
+            for e in (l0.floor() as i32 - 1)..=(l1.ceil() as i32 + 1) {
+                for m in [1.0, 2.0, 5.0] {
+                    let t = (m * 10f64.powi(e)).log10();
+                    if t >= l0 - 1e-12 && t <= l1 + 1e-12 {
+                        ticks.push(t);
+                    }
+                }
+            }
+            // The bar occupies x in 0..1 of a 0..3 chart; tick labels are drawn to its right.
             let mut bar = ChartBuilder::on(&bar_area)
+                .caption(bar_caption, font(base))
                 .margin_top(8)
                 .margin_bottom(base * 3 + 8)
-                .margin_right(8)
-                .y_label_area_size(base * 4)
-                .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())
+                .margin_left(4)
+                .build_cartesian_2d(0.0..3.0, l0..l1)
                 .map_err(draw_err)?;
-            let (l0, l1) = (lo.ln(), hi.ln());
             bar.draw_series((0..steps).map(|i| {
-                let a = (l0 + (l1 - l0) * i as f64 / steps as f64).exp();
-                let b = (l0 + (l1 - l0) * (i + 1) as f64 / steps as f64).exp();
-                Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
+                let a = l0 + (l1 - l0) * i as f64 / steps as f64;
+                let b = l0 + (l1 - l0) * (i + 1) as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, a), (1.0, b)],
+                    colour(map.unit(10f64.powf(a), lo, hi)).filled(),
+                )
             }))
             .map_err(draw_err)?;
-            bar.configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .y_desc(label)
-                .label_style(font(base))
-                .axis_desc_style(font(base))
-                .y_label_formatter(&|v| fmt_tick(*v))
-                .draw()
-                .map_err(draw_err)?;
+            bar.draw_series(std::iter::once(Rectangle::new(
+                [(0.0, l0), (1.0, l1)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(draw_err)?;
+            let style = font(base)
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Center));
+            bar.draw_series(
+                ticks
+                    .iter()
+                    .map(|&t| PathElement::new(vec![(1.0, t), (1.25, t)], BLACK)),
+            )
+            .map_err(draw_err)?;
+            bar.draw_series(
+                ticks
+                    .iter()
+                    .map(|&t| Text::new(fmt_tick(10f64.powf(t)), (1.35, t), style.clone())),
+            )
+            .map_err(draw_err)?;
         }
     }
 
+    legend
+        .draw(&Text::new(label, (12, 2), font(base).color(&BLACK)))
+        .map_err(draw_err)?;
     if !map.overlay.is_empty() {
+        let y = (base + 10) as i32;
         legend
-            .draw(&Circle::new((20, (base / 2 + 4) as i32), 4, RED.filled()))
+            .draw(&Circle::new((18, y + (base / 2) as i32), 4, RED.filled()))
             .map_err(draw_err)?;
         legend
             .draw(&Text::new(
                 map.overlay_label.clone(),
-                (32, 2),
+                (30, y),
                 font(base).color(&BLACK),
             ))
             .map_err(draw_err)?;
     }
     Ok(())
+}
+
+/// Axis tick labels with two decimals and no negative zero.
+fn axis_tick(v: f64) -> String {
+    if v.abs() < 5e-3 {
+        "0".into()
+    } else {
+        format!("{v:.2}")
+    }
 }
 
 /// Compact tick labels: 3 significant digits.
@@ -325,6 +372,7 @@ mod tests {
             x_label: "x (m)".into(),
             y_label: "y (m)".into(),
             value_label: "value".into(),
+            bar_caption: "unit".into(),
             xs,
             ys,
             values,
