@@ -106,7 +106,9 @@ pub fn run(a: &MapArgs) -> Result<()> {
         .collect();
     let (min, max) = finite
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     let n_singular = map
         .points
         .iter()

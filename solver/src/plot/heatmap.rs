@@ -81,7 +81,7 @@ impl Heatmap {
         } else {
             (lo, lo + lo.abs().max(1e-300))
         };
-        if self.scale == ColourScale::Log && !(lo > 0.0) {
+        if self.scale == ColourScale::Log && (lo.is_nan() || lo <= 0.0) {
             return Err(SolverError::InvalidParameter(
                 "a log colour scale needs a positive range".into(),
             ));
