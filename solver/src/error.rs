@@ -26,6 +26,10 @@ pub enum SolverError {
     /// The input describes a degenerate configuration for which the model is undefined.
     #[error("degenerate configuration: {0}")]
     Degenerate(String),
+    /// The requested motion cannot be made by the controller or followed by continuation
+    /// (e.g. a leg that starts 90 degrees or more from its goal direction).
+    #[error("unreachable: {0}")]
+    Unreachable(String),
     /// An iterative method did not converge within its iteration cap.
     #[error("no convergence: {0}")]
     NoConvergence(String),

@@ -11,7 +11,9 @@
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 //! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
-//! - [`rigid`]: rigid fits of platform points.
+//! - [`rigid`]: rigid fits of platform points;
+//! - [`track`]: the 8 assembly modes followed along a path of observations;
+//! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot).
 #![deny(missing_docs)]
 
 pub mod companion;
@@ -23,6 +25,8 @@ pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
+pub mod servo;
+pub mod track;
 
 pub use error::{Result, SolverError};
 pub use legs::{LegSet, LegTriple};
