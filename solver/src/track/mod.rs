@@ -755,7 +755,6 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
     // Positions in `x` -> branch indices; branches stopped near infinity.
     let mut ids: Vec<usize> = (0..n).collect();
     let mut lost: Vec<Option<f64>> = vec![None; n];
-    let debug = std::env::var_os("LEGSIGHT_TRACK_DEBUG").is_some();
 
     while s < 1.0 {
         let n = x.len();
@@ -816,12 +815,6 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 options.fold_window,
             )?
         {
-            if debug {
-                eprintln!(
-                    "collision {:?} at s = {} ({a}, {b})",
-                    jump.kind, jump.s_star
-                );
-            }
             for c in [ids[a], ids[b]] {
                 stayed_real[c] &= jump.kind == CollisionKind::Crossing;
                 collision_s[c].get_or_insert(jump.s_star);
@@ -897,9 +890,6 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             && let Some(jump) = cross_any(&x, &xp, s, &system_at, iters)
         {
             let (a, b) = closest_pair(&x);
-            if debug {
-                eprintln!("meeting at s = {} ({a}, {b})", jump.s_star);
-            }
             for c in [ids[a], ids[b]] {
                 collision_s[c].get_or_insert(jump.s_star);
             }
@@ -921,9 +911,6 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             let (a, b) = closest_pair(&x);
             let far = |c: usize| x[c][0].norm() < 1e-3 * norm4(&x[c]) && !real4(&x[c]);
             if far(a) && far(b) {
-                if debug {
-                    eprintln!("lost ({}, {}) at s = {s}", ids[a], ids[b]);
-                }
                 for c in [b, a] {
                     lost[ids[c]] = Some(s);
                     x.remove(c);
@@ -933,19 +920,6 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 gaps.truncate(x.len());
                 h = 1e-6;
                 continue;
-            }
-            if debug {
-                for c in 0..n {
-                    let pred: C4 = std::array::from_fn(|m| x[c][m] + xp[c][m] * h_try);
-                    let r = newton(&sys1, pred, &chart(&x[c]), iters);
-                    eprintln!(
-                        "{c}: x0={:.3e} gap={:.3e} newton={:?} |xp|={:.3e}",
-                        x[c][0].norm(),
-                        gaps[c],
-                        r.map(|(y, k)| (k, pdist(&y, &x[c]))),
-                        norm4(&xp[c])
-                    );
-                }
             }
             return Err(SolverError::NoConvergence(format!(
                 "tracking: step size underflow at s = {s:.12} (solutions meeting away from a \
