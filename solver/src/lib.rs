@@ -12,20 +12,29 @@
 //! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
 //! - [`rigid`]: rigid fits of platform points;
+//! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free
+//!   proximity measure;
+//! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
+//! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
+//! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font;
 //! - [`track`]: the 8 assembly modes followed along a path of observations;
 //! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot).
 #![deny(missing_docs)]
 
+pub mod accuracy;
 pub mod companion;
 pub mod error;
 pub mod hidden;
 pub mod kinematics;
 pub mod legs;
+pub mod map;
+pub mod plot;
 pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
 pub mod servo;
+pub mod singularity;
 pub mod track;
 
 pub use error::{Result, SolverError};
