@@ -458,7 +458,9 @@ mod tests {
         // including hard and near-hard cases.
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
         };
         for case in 0..400 {
@@ -488,7 +490,10 @@ mod tests {
                 let t = at - step + i as f64 * step / 200.0;
                 scan = scan.max(f(t));
             }
-            assert!(got >= scan - 1e-12 * (1.0 + scan), "case {case}: {got} < {scan}");
+            assert!(
+                got >= scan - 1e-12 * (1.0 + scan),
+                "case {case}: {got} < {scan}"
+            );
         }
     }
 

@@ -14,12 +14,12 @@
 use crate::accuracy::{ErrorBlocks, cone_radius, error_blocks, max_norm_over_discs};
 use crate::error::{Result, SolverError};
 use crate::legs::LegSet;
+use crate::plot::{ColourScale, Heatmap, draw_heatmap};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::singularity::analyse;
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
-use crate::plot::{ColourScale, Heatmap, draw_heatmap};
 use std::io::Write;
 use std::path::Path;
 
@@ -350,7 +350,8 @@ impl AccuracyMap {
         for iy in 0..ny {
             for ix in 0..nx {
                 let p = self.at(ix, iy);
-                let mut on = p.singularity_distance < threshold || p.max_position_error.is_infinite();
+                let mut on =
+                    p.singularity_distance < threshold || p.max_position_error.is_infinite();
                 let flips = |q: &MapPoint| p.det_sign * q.det_sign < 0.0;
                 if ix + 1 < nx && flips(self.at(ix + 1, iy)) {
                     on = true;

@@ -553,12 +553,21 @@ pub fn simulate(
                 break;
             }
         }
-        let next = match forward_local(robot, &lengths, &guess, &fk_options) {
+        let retry = LocalFkOptions {
+            max_iterations: 200,
+            ..fk_options
+        };
+        let next = match forward_local(robot, &lengths, &guess, &fk_options)
+            .or_else(|_| forward_local(robot, &lengths, &pose, &retry))
+        {
             Ok(p) => p,
             Err(e) => {
                 verdict = Some(Verdict::Diverged {
                     t: t_next,
-                    reason: format!("the platform pose is lost: {e}"),
+                    reason: format!(
+                        "the leg lengths admit no nearby platform pose (a singularity or the \
+                         assembly boundary of the real GS platform): {e}"
+                    ),
                 });
                 break;
             }

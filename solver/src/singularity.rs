@@ -123,8 +123,15 @@ impl ObservedJacobian {
 
 fn check_pose(pose: &Pose) -> Result<()> {
     let q = pose.orientation.quaternion();
-    if pose.position.iter().chain(q.coords.iter()).any(|v| !v.is_finite()) {
-        return Err(SolverError::InvalidPose(format!("pose {pose} is not finite")));
+    if pose
+        .position
+        .iter()
+        .chain(q.coords.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(SolverError::InvalidPose(format!(
+            "pose {pose} is not finite"
+        )));
     }
     Ok(())
 }
@@ -268,7 +275,10 @@ mod tests {
         for k in 0..6 {
             let mut tw = Vector6::zeros();
             tw[k] = 1.0;
-            let (v_c, w) = (tw.fixed_rows::<3>(0).into_owned(), tw.fixed_rows::<3>(3).into_owned());
+            let (v_c, w) = (
+                tw.fixed_rows::<3>(0).into_owned(),
+                tw.fixed_rows::<3>(3).into_owned(),
+            );
             // Finite differences: the platform moves with twist (v_C, w) about its origin.
             let moved = Pose::new(
                 p0.position + v_c * h,

@@ -136,7 +136,9 @@ macro_rules! draw_chart {
                 .draw_series(LineSeries::new($plot.kept(s), c.stroke_width(2)))
                 .map_err(draw_err)?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         if $plot.series.len() > 1 || $plot.series.iter().any(|s| !s.label.is_empty()) {
             chart

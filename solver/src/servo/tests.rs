@@ -1,1 +1,299 @@
 use super::*;
+use crate::track::{self, Destination, PathKind, TrackOptions};
+use crate::{LegTriple, hidden};
+
+fn start() -> Pose {
+    Pose::from_position(0.0, 0.0, 0.3)
+}
+
+fn goal() -> Pose {
+    Pose::from_position(-0.1, 0.1, 0.3)
+}
+
+fn second_mode() -> Pose {
+    Pose::try_from_parts(
+        [-0.0659, 0.0899, 0.2385],
+        [0.9313, -0.2896, -0.1008, -0.1967],
+    )
+    .unwrap()
+}
+
+fn paper(t_end: f64, map: JointMap) -> SimOptions {
+    SimOptions {
+        t_end,
+        joint_map: map,
+        ignore_leg_range: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn error_decays_exponentially_with_three_legs() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("2,3,6").unwrap();
+    let o = paper(1.0, JointMap::Base);
+    let sim = simulate(&robot, &legs, &start(), &goal(), &o).unwrap();
+    let e2 = |s: &Sample| legs.indices().iter().map(|&n| s.leg_errors[n]).sum::<f64>();
+    let e0 = e2(&sim.samples[0]);
+    for s in sim.samples.iter().skip(50).step_by(50) {
+        // |E|^2 = |E_0|^2 exp(-2 lambda t) for the continuous law; the zero-order hold gives
+        // (1 - lambda dt)^(2k): the rate matches to O(lambda dt).
+        let rate = (e2(s) / e0).ln() / (-2.0 * o.lambda * s.t);
+        let discrete = -(1.0 - o.lambda * o.dt).ln() / (o.lambda * o.dt);
+        assert!((rate - discrete).abs() < 2e-3, "t = {}: rate {rate}", s.t);
+        assert!((rate - 1.0).abs() < 5e-3, "t = {}: rate {rate}", s.t);
+    }
+}
+
+#[test]
+fn legs_236_reach_the_goal() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("2,3,6").unwrap();
+    for map in [JointMap::Base, JointMap::Centre] {
+        let sim = simulate(&robot, &legs, &start(), &goal(), &paper(4.0, map)).unwrap();
+        assert_eq!(sim.verdict, Verdict::ConvergedToGoal, "{map:?}");
+        assert!(sim.last.position_error < 1e-7);
+        assert!(sim.last.leg_errors.iter().all(|e| *e < 1e-12));
+    }
+}
+
+#[test]
+fn section_v_legs_124_both_maps() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("1,2,4").unwrap();
+    let base = simulate(
+        &robot,
+        &legs,
+        &start(),
+        &goal(),
+        &paper(4.0, JointMap::Base),
+    )
+    .unwrap();
+    assert_eq!(base.verdict, Verdict::ConvergedToGoal);
+    let centre = simulate(
+        &robot,
+        &legs,
+        &start(),
+        &goal(),
+        &paper(4.0, JointMap::Centre),
+    )
+    .unwrap();
+    assert_eq!(centre.verdict, Verdict::ConvergedElsewhere);
+    let end = centre.final_pose();
+    assert!(end.distance_to(&second_mode()) < 1e-3, "{end}");
+    let q = end.canonical_quaternion();
+    for (a, b) in q.iter().zip([0.931, -0.290, -0.101, -0.197]) {
+        assert!((a - b).abs() < 0.01, "{q:?}");
+    }
+    // The observed legs converged, the unobserved ones did not (the paper's Fig. 5).
+    for n in [0, 1, 3] {
+        assert!(centre.last.leg_errors[n] < 1e-12);
+    }
+    for n in [2, 4, 5] {
+        assert!(centre.last.leg_errors[n] > 1e-4);
+    }
+    // It is the second real assembly mode of the hidden robot at the goal observation.
+    let fk = hidden::solve_at_pose(
+        &robot,
+        LegTriple::from_one_based([1, 2, 4]).unwrap(),
+        &goal(),
+    )
+    .unwrap();
+    let (_, d) = fk.nearest_to(&end).unwrap();
+    assert!(d < 1e-6);
+}
+
+#[test]
+fn leg_range_stops_by_default() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("1,2,4").unwrap();
+    let sim = simulate(&robot, &legs, &start(), &goal(), &SimOptions::default()).unwrap();
+    assert_eq!(sim.verdict, Verdict::LeftLegRange);
+    let exit = sim.leg_range_exit.unwrap();
+    assert_eq!(exit.leg, 4);
+    assert!(exit.length < 0.345);
+    assert!(sim.last.t < exit.t && exit.t - sim.last.t < 1.5e-3);
+}
+
+#[test]
+fn bad_settings_and_singular_starts_are_refused() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("2,3,6").unwrap();
+    let bad = [
+        SimOptions {
+            lambda: 0.0,
+            ..Default::default()
+        },
+        SimOptions {
+            lambda: -5.0,
+            ..Default::default()
+        },
+        SimOptions {
+            lambda: f64::NAN,
+            ..Default::default()
+        },
+        SimOptions {
+            dt: 0.0,
+            ..Default::default()
+        },
+        SimOptions {
+            dt: -1e-3,
+            ..Default::default()
+        },
+        SimOptions {
+            dt: f64::INFINITY,
+            ..Default::default()
+        },
+        SimOptions {
+            dt: f64::NAN,
+            ..Default::default()
+        },
+        SimOptions {
+            t_end: 1e-4,
+            ..Default::default()
+        },
+        SimOptions {
+            t_end: f64::NAN,
+            ..Default::default()
+        },
+        SimOptions {
+            noise: -0.1,
+            ..Default::default()
+        },
+        SimOptions {
+            noise: 2.0,
+            ..Default::default()
+        },
+    ];
+    for o in bad {
+        let r = simulate(&robot, &legs, &start(), &goal(), &o);
+        assert!(
+            matches!(r, Err(SolverError::InvalidParameter(_))),
+            "{o:?}: {r:?}"
+        );
+    }
+    // Type 1 start: platform point B_2 on its base point A_2 (leg length zero).
+    let p = robot.base_point(1) - robot.platform_point(1);
+    let singular = Pose::from_position(p.x, p.y, p.z);
+    let r = simulate(&robot, &legs, &singular, &goal(), &SimOptions::default());
+    assert!(matches!(r, Err(SolverError::Degenerate(_))), "{r:?}");
+}
+
+#[test]
+fn divergence_stops_with_a_verdict_and_finite_numbers() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("2,3,6").unwrap();
+    // lambda dt = 3: every sample overshoots its goal by a factor two.
+    let o = SimOptions {
+        lambda: 30.0,
+        dt: 0.1,
+        t_end: 20.0,
+        ignore_leg_range: true,
+        ..Default::default()
+    };
+    let sim = simulate(&robot, &legs, &start(), &goal(), &o).unwrap();
+    assert!(
+        matches!(
+            sim.verdict,
+            Verdict::Diverged { .. } | Verdict::NotConverged
+        ),
+        "{:?}",
+        sim.verdict
+    );
+    for s in &sim.samples {
+        assert!(s.pose.position.iter().all(|v| v.is_finite()));
+        assert!(
+            s.leg_errors
+                .iter()
+                .chain(&s.joint_rates)
+                .all(|v| v.is_finite())
+        );
+    }
+}
+
+#[test]
+fn noise_is_inside_the_cone_and_seeded() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let u = Vector3::new(0.2, -0.3, 0.9).normalize();
+    let phi = 0.01f64.to_radians();
+    let mut widest = 0.0f64;
+    for _ in 0..2000 {
+        let v = noisy(&u, phi, &mut rng);
+        let a = u.cross(&v).norm().atan2(u.dot(&v));
+        assert!(a <= phi * (1.0 + 1e-9));
+        widest = widest.max(a);
+    }
+    assert!(widest > 0.95 * phi);
+    let robot = Robot::deltalab();
+    let legs = LegSet::parse("1,2,5").unwrap();
+    let to = Pose::from_position(0.0, -0.06, 0.4);
+    let o = SimOptions {
+        t_end: 2.0,
+        noise: phi,
+        seed: 9,
+        ignore_leg_range: true,
+        ..Default::default()
+    };
+    let a = simulate(&robot, &legs, &start(), &to, &o).unwrap();
+    let b = simulate(&robot, &legs, &start(), &to, &o).unwrap();
+    assert_eq!(a.final_pose(), b.final_pose());
+    assert_eq!(a.verdict, Verdict::ConvergedToGoal);
+    assert!(a.last.position_error > 1e-6 && a.last.position_error < 5e-3);
+}
+
+/// The tracked servo path and the simulation agree on where random motions end.
+#[test]
+fn track_servo_predicts_simulation() {
+    let robot = Robot::deltalab();
+    let triples = LegSet::all_of_size(3).unwrap();
+    let mut g = crate::track::tests_support::Lcg(31);
+    let (mut compared, mut elsewhere, mut lost) = (0, 0, 0);
+    for case in 0..30 {
+        let set = &triples[(7 * case) % 20];
+        let legs = set.as_triple().unwrap();
+        let (a, b) = (g.pose(), g.pose());
+        let Ok(p) = track::predict_motion(
+            &robot,
+            legs,
+            &a,
+            &b,
+            PathKind::Servo { lambda: 5.0 },
+            &TrackOptions::default(),
+        ) else {
+            continue;
+        };
+        let o = SimOptions {
+            t_end: 4.0,
+            ignore_leg_range: true,
+            record_every: 0,
+            ..Default::default()
+        };
+        let sim = simulate(&robot, set, &a, &b, &o).unwrap();
+        if let Verdict::Diverged { reason, .. } = &sim.verdict
+            && reason.contains("no nearby platform pose")
+        {
+            // The commanded leg lengths left the assembly region of the real GS platform (its
+            // own singularity or boundary): outside what the hidden-robot prediction covers.
+            lost += 1;
+            continue;
+        }
+        match p.destination {
+            Destination::Singularity { .. } => continue,
+            Destination::Goal => {
+                assert_eq!(sim.verdict, Verdict::ConvergedToGoal, "case {case}");
+            }
+            Destination::OtherAssemblyMode { pose, .. } => {
+                elsewhere += 1;
+                assert_eq!(sim.verdict, Verdict::ConvergedElsewhere, "case {case}");
+                assert!(sim.final_pose().distance_to(&pose) < 1e-6, "case {case}");
+                assert!(sim.final_pose().angle_to(&pose) < 1e-6, "case {case}");
+            }
+        }
+        compared += 1;
+    }
+    eprintln!(
+        "{compared} motions compared, {elsewhere} ending in another assembly mode, {lost} lost"
+    );
+    assert!(compared >= 18, "{compared}");
+    assert!(lost <= 8, "{lost}");
+}
