@@ -37,6 +37,10 @@ impl Common {
 pub enum Command {
     /// Hidden-robot forward geometry: all 8 assembly modes for three observed leg directions.
     Fk(crate::commands::fk::FkArgs),
+    /// Assembly modes along a motion: all 8 hidden-robot solutions tracked from start to goal.
+    Track(crate::commands::track::TrackArgs),
+    /// Visual-servo simulation of the real robot under leg observation.
+    Simulate(crate::commands::simulate::SimulateArgs),
 }
 
 /// Parses a leg set `1,2,4`.

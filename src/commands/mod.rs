@@ -1,6 +1,8 @@
 //! One module per command.
 
 pub mod fk;
+pub mod simulate;
+pub mod track;
 
 use crate::args::{Cli, Command};
 use anyhow::Result;
@@ -9,5 +11,7 @@ use anyhow::Result;
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fk(a) => fk::run(&a),
+        Command::Track(a) => track::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }

@@ -7,12 +7,14 @@
 //! - [`Heatmap`] / [`draw_heatmap`]: a cell map with a colour bar (linear or log scale,
 //!   saturation at the ends stated in the bar's label), grey `NaN` cells and an overlay of
 //!   marked points (e.g. a singularity locus);
-//! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis.
+//! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis;
+//! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7).
 //!
 //! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
 
 mod heatmap;
 mod lines;
+pub mod servo;
 
 pub use heatmap::{ColourScale, Heatmap, draw_heatmap};
 pub use lines::{LinePlot, Series, draw_line_plot};
