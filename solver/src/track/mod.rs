@@ -85,8 +85,8 @@ pub struct TrackOptions {
 impl Default for TrackOptions {
     fn default() -> Self {
         Self {
-            initial_step: 0.05,
-            max_step: 0.25,
+            initial_step: 0.1,
+            max_step: 0.5,
             min_step: 1e-13,
             max_corrector_iterations: 7,
             max_steps: 100_000,
@@ -235,7 +235,7 @@ fn is_real(t: &C3) -> bool {
 }
 
 fn size(t: &C3) -> f64 {
-    1.0 + t.iter().fold(0.0f64, |m, v| m.max(v.norm()))
+    1.0 + t.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr().sqrt()))
 }
 
 /// Homogeneous coordinates `X = (x_0, x_1, x_2, x_3)`, `t_m = x_{m+1} / x_0`: branches are
@@ -264,12 +264,12 @@ fn lift(t: &C3) -> C4 {
 
 /// `t = (x_1, x_2, x_3) / x_0`, `None` near infinity (`|t| > 1e9`).
 fn affine(x: &C4) -> Option<C3> {
-    (x[0].norm() > 1e-9 * norm4(x)).then(|| [x[1] / x[0], x[2] / x[0], x[3] / x[0]])
+    (x[0].norm_sqr().sqrt() > 1e-9 * norm4(x)).then(|| [x[1] / x[0], x[2] / x[0], x[3] / x[0]])
 }
 
 /// `dt/ds` from `X` and `dX/ds`.
 fn affine_rate(x: &C4, xp: &C4) -> Option<C3> {
-    (x[0].norm() > 1e-9 * norm4(x)).then(|| {
+    (x[0].norm_sqr().sqrt() > 1e-9 * norm4(x)).then(|| {
         let inv = x[0].inv();
         std::array::from_fn(|m| (xp[m + 1] - x[m + 1] * xp[0] * inv) * inv)
     })
@@ -277,18 +277,19 @@ fn affine_rate(x: &C4, xp: &C4) -> Option<C3> {
 
 /// Chordal distance of two projective points (phases aligned): `|X^ - e^{i phi} Y^|`.
 fn pdist(x: &C4, y: &C4) -> f64 {
-    let (nx, ny) = (norm4(x), norm4(y));
+    let (ix, iy) = (1.0 / norm4(x), 1.0 / norm4(y));
     let mut dot = zero();
     for m in 0..4 {
         dot += y[m].conj() * x[m];
     }
-    let phase = if dot.norm() > 0.0 {
-        dot / dot.norm()
+    let dn = dot.norm_sqr().sqrt();
+    let phase = if dn > 0.0 {
+        dot * (iy / dn)
     } else {
-        Complex64::new(1.0, 0.0)
+        Complex64::new(iy, 0.0)
     };
     (0..4)
-        .map(|m| (x[m] / nx - y[m] * phase / ny).norm_sqr())
+        .map(|m| (x[m] * ix - y[m] * phase).norm_sqr())
         .sum::<f64>()
         .sqrt()
 }
@@ -319,19 +320,20 @@ fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], 
 /// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting.
 fn solve4(mut a: [C4; 4], mut b: C4) -> Option<C4> {
     for c in 0..4 {
-        let p = (c..4).max_by(|&i, &k| a[i][c].norm().total_cmp(&a[k][c].norm()))?;
-        if !(a[p][c].norm() > 0.0) {
+        let p = (c..4).max_by(|&i, &k| a[i][c].norm_sqr().total_cmp(&a[k][c].norm_sqr()))?;
+        if !(a[p][c].norm_sqr().sqrt() > 0.0) {
             return None;
         }
         a.swap(c, p);
         b.swap(c, p);
         let inv = a[c][c].inv();
+        a[c][c] = inv;
         for r in c + 1..4 {
             let f = a[r][c] * inv;
-            if f.norm() == 0.0 {
+            if f.norm_sqr().sqrt() == 0.0 {
                 continue;
             }
-            for k in c..4 {
+            for k in c + 1..4 {
                 let v = a[c][k];
                 a[r][k] -= f * v;
             }
@@ -345,7 +347,7 @@ fn solve4(mut a: [C4; 4], mut b: C4) -> Option<C4> {
         for k in r + 1..4 {
             acc -= a[r][k] * y[k];
         }
-        y[r] = acc / a[r][r];
+        y[r] = acc * a[r][r];
     }
     y.iter().all(|v| v.is_finite()).then_some(y)
 }
@@ -370,7 +372,7 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
         let mut step = 0.0f64;
         for m in 0..4 {
             x[m] -= d[m];
-            step = step.max(d[m].norm());
+            step = step.max(d[m].norm_sqr().sqrt());
         }
         if !x.iter().all(|v| v.is_finite()) {
             return None;
@@ -380,14 +382,16 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
             let n = sz;
             Some((x.map(|v| v / n), k))
         };
-        if step <= 1e-13 * sz {
+        // Converged: at the rounding level, or quadratic convergence evident with the next
+        // step predicted there (error ~ step^2 / last).
+        if step <= 1e-13 * sz || (k >= 2 && step <= 1e-5 * sz && step * step <= 1e-13 * sz * last) {
             return done();
         }
         if step > 0.5 * last {
             // Stagnation at the rounding level (an ill-conditioned Jacobian near a close pair)
             // is convergence when the residual is at rounding size.
             let (f, _, _) = homogeneous(sys, None, &x);
-            let res = f.iter().fold(0.0f64, |m, v| m.max(v.norm())) / (sz * sz);
+            let res = f.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr().sqrt())) / (sz * sz);
             return (step <= 1e-10 * sz || res <= 1e-14).then(done).flatten();
         }
         last = step;
@@ -469,11 +473,14 @@ fn snap(sys: &HiddenSystem, x: C4, max_iter: usize) -> Option<C4> {
     let im = x.iter().fold(0.0f64, |m, v| m.max(v.im.abs()));
     if im <= 1e-8 * norm4(&x) {
         // Rotate the common phase away first.
-        let p = x.iter().fold(
-            zero(),
-            |acc, v| if v.norm() > acc.norm() { *v } else { acc },
-        );
-        let ph = p.conj() / p.norm();
+        let p = x.iter().fold(zero(), |acc, v| {
+            if v.norm_sqr().sqrt() > acc.norm_sqr().sqrt() {
+                *v
+            } else {
+                acc
+            }
+        });
+        let ph = p.conj() / p.norm_sqr().sqrt();
         let r = x.map(|v| Complex64::new((v * ph).re, 0.0));
         newton(sys, r, &chart(&r), max_iter).map(|(x, _)| x)
     } else {
@@ -657,8 +664,8 @@ fn cross_any(
     for m in 0..4 {
         dot += x[b][m].conj() * x[a][m];
     }
-    let ph = if dot.norm() > 0.0 {
-        dot / dot.norm()
+    let ph = if dot.norm_sqr().sqrt() > 0.0 {
+        dot / dot.norm_sqr().sqrt()
     } else {
         Complex64::new(1.0, 0.0)
     };
@@ -783,16 +790,18 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         // Collisions are located in affine coordinates, for branches not too far out.
         let views: Views = (0..n)
             .map(|c| {
-                (x[c][0].norm() > 1e-4 * norm4(&x[c]))
+                (x[c][0].norm_sqr().sqrt() > 1e-4 * norm4(&x[c]))
                     .then(|| affine(&x[c]).zip(affine_rate(&x[c], &xp[c])))
                     .flatten()
             })
             .collect();
+        gaps.iter_mut().for_each(|g| *g = f64::INFINITY);
         for a in 0..n {
-            gaps[a] = (0..n)
-                .filter(|&b| b != a)
-                .map(|b| pdist(&x[a], &x[b]))
-                .fold(f64::INFINITY, f64::min);
+            for b in a + 1..n {
+                let d = pdist(&x[a], &x[b]);
+                gaps[a] = gaps[a].min(d);
+                gaps[b] = gaps[b].min(d);
+            }
         }
         let mut h_try = h.min(1.0 - s);
         let mut s1 = s + h_try;
@@ -909,7 +918,7 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             // Two complex branches meeting near infinity: stop following them (reported as
             // lost) rather than guess their continuation.
             let (a, b) = closest_pair(&x);
-            let far = |c: usize| x[c][0].norm() < 1e-3 * norm4(&x[c]) && !real4(&x[c]);
+            let far = |c: usize| x[c][0].norm_sqr().sqrt() < 1e-3 * norm4(&x[c]) && !real4(&x[c]);
             if far(a) && far(b) {
                 for c in [b, a] {
                     lost[ids[c]] = Some(s);
