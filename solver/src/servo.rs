@@ -286,6 +286,7 @@ const MAX_ROWS: usize = 3 * LEG_COUNT;
 /// SVD (Hestenes): plane rotations orthogonalise the columns of `A V`, then
 /// `x = sum_j v_j (a_j . b) / sigma_j^2` over the non-negligible `sigma_j = |a_j|`. Returns the
 /// solution and `sigma_min / sigma_max`, or `None` if the sweeps do not converge.
+#[allow(clippy::needless_range_loop)]
 fn jacobi_lstsq(
     a: &mut [[f64; MAX_ROWS]; 6],
     m: usize,
@@ -389,7 +390,7 @@ fn control(
         }
     }
     let (x, rcond) = jacobi_lstsq(&mut cols, 3 * observed.len(), &e)?;
-    if !(rcond > SINGULAR_RCOND) {
+    if rcond.is_nan() || rcond <= SINGULAR_RCOND {
         return Some(Control {
             tau: Vector6::zeros(),
             rates: Vector6::zeros(),
@@ -524,9 +525,7 @@ pub fn simulate(
         }
         rates = c.rates;
         let guess = predicted_pose(&pose, &c.tau, options);
-        if options.record_every > 0 && steps % options.record_every == 0 {
-            samples.push(sample(t, &pose, &state, goal_pose, &goal, &rates));
-        } else if steps == 0 {
+        if steps == 0 || (options.record_every > 0 && steps.is_multiple_of(options.record_every)) {
             samples.push(sample(t, &pose, &state, goal_pose, &goal, &rates));
         }
         // Move the joints (zero-order hold) and locate the platform.
@@ -572,7 +571,8 @@ pub fn simulate(
                 break;
             }
         };
-        if !(next.position.norm() < radius) {
+        let r = next.position.norm();
+        if r.is_nan() || r >= radius {
             verdict = Some(Verdict::Diverged {
                 t: t_next,
                 reason: format!("the platform left the workspace ball of {radius:.3} m"),

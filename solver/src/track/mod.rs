@@ -318,10 +318,12 @@ fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], 
 }
 
 /// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting.
+#[allow(clippy::needless_range_loop)]
 fn solve4(mut a: [C4; 4], mut b: C4) -> Option<C4> {
     for c in 0..4 {
         let p = (c..4).max_by(|&i, &k| a[i][c].norm_sqr().total_cmp(&a[k][c].norm_sqr()))?;
-        if !(a[p][c].norm_sqr().sqrt() > 0.0) {
+        let pivot = a[p][c].norm_sqr();
+        if pivot.is_nan() || pivot == 0.0 {
             return None;
         }
         a.swap(c, p);
@@ -446,6 +448,7 @@ fn foldable(a: &C3, b: &C3) -> bool {
 type Views = Vec<Option<(C3, C3)>>;
 
 /// The nearest fold ahead: `(delta = s* - s, a, b)` with `0 < delta <= horizon`.
+#[allow(clippy::needless_range_loop)]
 fn fold_ahead(v: &Views, horizon: f64) -> Option<(f64, usize, usize)> {
     let mut best: Option<(f64, usize, usize)> = None;
     for a in 0..v.len() {
@@ -650,7 +653,7 @@ fn closest_pair(x: &[C4]) -> (usize, usize) {
 /// when neither a fold nor the affine crossing test applies — typically two complex branches
 /// passing each other at infinity: each goes on along its own tangent to `s* + jump`, and the
 /// result is kept only if Newton lands every branch next to its own prediction.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::needless_range_loop)]
 fn cross_any(
     x: &[C4],
     xp: &[C4],
@@ -1049,11 +1052,15 @@ pub struct MotionPrediction {
 /// ```
 /// use legsight_solver::{LegTriple, Pose, Robot, track};
 /// let robot = Robot::deltalab();
-/// let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
 /// let (from, to) = (Pose::from_position(0.0, 0.0, 0.3), Pose::from_position(-0.1, 0.1, 0.3));
 /// let kind = track::PathKind::Servo { lambda: 5.0 };
+/// let legs = LegTriple::from_one_based([2, 3, 6]).unwrap();
 /// let p = track::predict_motion(&robot, legs, &from, &to, kind, &Default::default()).unwrap();
 /// assert!(p.reaches_goal);
+/// // Legs {1, 2, 4}: the start pose meets a Type 2 singularity 1 ms into the ideal motion.
+/// let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+/// let p = track::predict_motion(&robot, legs, &from, &to, kind, &Default::default()).unwrap();
+/// assert!(matches!(p.destination, track::Destination::Singularity { .. }));
 /// ```
 pub fn predict_motion(
     robot: &Robot,
