@@ -41,6 +41,10 @@ pub enum Command {
     Accuracy(crate::commands::accuracy::AccuracyArgs),
     /// Accuracy map over an (x, y) grid at fixed z and orientation (Fig. 4), CSV and PNG.
     Map(crate::commands::map::MapArgs),
+    /// Assembly modes along a motion: all 8 hidden-robot solutions tracked from start to goal.
+    Track(crate::commands::track::TrackArgs),
+    /// Visual-servo simulation of the real robot under leg observation.
+    Simulate(crate::commands::simulate::SimulateArgs),
 }
 
 /// Parses a leg set `1,2,4`.

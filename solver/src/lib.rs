@@ -17,7 +17,9 @@
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
-//! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font.
+//! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font;
+//! - [`track`]: the 8 assembly modes followed along a path of observations;
+//! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot).
 #![deny(missing_docs)]
 
 pub mod accuracy;
@@ -33,7 +35,9 @@ pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
+pub mod servo;
 pub mod singularity;
+pub mod track;
 
 pub use error::{Result, SolverError};
 pub use legs::{LegSet, LegTriple};

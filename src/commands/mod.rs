@@ -3,6 +3,8 @@
 pub mod accuracy;
 pub mod fk;
 pub mod map;
+pub mod simulate;
+pub mod track;
 
 use crate::args::{Cli, Command};
 use anyhow::Result;
@@ -13,5 +15,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Fk(a) => fk::run(&a),
         Command::Accuracy(a) => accuracy::run(&a),
         Command::Map(a) => map::run(&a),
+        Command::Track(a) => track::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }
