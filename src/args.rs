@@ -45,6 +45,8 @@ pub enum Command {
     Track(crate::commands::track::TrackArgs),
     /// Visual-servo simulation of the real robot under leg observation.
     Simulate(crate::commands::simulate::SimulateArgs),
+    /// Leg-set selection for a motion: feasibility, accuracy, singularity margin, leg range.
+    Select(crate::commands::select::SelectArgs),
 }
 
 /// Parses a leg set `1,2,4`.
@@ -78,4 +80,25 @@ pub fn parse_directions(text: &str) -> Result<Vec<Vector3<f64>>> {
             Ok(Vector3::new(v[0], v[1], v[2]))
         })
         .collect()
+}
+
+/// Parses `--path servo|pose-line` with the gain `--lambda` (finite and positive either way).
+pub fn parse_path(path: &str, lambda: f64) -> Result<legsight_solver::track::PathKind> {
+    use legsight_solver::track::PathKind;
+    if !(lambda.is_finite() && lambda > 0.0) {
+        anyhow::bail!("--lambda must be finite and positive, got {lambda}");
+    }
+    match path {
+        "servo" => Ok(PathKind::Servo { lambda }),
+        "pose-line" => Ok(PathKind::PoseLine),
+        other => anyhow::bail!("unknown path '{other}' (expected servo or pose-line)"),
+    }
+}
+
+/// Parses `--phi-deg` into radians: finite and positive.
+pub fn parse_phi_deg(phi_deg: f64) -> Result<f64> {
+    if !(phi_deg.is_finite() && phi_deg > 0.0) {
+        anyhow::bail!("--phi-deg must be finite and positive, got {phi_deg}");
+    }
+    Ok(phi_deg.to_radians())
 }

@@ -19,7 +19,8 @@
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
 //! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font;
 //! - [`track`]: the 8 assembly modes followed along a path of observations;
-//! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot).
+//! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot);
+//! - [`select`]: leg-set selection for a motion (Section IV.B).
 #![deny(missing_docs)]
 
 pub mod accuracy;
@@ -35,6 +36,7 @@ pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
+pub mod select;
 pub mod servo;
 pub mod singularity;
 pub mod track;

@@ -3,6 +3,7 @@
 pub mod accuracy;
 pub mod fk;
 pub mod map;
+pub mod select;
 pub mod simulate;
 pub mod track;
 
@@ -17,5 +18,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Map(a) => map::run(&a),
         Command::Track(a) => track::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::Select(a) => select::run(&a),
     }
 }

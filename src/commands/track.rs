@@ -1,11 +1,9 @@
 //! `legsight track`: the 8 hidden-robot assembly modes followed along a motion (SPEC 2.4).
 
-use crate::args::{Common, parse_legs, parse_pose};
+use crate::args::{Common, parse_legs, parse_path, parse_pose};
 use crate::output::complex;
-use anyhow::{Context, Result, bail};
-use legsight_solver::track::{
-    self, CollisionKind, Destination, MotionPrediction, PathKind, TrackOptions,
-};
+use anyhow::{Context, Result};
+use legsight_solver::track::{self, CollisionKind, Destination, MotionPrediction, TrackOptions};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -137,16 +135,7 @@ pub fn run(a: &TrackArgs) -> Result<()> {
     })?;
     let from = parse_pose(&a.from).context("--from")?;
     let to = parse_pose(&a.to).context("--to")?;
-    let kind = match a.path.as_str() {
-        "servo" => PathKind::Servo { lambda: a.lambda },
-        "pose-line" => {
-            if !(a.lambda.is_finite() && a.lambda > 0.0) {
-                bail!("--lambda must be finite and positive, got {}", a.lambda);
-            }
-            PathKind::PoseLine
-        }
-        other => bail!("unknown path '{other}' (expected servo or pose-line)"),
-    };
+    let kind = parse_path(&a.path, a.lambda)?;
     let p = track::predict_motion(&robot, legs, &from, &to, kind, &TrackOptions::default())?;
     let doc = document(&p, &a.path);
     if a.common.json {

@@ -1,0 +1,348 @@
+//! Leg-set selection for a motion (Section IV.B of the paper).
+//!
+//! For a motion from `from` to `to` and every leg set of the requested sizes:
+//!
+//! 1. the hidden forward model at both ends ([`crate::hidden`] for triples, the consistent poses
+//!    of [`crate::hidden::redundant`] for 4 to 6 legs);
+//! 2. the **assembly-mode test**: the set is *feasible* when the branch of the actual start pose
+//!    reaches the desired pose along the chosen path without meeting a singularity. For a
+//!    triple this is the continuation of all 8 solutions ([`crate::track::predict_motion`]) along
+//!    the servo path (default) or the pose line. With 4 to 6 legs the ideal controller cannot
+//!    impose `E_dot = -lambda E` on every leg, so there is no servo path of observations; the
+//!    test is then that the goal is the only pose consistent with all observed legs at the goal,
+//!    and that the stacked Jacobian keeps full rank along the pose line;
+//! 3. the **accuracy** at the goal (eq. 15, [`crate::accuracy`]) and the smallest singularity
+//!    distance along the path ([`crate::singularity`]), sampled on the start branch (triples)
+//!    or the pose line (4 to 6 legs);
+//! 4. optionally, **confirmation by simulation** of the servo ([`crate::servo`]).
+//!
+//! Leg range is reported beside feasibility (`within_leg_range`, sampled along the same path),
+//! never folded into it. Sets are ranked feasible first, then by the maximal position error at
+//! the goal, then by the maximal orientation error.
+
+use crate::accuracy::{Accuracy, accuracy};
+use crate::error::{Result, SolverError};
+use crate::hidden::{self, redundant};
+use crate::kinematics::inverse;
+use crate::legs::{LEG_COUNT, LegSet};
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::servo::{SimOptions, Verdict, simulate};
+use crate::singularity::singularity_distance;
+use crate::track::path::{ObservationPath, PoseLine, ServoPath};
+use crate::track::{Destination, PathKind, TrackOptions, predict_motion};
+use rayon::prelude::*;
+
+/// Number of samples along a path for the singularity distance and the leg range.
+pub const PATH_SAMPLES: usize = 32;
+
+/// Options of a selection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelectOptions {
+    /// Leg-set sizes to consider (3 to 6).
+    pub sizes: Vec<usize>,
+    /// The path of the assembly-mode test.
+    pub path: PathKind,
+    /// Observation cone half angle (rad) for the accuracy.
+    pub phi: f64,
+    /// Confirm every set by a simulation with these options.
+    pub simulate: Option<SimOptions>,
+}
+
+impl Default for SelectOptions {
+    fn default() -> Self {
+        Self {
+            sizes: vec![3],
+            path: PathKind::Servo { lambda: 5.0 },
+            phi: 0.01f64.to_radians(),
+            simulate: None,
+        }
+    }
+}
+
+/// The outcome of the simulation of one set (step 4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationCheck {
+    /// The simulator's verdict.
+    pub verdict: Verdict,
+    /// Final position error to the goal (m).
+    pub final_position_error: f64,
+    /// Final orientation error to the goal (rad).
+    pub final_orientation_error: f64,
+    /// Whether the simulation converged to the goal.
+    pub converged_to_goal: bool,
+    /// Whether it agrees with the assembly-mode test (`feasible == converged_to_goal`).
+    pub agrees: bool,
+}
+
+/// The findings for one leg set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetReport {
+    /// The observed legs.
+    pub legs: LegSet,
+    /// The assembly-mode test of step 2.
+    pub feasible: bool,
+    /// Why the set is not feasible (`None` when feasible).
+    pub reason: Option<String>,
+    /// Real solutions of the hidden forward model at the start and at the goal
+    /// (consistent poses for 4 to 6 legs).
+    pub n_real: (usize, usize),
+    /// Accuracy at the goal (`None` when it could not be computed, e.g. Type 1 at the goal).
+    pub goal_accuracy: Option<Accuracy>,
+    /// Smallest singularity distance along the path (0 at a Type 2 singularity).
+    pub min_singularity_distance: f64,
+    /// Whether every leg stays in the leg range along the path (`None` without a range).
+    pub within_leg_range: Option<bool>,
+    /// Step 4, when asked for.
+    pub simulated: Option<SimulationCheck>,
+}
+
+fn describe(pose: &Pose) -> String {
+    format!("{pose}")
+}
+
+/// The poses of the start branch of a triple along its path, sampled at `PATH_SAMPLES + 1`
+/// values of `s`, by nearest-neighbour continuation of the real solutions (stops early when
+/// no real solution is near).
+fn branch_poses(robot: &Robot, path: &dyn ObservationPath, from: &Pose) -> Result<Vec<Pose>> {
+    let mut poses = vec![*from];
+    let legs = path.legs();
+    let step_limit = 0.25 * robot.scale();
+    for i in 1..=PATH_SAMPLES {
+        let s = i as f64 / PATH_SAMPLES as f64;
+        let fk = hidden::solve(robot, legs, &path.directions(s)?)?;
+        let prev = *poses.last().expect("non-empty");
+        match fk.nearest_to(&prev) {
+            Some((k, d)) if d <= step_limit => {
+                poses.push(fk.solutions[k].pose.expect("real solutions have poses"))
+            }
+            _ => break,
+        }
+    }
+    Ok(poses)
+}
+
+/// Smallest singularity distance and leg-range check over sampled poses.
+fn along(robot: &Robot, legs: &LegSet, poses: &[Pose]) -> (f64, Option<bool>) {
+    let mut min_d = f64::INFINITY;
+    let mut in_range = true;
+    for p in poses {
+        let d = singularity_distance(robot, legs, p).unwrap_or(0.0);
+        min_d = min_d.min(d);
+        if robot.leg_range().is_some() {
+            match inverse(robot, p) {
+                Ok(state) => {
+                    in_range &= (0..LEG_COUNT).all(|n| robot.length_in_range(state.lengths[n]))
+                }
+                Err(_) => in_range = false,
+            }
+        }
+    }
+    (min_d, robot.leg_range().map(|_| in_range))
+}
+
+fn pose_line_samples(from: &Pose, to: &Pose) -> Vec<Pose> {
+    (0..=PATH_SAMPLES)
+        .map(|i| from.interpolate(to, i as f64 / PATH_SAMPLES as f64))
+        .collect()
+}
+
+/// Steps 1-3 (and 4 when asked) for one leg set.
+pub fn assess(
+    robot: &Robot,
+    legs: &LegSet,
+    from: &Pose,
+    to: &Pose,
+    options: &SelectOptions,
+) -> Result<SetReport> {
+    let goal_accuracy = accuracy(robot, legs, to, options.phi).ok();
+    let (feasible, reason, n_real, samples) = match legs.as_triple() {
+        Some(triple) => {
+            let n0 = hidden::solve_at_pose(robot, triple, from)?.n_real();
+            let n1 = hidden::solve_at_pose(robot, triple, to)?.n_real();
+            let prediction = predict_motion(
+                robot,
+                triple,
+                from,
+                to,
+                options.path,
+                &TrackOptions::default(),
+            );
+            let (feasible, reason) = match &prediction {
+                Ok(p) => match p.destination {
+                    Destination::Goal => (true, None),
+                    Destination::OtherAssemblyMode { pose, .. } => (
+                        false,
+                        Some(format!(
+                            "the start branch ends at another assembly mode of the hidden robot: {}",
+                            describe(&pose)
+                        )),
+                    ),
+                    Destination::Singularity { s } => (
+                        false,
+                        Some(format!(
+                            "the start branch meets a Type 2 singularity of the hidden robot at s = {s:.3}"
+                        )),
+                    ),
+                },
+                Err(e) => (false, Some(format!("path not followed: {e}"))),
+            };
+            let poses = match options.path {
+                PathKind::PoseLine => {
+                    let path = PoseLine::new(robot, triple, *from, *to)?;
+                    branch_poses(robot, &path, from)?
+                }
+                PathKind::Servo { lambda } => {
+                    match ServoPath::between_poses(robot, triple, from, to, lambda) {
+                        Ok(path) => branch_poses(robot, &path, from)?,
+                        Err(_) => vec![*from],
+                    }
+                }
+            };
+            (feasible, reason, (n0, n1), poses)
+        }
+        None => {
+            let dirs_at = |pose: &Pose| -> Result<Vec<_>> {
+                let state = inverse(robot, pose)?;
+                Ok(legs
+                    .indices()
+                    .iter()
+                    .map(|&i| state.directions[i])
+                    .collect())
+            };
+            let tol = 1e-9 * robot.scale();
+            let r0 = redundant::solve_redundant(robot, legs, &dirs_at(from)?, tol)?;
+            let r1 = redundant::solve_redundant(robot, legs, &dirs_at(to)?, tol)?;
+            let poses = pose_line_samples(from, to);
+            let singular_at = poses.iter().enumerate().find(|(_, p)| {
+                singularity_distance(robot, legs, p)
+                    .map_or(true, |d| d <= crate::singularity::TYPE2_TOLERANCE)
+            });
+            let (feasible, reason) = if r1.solutions.len() != 1 {
+                (
+                    false,
+                    Some(format!(
+                        "{} poses are consistent with the observed legs at the goal",
+                        r1.solutions.len()
+                    )),
+                )
+            } else if let Some((i, _)) = singular_at {
+                (
+                    false,
+                    Some(format!(
+                        "the stacked Jacobian loses rank along the pose line at s = {:.3}",
+                        i as f64 / PATH_SAMPLES as f64
+                    )),
+                )
+            } else {
+                (true, None)
+            };
+            (
+                feasible,
+                reason,
+                (r0.solutions.len(), r1.solutions.len()),
+                poses,
+            )
+        }
+    };
+    let (min_singularity_distance, within_leg_range) = along(robot, legs, &samples);
+    let simulated = match &options.simulate {
+        Some(sim) => {
+            let run = simulate(robot, legs, from, to, sim)?;
+            let last = run.final_pose();
+            let converged_to_goal = run.verdict == Verdict::ConvergedToGoal;
+            Some(SimulationCheck {
+                final_position_error: last.distance_to(to),
+                final_orientation_error: last.angle_to(to),
+                agrees: converged_to_goal == feasible,
+                converged_to_goal,
+                verdict: run.verdict,
+            })
+        }
+        None => None,
+    };
+    Ok(SetReport {
+        legs: legs.clone(),
+        feasible,
+        reason,
+        n_real,
+        goal_accuracy,
+        min_singularity_distance,
+        within_leg_range,
+        simulated,
+    })
+}
+
+/// Runs the selection for every leg set of the requested sizes, in parallel, and ranks the
+/// sets: feasible first, then by the maximal position error at the goal, then by the maximal
+/// orientation error (sets without an accuracy figure last).
+///
+/// ```
+/// use legsight_solver::{Pose, Robot, select};
+/// let robot = Robot::deltalab();
+/// let from = Pose::from_position(0.0, 0.0, 0.3);
+/// let to = Pose::from_position(-0.1, 0.1, 0.3);
+/// let sets = select::select(&robot, &from, &to, &Default::default()).unwrap();
+/// assert_eq!(sets.len(), 20);
+/// let s236 = sets.iter().find(|s| s.legs.one_based() == vec![2, 3, 6]).unwrap();
+/// assert!(s236.feasible);
+/// ```
+pub fn select(
+    robot: &Robot,
+    from: &Pose,
+    to: &Pose,
+    options: &SelectOptions,
+) -> Result<Vec<SetReport>> {
+    if options.sizes.is_empty() {
+        return Err(SolverError::InvalidParameter(
+            "no leg-set size requested".into(),
+        ));
+    }
+    if !(options.phi.is_finite() && options.phi > 0.0) {
+        return Err(SolverError::InvalidParameter(format!(
+            "cone half angle must be positive and finite, got {}",
+            options.phi
+        )));
+    }
+    // The ends must be valid configurations of the real robot.
+    inverse(robot, from)?;
+    inverse(robot, to)?;
+    let mut sets = Vec::new();
+    for &k in &options.sizes {
+        sets.extend(LegSet::all_of_size(k)?);
+    }
+    sets.dedup();
+    let mut reports = sets
+        .par_iter()
+        .map(|legs| {
+            assess(robot, legs, from, to, options).or_else(|e| {
+                Ok(SetReport {
+                    legs: legs.clone(),
+                    feasible: false,
+                    reason: Some(format!("{e}")),
+                    n_real: (0, 0),
+                    goal_accuracy: None,
+                    min_singularity_distance: 0.0,
+                    within_leg_range: None,
+                    simulated: None,
+                })
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let key = |r: &SetReport| {
+        let a = r.goal_accuracy.as_ref();
+        (
+            !r.feasible,
+            a.map_or(f64::INFINITY, |a| a.max_position_error),
+            a.map_or(f64::INFINITY, |a| a.max_orientation_error),
+        )
+    };
+    reports.sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(ka.2.total_cmp(&kb.2))
+            .then(a.legs.cmp(&b.legs))
+    });
+    Ok(reports)
+}

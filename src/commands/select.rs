@@ -1,0 +1,212 @@
+//! `legsight select`: which legs to observe for a motion (SPEC 2.7, the paper's Section IV.B).
+
+use crate::args::{Common, parse_path, parse_phi_deg, parse_pose};
+use crate::output::emit;
+use anyhow::{Context, Result};
+use legsight_solver::select::{self, SelectOptions, SetReport};
+use legsight_solver::servo::SimOptions;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// Arguments of `select`.
+#[derive(Debug, clap::Args)]
+pub struct SelectArgs {
+    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: String,
+    /// Desired pose.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    /// Leg-set sizes to consider, e.g. `3,4,5,6`.
+    #[arg(long, default_value = "3")]
+    pub sizes: String,
+    /// Path of the assembly-mode test: `servo` (default) or `pose-line`.
+    #[arg(long, default_value = "servo")]
+    pub path: String,
+    /// Controller gain (1/s) of the servo path and of the simulations.
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+    pub lambda: f64,
+    /// Observation cone half angle (deg) for the accuracy at the goal.
+    #[arg(long = "phi-deg", default_value_t = 0.01, allow_hyphen_values = true)]
+    pub phi_deg: f64,
+    /// Confirm every set by a 10 s simulation at 1 kHz (base joint map, no noise, leg range
+    /// reported but not stopping the run).
+    #[arg(long)]
+    pub simulate: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Serialize)]
+struct SimulatedJson {
+    verdict: &'static str,
+    converged_to_goal: bool,
+    final_position_error_m: f64,
+    final_orientation_error_rad: f64,
+    agrees_with_feasibility: bool,
+}
+
+#[derive(Serialize)]
+struct SetJson {
+    legs: Vec<usize>,
+    feasible: bool,
+    reason: Option<String>,
+    goal_max_position_error_m: Option<f64>,
+    goal_max_orientation_error_rad: Option<f64>,
+    min_singularity_distance: f64,
+    within_leg_range: Option<bool>,
+    simulated: Option<SimulatedJson>,
+    n_real_start: usize,
+    n_real_goal: usize,
+}
+
+#[derive(Serialize)]
+struct SelectJson {
+    from: [f64; 7],
+    to: [f64; 7],
+    path: String,
+    sets: Vec<SetJson>,
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn set_json(r: &SetReport) -> SetJson {
+    SetJson {
+        legs: r.legs.one_based(),
+        feasible: r.feasible,
+        reason: r.reason.clone(),
+        goal_max_position_error_m: r.goal_accuracy.and_then(|a| finite(a.max_position_error)),
+        goal_max_orientation_error_rad: r
+            .goal_accuracy
+            .and_then(|a| finite(a.max_orientation_error)),
+        min_singularity_distance: r.min_singularity_distance,
+        within_leg_range: r.within_leg_range,
+        simulated: r.simulated.as_ref().map(|s| SimulatedJson {
+            verdict: s.verdict.name(),
+            converged_to_goal: s.converged_to_goal,
+            final_position_error_m: s.final_position_error,
+            final_orientation_error_rad: s.final_orientation_error,
+            agrees_with_feasibility: s.agrees,
+        }),
+        n_real_start: r.n_real.0,
+        n_real_goal: r.n_real.1,
+    }
+}
+
+fn pose7(p: &legsight_solver::Pose) -> [f64; 7] {
+    let x = p.position_array();
+    let q = p.canonical_quaternion();
+    [x[0], x[1], x[2], q[0], q[1], q[2], q[3]]
+}
+
+/// The human-readable selection table, best first.
+pub fn table(reports: &[SetReport]) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:<14} {:<8} {:>12} {:>12} {:>10} {:>6}  {}",
+        "legs",
+        "feasible",
+        "pos err (mm)",
+        "rot err (deg)",
+        "min sing.",
+        "range",
+        "reason / simulation"
+    );
+    for r in reports {
+        let (pe, oe) = match r.goal_accuracy {
+            Some(a) if a.max_position_error.is_finite() => (
+                format!("{:.4}", a.max_position_error * 1e3),
+                format!("{:.5}", a.max_orientation_error.to_degrees()),
+            ),
+            _ => ("inf".into(), "inf".into()),
+        };
+        let range = match r.within_leg_range {
+            Some(true) => "ok",
+            Some(false) => "out",
+            None => "-",
+        };
+        let mut note = r.reason.clone().unwrap_or_default();
+        if let Some(s) = &r.simulated {
+            if !note.is_empty() {
+                note.push_str("; ");
+            }
+            let _ = write!(
+                note,
+                "simulated: {} ({:.2e} m){}",
+                s.verdict.name(),
+                s.final_position_error,
+                if s.agrees { "" } else { " DISAGREES" }
+            );
+        }
+        let _ = writeln!(
+            o,
+            "{:<14} {:<8} {:>12} {:>12} {:>10.3e} {:>6}  {}",
+            r.legs.to_string(),
+            if r.feasible { "yes" } else { "no" },
+            pe,
+            oe,
+            r.min_singularity_distance,
+            range,
+            note
+        );
+    }
+    o
+}
+
+/// Parses `--sizes`.
+fn parse_sizes(text: &str) -> Result<Vec<usize>> {
+    let mut sizes = Vec::new();
+    for part in text.split(',') {
+        let k: usize = part.trim().parse().with_context(|| {
+            format!(
+                "'{}' is not a leg-set size in --sizes '{text}'",
+                part.trim()
+            )
+        })?;
+        if !(3..=6).contains(&k) {
+            anyhow::bail!("leg-set sizes must be 3 to 6, got {k}");
+        }
+        if !sizes.contains(&k) {
+            sizes.push(k);
+        }
+    }
+    Ok(sizes)
+}
+
+/// Runs `select`.
+pub fn run(a: &SelectArgs) -> Result<()> {
+    let robot = a.common.robot()?;
+    let from = parse_pose(&a.from).context("--from")?;
+    let to = parse_pose(&a.to).context("--to")?;
+    let options = SelectOptions {
+        sizes: parse_sizes(&a.sizes)?,
+        path: parse_path(&a.path, a.lambda)?,
+        phi: parse_phi_deg(a.phi_deg)?,
+        simulate: a.simulate.then(|| SimOptions {
+            lambda: a.lambda,
+            ignore_leg_range: true,
+            ..SimOptions::default()
+        }),
+    };
+    let reports = select::select(&robot, &from, &to, &options)?;
+    if a.common.json {
+        let doc = SelectJson {
+            from: pose7(&from),
+            to: pose7(&to),
+            path: a.path.clone(),
+            sets: reports.iter().map(set_json).collect(),
+        };
+        emit(&serde_json::to_string_pretty(&doc)?)
+    } else {
+        let n = reports.iter().filter(|r| r.feasible).count();
+        emit(&format!(
+            "leg sets for the motion {from} -> {to} along the {} path: {n} of {} feasible\n{}",
+            a.path,
+            reports.len(),
+            table(&reports)
+        ))
+    }
+}
