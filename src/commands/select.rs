@@ -106,14 +106,8 @@ pub fn table(reports: &[SetReport]) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "{:<14} {:<8} {:>12} {:>12} {:>10} {:>6}  {}",
-        "legs",
-        "feasible",
-        "pos err (mm)",
-        "rot err (deg)",
-        "min sing.",
-        "range",
-        "reason / simulation"
+        "{:<14} {:<8} {:>12} {:>12} {:>10} {:>6}  reason / simulation",
+        "legs", "feasible", "pos err (mm)", "rot err (deg)", "min sing.", "range"
     );
     for r in reports {
         let (pe, oe) = match r.goal_accuracy {
