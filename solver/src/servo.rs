@@ -262,6 +262,36 @@ impl Simulation {
     pub fn final_pose(&self) -> Pose {
         self.last.pose
     }
+
+    /// Writes the recorded time series as CSV, one row per sample, columns
+    /// `t,x,y,z,qw,qx,qy,qz,e1..e6,qdot1..qdot6,q1..q6,position_error_m,orientation_error_rad`
+    /// (`e_n = e_n^T e_n` for every leg, observed or not; quaternion with `w >= 0`).
+    pub fn write_csv<W: std::io::Write>(&self, mut w: W) -> Result<()> {
+        let io = |e: std::io::Error| SolverError::Output(format!("cannot write CSV: {e}"));
+        let mut header = String::from("t,x,y,z,qw,qx,qy,qz");
+        for p in ["e", "qdot", "q"] {
+            for n in 1..=LEG_COUNT {
+                header.push_str(&format!(",{p}{n}"));
+            }
+        }
+        writeln!(w, "{header},position_error_m,orientation_error_rad").map_err(io)?;
+        for s in &self.samples {
+            let p = s.pose.position_array();
+            let q = s.pose.canonical_quaternion();
+            let mut row = format!("{}", s.t);
+            for v in p
+                .iter()
+                .chain(&q)
+                .chain(&s.leg_errors)
+                .chain(&s.joint_rates)
+                .chain(&s.lengths)
+            {
+                row.push_str(&format!(",{v:e}"));
+            }
+            writeln!(w, "{row},{:e},{:e}", s.position_error, s.orientation_error).map_err(io)?;
+        }
+        w.flush().map_err(io)
+    }
 }
 
 /// A uniformly random unit vector inside the cone of half-angle `phi` about `u`.

@@ -6,7 +6,7 @@ use anyhow::{Context, Result};
 use legsight_solver::plot::servo::write_figures;
 use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
 use serde::Serialize;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::Path;
 
 /// Arguments of `simulate`.
@@ -80,30 +80,7 @@ struct SimJson {
 fn write_csv(sim: &Simulation, path: &Path) -> Result<()> {
     let f =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut w = BufWriter::new(f);
-    write!(w, "t,x,y,z,qw,qx,qy,qz")?;
-    for p in ["e", "qdot", "q"] {
-        for n in 1..=6 {
-            write!(w, ",{p}{n}")?;
-        }
-    }
-    writeln!(w, ",position_error_m,orientation_error_rad")?;
-    for s in &sim.samples {
-        let p = s.pose.position_array();
-        let q = s.pose.canonical_quaternion();
-        write!(w, "{}", s.t)?;
-        for v in p
-            .iter()
-            .chain(&q)
-            .chain(&s.leg_errors)
-            .chain(&s.joint_rates)
-            .chain(&s.lengths)
-        {
-            write!(w, ",{v:e}")?;
-        }
-        writeln!(w, ",{:e},{:e}", s.position_error, s.orientation_error)?;
-    }
-    w.flush()?;
+    sim.write_csv(BufWriter::new(f))?;
     Ok(())
 }
 
