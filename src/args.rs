@@ -47,6 +47,8 @@ pub enum Command {
     Simulate(crate::commands::simulate::SimulateArgs),
     /// Leg-set selection for a motion: feasibility, accuracy, singularity margin, leg range.
     Select(crate::commands::select::SelectArgs),
+    /// The main job: the paper's Section V analyses, tables and figures.
+    Demo(crate::commands::demo::DemoArgs),
 }
 
 /// Parses a leg set `1,2,4`.

@@ -1,6 +1,7 @@
 //! One module per command.
 
 pub mod accuracy;
+pub mod demo;
 pub mod fk;
 pub mod map;
 pub mod select;
@@ -19,5 +20,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Track(a) => track::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Select(a) => select::run(&a),
+        Command::Demo(a) => demo::run(&a),
     }
 }

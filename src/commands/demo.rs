@@ -1,0 +1,237 @@
+//! `legsight demo`: the main job. The paper's Section V analyses on the DeltaLab default: FK
+//! tables at the Section V poses, selection tables for both motions, the simulations, Fig. 4-7
+//! style figures in `--out DIR`, and a short printed summary to check against the paper.
+
+use crate::args::Common;
+use crate::commands::{fk, select as select_cmd};
+use crate::output::emit;
+use anyhow::{Context, Result};
+use legsight_solver::map::{MapSpec, accuracy_map};
+use legsight_solver::plot::servo::write_figures;
+use legsight_solver::select::{self, SelectOptions};
+use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
+use legsight_solver::track::PathKind;
+use legsight_solver::{LegSet, Pose, Robot, hidden};
+use std::fmt::Write as _;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Directory for the figures, CSV files and tables.
+    #[arg(long, default_value = "legsight-demo")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// The Section V poses.
+fn start() -> Pose {
+    Pose::from_position(0.0, 0.0, 0.3)
+}
+fn goal_1() -> Pose {
+    Pose::from_position(-0.1, 0.1, 0.3)
+}
+fn goal_2() -> Pose {
+    Pose::from_position(0.0, -0.06, 0.4)
+}
+
+fn write_text(dir: &Path, name: &str, text: &str) -> Result<PathBuf> {
+    let path = dir.join(name);
+    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
+
+/// One simulation of the demo, its CSV and figures.
+fn run_sim(
+    robot: &Robot,
+    dir: &Path,
+    name: &str,
+    legs: &str,
+    to: &Pose,
+    joint_map: JointMap,
+    noise_deg: f64,
+) -> Result<Simulation> {
+    let legs = LegSet::parse(legs)?;
+    let options = SimOptions {
+        joint_map,
+        noise: noise_deg.to_radians(),
+        seed: 1,
+        // The paper's Section V does not consider the leg ranges.
+        ignore_leg_range: true,
+        ..SimOptions::default()
+    };
+    let sim = simulate(robot, &legs, &start(), to, &options)?;
+    let csv = dir.join(format!("{name}.csv"));
+    let f =
+        std::fs::File::create(&csv).with_context(|| format!("cannot create {}", csv.display()))?;
+    sim.write_csv(BufWriter::new(f))?;
+    write_figures(&sim, &dir.join(format!("{name}.png")))?;
+    Ok(sim)
+}
+
+fn sim_line(name: &str, sim: &Simulation) -> String {
+    let end = sim.final_pose();
+    format!(
+        "  {name:<24} {:<20} final {end}  error {:.3} mm / {:.4} deg",
+        sim.verdict.name(),
+        1e3 * sim.last.position_error,
+        sim.last.orientation_error.to_degrees()
+    )
+}
+
+/// Runs `demo`.
+pub fn run(a: &DemoArgs) -> Result<()> {
+    let t0 = Instant::now();
+    let robot = a.common.robot()?;
+    let dir = &a.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut summary = String::new();
+    let _ = writeln!(
+        summary,
+        "legsight demo: the paper's Section V on {} (outputs in {})",
+        a.common.robot,
+        dir.display()
+    );
+
+    // 1. FK at the Section V poses.
+    let legs_124 = LegSet::parse("1,2,4")?.as_triple().expect("three legs");
+    let fk_goal = hidden::solve_at_pose(&robot, legs_124, &goal_1())?;
+    let cert = hidden::certify(&fk_goal);
+    let fk_start = hidden::solve_at_pose(&robot, legs_124, &start())?;
+    let mut fk_text = String::new();
+    let _ = writeln!(fk_text, "Legs {{1,2,4}} at the desired pose {}:", goal_1());
+    fk_text.push_str(&fk::table(&fk_goal, Some(&cert)));
+    fk_text.push('\n');
+    let _ = writeln!(fk_text, "Legs {{1,2,4}} at the start pose {}:", start());
+    fk_text.push_str(&fk::table(&fk_start, Some(&hidden::certify(&fk_start))));
+    write_text(dir, "fk-section-v.txt", &fk_text)?;
+    let _ = writeln!(
+        summary,
+        "\nFK, legs {{1,2,4}} at {}: {} solutions, {} real, certified complete: {}",
+        goal_1(),
+        fk_goal.solutions.len(),
+        fk_goal.n_real(),
+        cert.complete
+    );
+    // The paper's second assembly mode, as printed (its quaternion is the same rotation as
+    // (-0.931, 0.290, 0.101, 0.197)).
+    let paper = Pose::try_from_parts([-0.066, 0.090, 0.239], [0.931, -0.290, -0.101, -0.197])?;
+    for s in fk_goal.real_solutions() {
+        if let Some(p) = s.pose {
+            let note = if p.distance_to(&goal_1()) < 1e-9 {
+                "the desired pose".to_string()
+            } else {
+                format!(
+                    "the paper's second mode within {:.2} mm and {:.3} deg of its printed digits",
+                    1e3 * p.distance_to(&paper),
+                    p.angle_to(&paper).to_degrees()
+                )
+            };
+            let _ = writeln!(summary, "  real assembly mode {p}  ({note})");
+        }
+    }
+
+    // 2. Selection for both motions.
+    for (k, goal) in [(1, goal_1()), (2, goal_2())] {
+        let reports = select::select(&robot, &start(), &goal, &SelectOptions::default())?;
+        let table = select_cmd::table(&reports);
+        write_text(
+            dir,
+            &format!("select-motion{k}.txt"),
+            &format!("motion {k}: {} -> {} (servo path)\n{table}", start(), goal),
+        )?;
+        let feasible: Vec<String> = reports
+            .iter()
+            .filter(|r| r.feasible)
+            .map(|r| r.legs.to_string())
+            .collect();
+        let _ = writeln!(
+            summary,
+            "\nselection, motion {k} {} -> {}: {} of 20 triples feasible, best first: {}",
+            start(),
+            goal,
+            feasible.len(),
+            feasible.join(" ")
+        );
+    }
+    let motion2_pose_line = select::select(
+        &robot,
+        &start(),
+        &goal_2(),
+        &SelectOptions {
+            path: PathKind::PoseLine,
+            ..SelectOptions::default()
+        },
+    )?;
+    let rank = |legs: &str| {
+        motion2_pose_line
+            .iter()
+            .position(|r| r.legs.to_string() == legs)
+            .map(|i| i + 1)
+            .unwrap_or(0)
+    };
+    let acc = |legs: &str| {
+        motion2_pose_line
+            .iter()
+            .find(|r| r.legs.to_string() == legs)
+            .and_then(|r| r.goal_accuracy)
+            .map(|a| a.max_position_error * 1e3)
+            .unwrap_or(f64::NAN)
+    };
+    let _ = writeln!(
+        summary,
+        "  accuracy at {} (phi = 0.01 deg): {{1,2,5}} {:.3} mm (rank {}), {{1,3,5}} {:.3} mm (rank {})",
+        goal_2(),
+        acc("{1,2,5}"),
+        rank("{1,2,5}"),
+        acc("{1,3,5}"),
+        rank("{1,3,5}")
+    );
+
+    // 3. Simulations (leg ranges ignored, as in the paper).
+    let _ = writeln!(
+        summary,
+        "\nsimulations (lambda 5, dt 1 ms, 10 s, leg ranges ignored):"
+    );
+    let runs: [(&str, &str, Pose, JointMap, f64); 6] = [
+        ("sim-124-base", "1,2,4", goal_1(), JointMap::Base, 0.0),
+        ("sim-124-centre", "1,2,4", goal_1(), JointMap::Centre, 0.0),
+        ("sim-236-base", "2,3,6", goal_1(), JointMap::Base, 0.0),
+        ("sim-125-noise", "1,2,5", goal_2(), JointMap::Base, 0.01),
+        ("sim-135-noise", "1,3,5", goal_2(), JointMap::Base, 0.01),
+        (
+            "sim-all-noise",
+            "1,2,3,4,5,6",
+            goal_2(),
+            JointMap::Base,
+            0.01,
+        ),
+    ];
+    for (name, legs, goal, map, noise) in runs {
+        let sim = run_sim(&robot, dir, name, legs, &goal, map, noise)?;
+        let _ = writeln!(summary, "{}", sim_line(name, &sim));
+    }
+
+    // 4. Fig. 4 maps.
+    for legs in ["1,2,5", "1,3,5"] {
+        let spec = MapSpec::fig4(LegSet::parse(legs)?);
+        let map = accuracy_map(&robot, &spec, None)?;
+        let stem = format!("fig4-{}", legs.replace(',', ""));
+        let csv = dir.join(format!("{stem}.csv"));
+        let f = std::fs::File::create(&csv)
+            .with_context(|| format!("cannot create {}", csv.display()))?;
+        map.write_csv(BufWriter::new(f))?;
+        map.draw_position_heatmap(&dir.join(format!("{stem}.png")))?;
+    }
+    let _ = writeln!(
+        summary,
+        "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
+         sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7); tables: \
+         fk-section-v.txt, select-motion1.txt, select-motion2.txt; done in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    emit(&summary)
+}
