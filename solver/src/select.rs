@@ -71,6 +71,8 @@ pub struct SimulationCheck {
     pub final_orientation_error: f64,
     /// Whether the simulation converged to the goal.
     pub converged_to_goal: bool,
+    /// The final pose of the simulation.
+    pub final_pose: Pose,
     /// Whether it agrees with the assembly-mode test (`feasible == converged_to_goal`).
     pub agrees: bool,
 }
@@ -84,6 +86,9 @@ pub struct SetReport {
     pub feasible: bool,
     /// Why the set is not feasible (`None` when feasible).
     pub reason: Option<String>,
+    /// Where the branch of the start pose ends, when it ends real (triples; for a feasible set,
+    /// the goal).
+    pub end_pose: Option<Pose>,
     /// Real solutions of the hidden forward model at the start and at the goal
     /// (consistent poses for 4 to 6 legs).
     pub n_real: (usize, usize),
@@ -156,7 +161,7 @@ pub fn assess(
     options: &SelectOptions,
 ) -> Result<SetReport> {
     let goal_accuracy = accuracy(robot, legs, to, options.phi).ok();
-    let (feasible, reason, n_real, samples) = match legs.as_triple() {
+    let (feasible, reason, n_real, samples, end_pose) = match legs.as_triple() {
         Some(triple) => {
             let n0 = hidden::solve_at_pose(robot, triple, from)?.n_real();
             let n1 = hidden::solve_at_pose(robot, triple, to)?.n_real();
@@ -199,7 +204,8 @@ pub fn assess(
                     }
                 }
             };
-            (feasible, reason, (n0, n1), poses)
+            let end_pose = prediction.as_ref().ok().and_then(|p| p.end_pose);
+            (feasible, reason, (n0, n1), poses, end_pose)
         }
         None => {
             let dirs_at = |pose: &Pose| -> Result<Vec<_>> {
@@ -237,11 +243,13 @@ pub fn assess(
             } else {
                 (true, None)
             };
+            let end_pose = feasible.then_some(*to);
             (
                 feasible,
                 reason,
                 (r0.solutions.len(), r1.solutions.len()),
                 poses,
+                end_pose,
             )
         }
     };
@@ -256,6 +264,7 @@ pub fn assess(
                 final_orientation_error: last.angle_to(to),
                 agrees: converged_to_goal == feasible,
                 converged_to_goal,
+                final_pose: last,
                 verdict: run.verdict,
             })
         }
@@ -265,6 +274,7 @@ pub fn assess(
         legs: legs.clone(),
         feasible,
         reason,
+        end_pose,
         n_real,
         goal_accuracy,
         min_singularity_distance,
@@ -320,6 +330,7 @@ pub fn select(
                     legs: legs.clone(),
                     feasible: false,
                     reason: Some(format!("{e}")),
+                    end_pose: None,
                     n_real: (0, 0),
                     goal_accuracy: None,
                     min_singularity_distance: 0.0,
@@ -345,4 +356,151 @@ pub fn select(
             .then(a.legs.cmp(&b.legs))
     });
     Ok(reports)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+        }
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+        fn pose(&mut self) -> Pose {
+            Pose::new(
+                Vector3::new(
+                    self.range(-0.06, 0.06),
+                    self.range(-0.06, 0.06),
+                    self.range(0.33, 0.42),
+                ),
+                UnitQuaternion::from_euler_angles(
+                    self.range(-0.15, 0.15),
+                    self.range(-0.15, 0.15),
+                    self.range(-0.2, 0.2),
+                ),
+            )
+        }
+    }
+
+    #[test]
+    fn section_v_first_motion() {
+        let robot = Robot::deltalab();
+        let from = Pose::from_position(0.0, 0.0, 0.3);
+        let to = Pose::from_position(-0.1, 0.1, 0.3);
+        let reports = select(&robot, &from, &to, &SelectOptions::default()).unwrap();
+        assert_eq!(reports.len(), 20);
+        let find = |l: &str| reports.iter().find(|r| r.legs.to_string() == l).unwrap();
+        assert!(find("{2,3,6}").feasible);
+        // Every discarded set says why; feasible sets come first.
+        for r in &reports {
+            assert_eq!(r.feasible, r.reason.is_none(), "{}", r.legs);
+        }
+        let first_infeasible = reports.iter().position(|r| !r.feasible).unwrap();
+        assert!(reports[first_infeasible..].iter().all(|r| !r.feasible));
+        // Feasible sets are ranked by the maximal position error at the goal.
+        let errs: Vec<f64> = reports[..first_infeasible]
+            .iter()
+            .map(|r| r.goal_accuracy.unwrap().max_position_error)
+            .collect();
+        assert!(errs.windows(2).all(|w| w[0] <= w[1]));
+        assert_eq!(find("{1,2,4}").within_leg_range, Some(true));
+    }
+
+    #[test]
+    fn redundant_sets_and_sizes() {
+        let robot = Robot::deltalab();
+        let from = Pose::from_position(0.0, 0.0, 0.4);
+        let to = Pose::from_position(0.0, -0.06, 0.4);
+        let options = SelectOptions {
+            sizes: vec![4, 5, 6],
+            ..SelectOptions::default()
+        };
+        let reports = select(&robot, &from, &to, &options).unwrap();
+        assert_eq!(reports.len(), 15 + 6 + 1);
+        let all = reports.iter().find(|r| r.legs.len() == 6).unwrap();
+        assert!(all.feasible, "{:?}", all.reason);
+        assert_eq!(all.n_real, (1, 1));
+        assert!(
+            select(
+                &robot,
+                &from,
+                &to,
+                &SelectOptions {
+                    sizes: vec![],
+                    ..options.clone()
+                }
+            )
+            .is_err()
+        );
+        assert!(
+            select(
+                &robot,
+                &from,
+                &to,
+                &SelectOptions {
+                    phi: 0.0,
+                    ..options
+                }
+            )
+            .is_err()
+        );
+    }
+
+    /// The assembly-mode test against simulation on random motions: a feasible triple's
+    /// simulation converges to the goal, and a triple whose start branch ends at another
+    /// assembly mode is simulated into that mode. Triples whose start branch meets a
+    /// singularity are not predicted either way (the sampled controller may jump over it), and
+    /// are counted only.
+    #[test]
+    fn feasibility_matches_simulation_on_random_motions() {
+        let robot = Robot::deltalab();
+        let mut g = Lcg(11);
+        let sim = SimOptions {
+            ignore_leg_range: true,
+            ..SimOptions::default()
+        };
+        let (mut checked, mut singular, mut elsewhere) = (0, 0, 0);
+        for _ in 0..4 {
+            let (from, to) = (g.pose(), g.pose());
+            let options = SelectOptions {
+                simulate: Some(sim.clone()),
+                ..SelectOptions::default()
+            };
+            for r in select(&robot, &from, &to, &options).unwrap() {
+                let s = r.simulated.as_ref().unwrap();
+                let reason = r.reason.as_deref().unwrap_or("");
+                if reason.contains("singularity") || reason.contains("path not followed") {
+                    singular += 1;
+                    continue;
+                }
+                checked += 1;
+                if r.feasible {
+                    assert!(
+                        s.converged_to_goal,
+                        "{} {from} -> {to}: {:?}",
+                        r.legs, s.verdict
+                    );
+                } else {
+                    // The simulation ends in the predicted assembly mode, which may be close
+                    // to the goal when the goal is near a singularity.
+                    elsewhere += 1;
+                    let end = r.end_pose.expect("another real assembly mode");
+                    let d_end = s.final_pose.distance_to(&end) + s.final_pose.angle_to(&end);
+                    let d_goal = s.final_pose.distance_to(&to) + s.final_pose.angle_to(&to);
+                    assert!(d_end < d_goal, "{} {from} -> {to}: {reason}", r.legs);
+                }
+            }
+        }
+        eprintln!("{checked} triples checked ({elsewhere} to another mode), {singular} singular");
+        assert!(checked >= 40);
+    }
 }

@@ -58,6 +58,8 @@ struct SetJson {
     simulated: Option<SimulatedJson>,
     n_real_start: usize,
     n_real_goal: usize,
+    /// Where the start pose's branch ends (`[x, y, z, qw, qx, qy, qz]`), null if not real.
+    start_branch_end_pose: Option<[f64; 7]>,
 }
 
 #[derive(Serialize)]
@@ -92,6 +94,7 @@ fn set_json(r: &SetReport) -> SetJson {
         }),
         n_real_start: r.n_real.0,
         n_real_goal: r.n_real.1,
+        start_branch_end_pose: r.end_pose.as_ref().map(pose7),
     }
 }
 
