@@ -472,7 +472,7 @@ mod tests {
         for _ in 0..4 {
             let (from, to) = (g.pose(), g.pose());
             let options = SelectOptions {
-                simulate: Some(sim.clone()),
+                simulate: Some(sim),
                 ..SelectOptions::default()
             };
             for r in select(&robot, &from, &to, &options).unwrap() {
