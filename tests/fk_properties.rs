@@ -11,13 +11,14 @@
 //! three platform points lie on the observed lines at the reported `t`, and `physical` agrees
 //! with the signs of `t` and the leg range.
 //!
-//! **Solutions near infinity.** When the three observed directions are nearly coplanar
-//! (`|det(u_i, u_j, u_k)| < 1e-3`) some solutions lie near infinity (`|t| ~ L / det`). The solver
-//! computes the octic in double-double there and polishes those solutions in projective
-//! coordinates, but it may still fail to separate two of them; it must then flag `clustered`.
-//! Only on such flagged near-coplanar instances is the full check relaxed to (a). The reproducer
-//! that once lost solutions and duplicated real ones is kept as
-//! `near_coplanar_directions_regression`.
+//! **Flagged clusters.** When the three observed directions are nearly coplanar some solutions
+//! lie near infinity (`|t| ~ L / det`), and near a multiple root two solutions nearly coincide in
+//! every projection. The solver computes the octic in double-double there, refines its roots on
+//! it and polishes large solutions in projective coordinates, but it may still fail to separate
+//! two solutions; it must then flag `clustered`. Only on such flagged instances is the full check
+//! relaxed to (a); `hidden::tests::random_deltalab_instances_lose_no_solution` asserts that no
+//! DeltaLab instance of its 3000 is flagged. The reproducer that once lost solutions near
+//! infinity and duplicated real ones is kept as `near_coplanar_directions_regression`.
 //!
 //! Case counts are moderate by default (debug builds); set `PROPTEST_CASES` to run more (it
 //! replaces both counts, e.g. `PROPTEST_CASES=20000 cargo test --release --test fk_properties`).
@@ -37,8 +38,6 @@ const POSE_TOL_RAD: f64 = 1e-8;
 const RESIDUAL_TOL: f64 = 1e-10;
 /// Relative distance under which two solutions count as one (e), or as conjugates (c).
 const SAME_TOL: f64 = 1e-8;
-/// Below this `|det(u_i, u_j, u_k)|` the directions count as nearly coplanar (known defect).
-const NEAR_COPLANAR: f64 = 1e-3;
 
 fn cases(default: u32) -> u32 {
     std::env::var("PROPTEST_CASES")
@@ -63,9 +62,12 @@ fn check(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<(), TestCaseErro
     let det = nalgebra::Matrix3::from_columns(&fk.system.directions)
         .determinant()
         .abs();
-    // Nearly coplanar directions put solutions near infinity; there the solver may be unable to
-    // separate them, and must then say so (`clustered`). Everything else gets the full check.
-    if det >= NEAR_COPLANAR || !fk.clustered {
+    // Where the solver cannot separate two solutions (near infinity for nearly coplanar
+    // directions, or a near-multiple root) it must say so (`clustered`); such flagged instances
+    // are only checked for (a) and reported. Everything else gets the full check.
+    if fk.clustered {
+        eprintln!("flagged clustered: |det u| = {det:e}; {}", ctx());
+    } else {
         check_solution_set(&fk, robot)
             .map_err(|e| TestCaseError::fail(format!("{e}; |det u| = {det:e}; {}", ctx())))?;
     }

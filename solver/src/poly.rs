@@ -312,6 +312,24 @@ impl Poly<Dd> {
         }
         acc.to_complex()
     }
+
+    /// `(p(z), p'(z))` by Horner's rule in complex double-double arithmetic.
+    pub fn eval_with_derivative_dd(&self, z: Complex64) -> (Complex64, Complex64) {
+        let z = DdComplex::from_complex(z);
+        let zero = DdComplex {
+            re: Dd::ZERO,
+            im: Dd::ZERO,
+        };
+        let (mut p, mut d) = (zero, zero);
+        for &c in self.c[..=self.deg].iter().rev() {
+            d = d * z;
+            d.re = d.re + p.re;
+            d.im = d.im + p.im;
+            p = p * z;
+            p.re = p.re + c;
+        }
+        (p.to_complex(), d.to_complex())
+    }
 }
 
 impl<T: Scalar> Add for Poly<T> {

@@ -159,12 +159,21 @@ impl Pose {
 }
 
 impl std::fmt::Display for Pose {
+    /// `p=(x, y, z) q=(w, x, y, z)` to 4 decimals, `w >= 0`, with values that round to zero
+    /// printed as `0.0000` (never `-0.0000`).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let q = self.canonical_quaternion();
+        let c = |v: f64| if v.abs() < 5e-5 { 0.0 } else { v };
         write!(
             f,
             "p=({:.4}, {:.4}, {:.4}) q=({:.4}, {:.4}, {:.4}, {:.4})",
-            self.position.x, self.position.y, self.position.z, q[0], q[1], q[2], q[3]
+            c(self.position.x),
+            c(self.position.y),
+            c(self.position.z),
+            c(q[0]),
+            c(q[1]),
+            c(q[2]),
+            c(q[3])
         )
     }
 }

@@ -119,8 +119,10 @@ pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
     for (i, s) in fk.solutions.iter().enumerate() {
         let (pos, quat) = match s.pose {
             Some(p) => {
-                let x = p.position_array();
-                let q = p.canonical_quaternion();
+                // Values that round to zero print as 0.0000, never -0.0000.
+                let c = |v: f64| if v.abs() < 5e-5 { 0.0 } else { v };
+                let x = p.position_array().map(c);
+                let q = p.canonical_quaternion().map(c);
                 (
                     format!("({:.4}, {:.4}, {:.4})", x[0], x[1], x[2]),
                     format!("({:.4}, {:.4}, {:.4}, {:.4})", q[0], q[1], q[2], q[3]),

@@ -53,7 +53,7 @@ pub const OCTIC_GAMMA: f64 = 64.0 * f64::EPSILON;
 /// Relative coefficient error `gamma M_k / |c_k|` above which the octic is recomputed in
 /// double-double arithmetic (cancellation, e.g. nearly coplanar directions, which push
 /// solutions towards infinity).
-pub const EXTENDED_THRESHOLD: f64 = 1e-10;
+pub const EXTENDED_THRESHOLD: f64 = 1e-4;
 
 /// Newton iterations allowed in polishing.
 const POLISH_ITERATIONS: usize = 20;
@@ -195,22 +195,21 @@ fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
     }
 }
 
-/// The octic's coefficients, accurate to about `f64` precision each, and their noise floors
-/// (below which a coefficient is indistinguishable from zero). The `f64` coefficients are kept
-/// when the magnitude bound shows that none lost more than 6 of its digits; otherwise the octic
-/// is recomputed in double-double arithmetic.
-fn accurate_octic(sys: &HiddenSystem, el: &mut Elimination) -> (Poly<f64>, [f64; 9], bool) {
+/// The octic's coefficients and their noise floors (below which a coefficient is
+/// indistinguishable from zero). The `f64` coefficients are kept unless `force` or the magnitude
+/// bound shows that the leading coefficient, which decides the solutions near infinity, may have
+/// lost more than 6 of its digits; otherwise the octic is recomputed in double-double arithmetic.
+/// (Cancellation in the other coefficients is caught downstream: a lost or duplicated solution
+/// sends [`solve`] to the recovery path, which retries in double-double.)
+fn accurate_octic(
+    sys: &HiddenSystem,
+    el: &mut Elimination,
+    force: bool,
+) -> (Poly<f64>, [f64; 9], bool) {
     let mag = el.octic_in::<Mag>(sys);
     let f = el.octic;
-    let worst = (0..=8).fold(0.0f64, |w, k| {
-        let m = mag.c[k].0;
-        if m == 0.0 {
-            w
-        } else {
-            w.max(OCTIC_GAMMA * m / f.c[k].abs())
-        }
-    });
-    if worst <= EXTENDED_THRESHOLD {
+    let lead_error = OCTIC_GAMMA * mag.c[8].0 / f.c[8].abs();
+    if !force && lead_error <= EXTENDED_THRESHOLD {
         return (f, mag.c.map(|m| OCTIC_GAMMA * m.0), false);
     }
     el.extend(sys);
@@ -221,9 +220,9 @@ fn accurate_octic(sys: &HiddenSystem, el: &mut Elimination) -> (Poly<f64>, [f64;
     )
 }
 
-fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
+fn attempt(sys: &HiddenSystem, e: usize, extended: bool) -> Result<Attempt> {
     let mut el = Elimination::new(sys, e);
-    let (octic, noise, _extended) = accurate_octic(sys, &mut el);
+    let (octic, noise, _extended) = accurate_octic(sys, &mut el, extended);
     let coeffs = octic.coeffs();
     let max = octic.max_abs();
     if !(max.is_finite()) || max == 0.0 {
@@ -243,6 +242,20 @@ fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
         companion::roots_into(&coeffs[..=deg], &mut roots)
             .map_err(|e| SolverError::NoConvergence(format!("companion eigensolver: {e}")))?
     };
+    if el.is_extended() {
+        // Refine on the double-double octic; keep the companion roots if two refined roots
+        // coincide (a genuine multiple root, where Newton is not to be trusted).
+        let mut refined = roots;
+        for z in refined[..n].iter_mut() {
+            *z = el.refine_root(*z);
+        }
+        let distinct = (0..n).all(|i| {
+            (i + 1..n).all(|j| l1(refined[i] - refined[j]) > 1e-12 * (1.0 + l1(refined[i])))
+        });
+        if distinct {
+            roots = refined;
+        }
+    }
     let mut sols = Vec::with_capacity(8);
     let mut ok = true;
     for root in &roots[..n] {
@@ -267,7 +280,7 @@ fn attempt(sys: &HiddenSystem, e: usize) -> Result<Attempt> {
 }
 
 fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
-    let first = attempt(&system, 0)?;
+    let first = attempt(&system, 0, false)?;
     let (sols, at_infinity, elimination, recovered, clustered) = if first.ok {
         (first.sols, first.at_infinity, 0, false, false)
     } else {
@@ -284,14 +297,15 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
     ))
 }
 
-/// The recovery path: eliminate towards the two other unknowns, then pool.
+/// The recovery path: eliminate towards the two other unknowns, then all three again with the
+/// octic in double-double arithmetic, then pool.
 fn recover(
     system: &HiddenSystem,
     first: Attempt,
 ) -> Result<(Vec<Polished>, usize, usize, bool, bool)> {
     let mut attempts = vec![first];
-    for e in 1..3 {
-        let a = attempt(system, e)?;
+    for (e, extended) in [(1, false), (2, false), (0, true), (1, true), (2, true)] {
+        let a = attempt(system, e, extended)?;
         if a.ok {
             return Ok((a.sols, a.at_infinity, e, true, false));
         }
@@ -324,8 +338,8 @@ fn recover(
             }
             distinct.len()
         })
-        .expect("three attempts");
-    Ok((best.1.sols, best.1.at_infinity, best.0, true, true))
+        .expect("six attempts");
+    Ok((best.1.sols, best.1.at_infinity, best.0 % 3, true, true))
 }
 
 fn finish(

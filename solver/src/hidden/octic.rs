@@ -147,6 +147,30 @@ impl Elimination {
         self.extended = Some(Box::new(p));
     }
 
+    /// Refines a root of the octic by Newton steps `z <- z - N(z)/N'(z)` with `N` evaluated in
+    /// complex double-double arithmetic (after [`Elimination::extend`]; unchanged otherwise).
+    /// The `f64` companion roots of clustered octics are off by far more than their conditioning
+    /// warrants, because the monomial evaluation in `f64` is noisy there; in double-double it
+    /// is not, and a few steps bring each root to `f64` accuracy.
+    pub fn refine_root(&self, z: Complex64) -> Complex64 {
+        let Some(e) = &self.extended else {
+            return z;
+        };
+        let mut z = z;
+        for _ in 0..4 {
+            let (p, d) = e.octic.eval_with_derivative_dd(z);
+            let step = p / d;
+            if !step.is_finite() {
+                break;
+            }
+            z -= step;
+            if l1(step) <= 4.0 * f64::EPSILON * l1(z) {
+                break;
+            }
+        }
+        z
+    }
+
     /// Whether [`Elimination::extend`] was called.
     pub fn is_extended(&self) -> bool {
         self.extended.is_some()
