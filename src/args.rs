@@ -4,6 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use legsight_solver::{LegSet, Pose, Robot};
 use nalgebra::Vector3;
+use std::path::Path;
 
 /// Forward geometry of the hidden robot of Gough-Stewart platforms steered by leg observation.
 #[derive(Debug, Parser)]
@@ -101,4 +102,40 @@ pub fn parse_phi_deg(phi_deg: f64) -> Result<f64> {
         anyhow::bail!("--phi-deg must be finite and positive, got {phi_deg}");
     }
     Ok(phi_deg.to_radians())
+}
+
+/// Refuses, before any work is done, an output path that cannot be written: an empty name, a
+/// directory, or a file in a directory that does not exist. With `exts` non-empty the file name
+/// must end in one of them (case-insensitive), e.g. `["png", "svg"]` for a figure.
+pub fn check_output_path(flag: &str, path: &str, exts: &[&str]) -> Result<()> {
+    let p = Path::new(path);
+    if path.is_empty() {
+        anyhow::bail!("{flag} needs a file name");
+    }
+    if p.is_dir() {
+        anyhow::bail!("{flag} {path} is a directory, not a file");
+    }
+    let parent = p
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        anyhow::bail!(
+            "{flag} {path}: directory {} does not exist",
+            parent.display()
+        );
+    }
+    if !exts.is_empty() {
+        let ok = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| exts.iter().any(|x| e.eq_ignore_ascii_case(x)));
+        if !ok {
+            anyhow::bail!(
+                "{flag} {path}: unsupported file type (use .{})",
+                exts.join(" or .")
+            );
+        }
+    }
+    Ok(())
 }

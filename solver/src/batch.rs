@@ -85,6 +85,11 @@ pub fn parse_line(line: &str) -> (serde_json::Value, Result<BatchProblem>) {
 }
 
 fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
+    if !value.is_object() {
+        return Err(SolverError::InvalidInput(
+            "invalid batch line: expected a JSON object {\"id\", \"legs\", ...}".into(),
+        ));
+    }
     let line: Line = serde_json::from_value(value)
         .map_err(|e| SolverError::InvalidInput(format!("invalid batch line: {e}")))?;
     let robot = line.robot.as_ref().map(RobotFile::build).transpose()?;

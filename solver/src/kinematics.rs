@@ -42,7 +42,13 @@ pub fn inverse(robot: &Robot, pose: &Pose) -> Result<LegState> {
         let b = pose.position + r * robot.platform_point(n);
         let l = b - robot.base_point(n);
         let q = l.norm();
-        if !q.is_finite() || q <= 1e-12 * robot.scale() {
+        if !q.is_finite() {
+            return Err(SolverError::Degenerate(format!(
+                "leg {} length is not finite at pose {pose} (coordinates too large)",
+                n + 1
+            )));
+        }
+        if q <= 1e-12 * robot.scale() {
             return Err(SolverError::Degenerate(format!(
                 "leg {} has zero length at pose {pose} (Type 1 singularity)",
                 n + 1

@@ -11,6 +11,10 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 /// Three printed digits per component give norms within about 2e-3 of 1.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-2;
 
+/// Largest accepted magnitude of a user position coordinate (m): beyond it leg vectors lose all
+/// precision and their norms overflow.
+pub const MAX_COORDINATE: f64 = 1e6;
+
 /// A rigid pose of the platform frame in the base frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -35,7 +39,8 @@ impl Pose {
     }
 
     /// A pose from a position and a quaternion `[w, x, y, z]`, validated: every number finite and
-    /// `| |q| - 1 | <= QUATERNION_NORM_TOLERANCE`; the quaternion is then normalised.
+    /// `| |q| - 1 | <= QUATERNION_NORM_TOLERANCE`, position coordinates at most
+    /// [`MAX_COORDINATE`] in magnitude; the quaternion is then normalised.
     ///
     /// ```
     /// use legsight_solver::Pose;
@@ -47,6 +52,11 @@ impl Pose {
         if position.iter().any(|v| !v.is_finite()) {
             return Err(SolverError::InvalidPose(format!(
                 "position {position:?} is not finite"
+            )));
+        }
+        if position.iter().any(|v| v.abs() > MAX_COORDINATE) {
+            return Err(SolverError::InvalidPose(format!(
+                "position {position:?} is out of range (coordinates at most {MAX_COORDINATE:e} m)"
             )));
         }
         if quaternion.iter().any(|v| !v.is_finite()) {
@@ -185,6 +195,7 @@ mod tests {
     #[test]
     fn refuses_bad_poses() {
         assert!(Pose::parse("0,0,nan").is_err());
+        assert!(Pose::parse("0,0,1e300").is_err());
         assert!(Pose::parse("0,0,0.3,2,0,0,0").is_err());
         assert!(Pose::parse("0,0,0.3,1,0,0").is_err());
         assert!(Pose::parse("a,b,c").is_err());

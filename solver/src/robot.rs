@@ -11,6 +11,10 @@ use std::path::Path;
 /// triangle counts as collinear (relative to the robot's size squared).
 pub const DEGENERACY_TOLERANCE: f64 = 1e-9;
 
+/// Accepted robot sizes (m, largest distance of an attachment point from the origin): outside
+/// this range the tolerances underflow or the leg norms overflow.
+pub const SIZE_RANGE: (f64, f64) = (1e-6, 1e6);
+
 /// A six-leg Gough-Stewart platform.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
@@ -130,8 +134,8 @@ impl Robot {
 
     /// Checks the description: all coordinates finite, base points pairwise distinct, platform
     /// points pairwise distinct, no collinear platform triangle for any of the 20 leg triples
-    /// (`|(P_b - P_a) x (P_c - P_a)| > tol * L^2`, `L` the robot size), and a leg range with
-    /// `0 <= min < max`, finite.
+    /// (`|(P_b - P_a) x (P_c - P_a)| > tol * L^2`, `L` the robot size, within [`SIZE_RANGE`]),
+    /// and a leg range with `0 <= min < max`, finite.
     pub fn validate(&self) -> Result<()> {
         for (n, v) in self.base.iter().enumerate() {
             if v.iter().any(|c| !c.is_finite()) {
@@ -154,6 +158,12 @@ impl Robot {
             return Err(SolverError::InvalidRobot(
                 "all attachment points are at the origin".into(),
             ));
+        }
+        if !(SIZE_RANGE.0..=SIZE_RANGE.1).contains(&l) {
+            return Err(SolverError::InvalidRobot(format!(
+                "robot size {l:.3e} m is out of range (attachment points {:e} to {:e} m from the origin)",
+                SIZE_RANGE.0, SIZE_RANGE.1
+            )));
         }
         for a in 0..LEG_COUNT {
             for b in a + 1..LEG_COUNT {
@@ -461,6 +471,9 @@ mod tests {
         let mut p2 = *Robot::deltalab().platform_points();
         p2[3].x = f64::NAN;
         assert!(Robot::new(base, p2, None).is_err());
+        let huge = base.map(|v| v * 1e300);
+        let err = Robot::new(huge, huge, None).unwrap_err().to_string();
+        assert!(err.contains("out of range"), "{err}");
         assert!(Robot::from_str_with_format("legs = 3", None).is_err());
         assert!(Robot::from_str_with_format("{}", None).is_err());
         assert!(Robot::from_str_with_format("{\"base\": [[0,0,0]]}", None).is_err());

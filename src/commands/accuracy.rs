@@ -1,10 +1,12 @@
 //! `legsight accuracy`: maximal pose errors of eq. 15 at one pose for an observed leg set.
 
 use crate::args::{Common, parse_legs, parse_pose};
+use crate::output::emit;
 use anyhow::Result;
 use legsight_solver::accuracy::{self, Accuracy};
 use legsight_solver::singularity;
 use serde::Serialize;
+use std::fmt::Write as _;
 
 /// Arguments of `accuracy`.
 #[derive(Debug, clap::Args)]
@@ -47,6 +49,15 @@ pub struct AccuracyJson {
     pub phi_deg: f64,
 }
 
+/// `v` with 6 decimals, or `unbounded` at a singularity (never `inf` or `NaN` in a table).
+fn fixed6(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.6}")
+    } else {
+        "unbounded".into()
+    }
+}
+
 /// Runs `accuracy`.
 pub fn run(a: &AccuracyArgs) -> Result<()> {
     let robot = a.common.robot()?;
@@ -70,27 +81,31 @@ pub fn run(a: &AccuracyArgs) -> Result<()> {
         phi_deg: a.phi_deg,
     };
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
-        return Ok(());
+        return emit(&serde_json::to_string_pretty(&doc)?);
     }
-    println!(
+    let mut o = String::new();
+    writeln!(
+        o,
         "accuracy of legs {legs} at {pose}, observation cones of {} deg (eq. 15, first order)",
         a.phi_deg
-    );
-    println!("{:<22} {:>14} {:>14}", "", "true maximum", "upper bound");
-    println!(
-        "{:<22} {:>14.6} {:>14.6}",
+    )?;
+    writeln!(o, "{:<22} {:>14} {:>14}", "", "true maximum", "upper bound")?;
+    writeln!(
+        o,
+        "{:<22} {:>14} {:>14}",
         "position error (mm)",
-        acc.max_position_error * 1e3,
-        acc.bound_position * 1e3
-    );
-    println!(
-        "{:<22} {:>14.6} {:>14.6}",
+        fixed6(acc.max_position_error * 1e3),
+        fixed6(acc.bound_position * 1e3)
+    )?;
+    writeln!(
+        o,
+        "{:<22} {:>14} {:>14}",
         "orientation error (deg)",
-        acc.max_orientation_error.to_degrees(),
-        acc.bound_orientation.to_degrees()
-    );
-    println!(
+        fixed6(acc.max_orientation_error.to_degrees()),
+        fixed6(acc.bound_orientation.to_degrees())
+    )?;
+    writeln!(
+        o,
         "singularity distance {:.4e}{}; shortest observed leg {} at {:.4} m",
         acc.singularity_distance,
         if acc.singular {
@@ -102,6 +117,6 @@ pub fn run(a: &AccuracyArgs) -> Result<()> {
         },
         sing.shortest_leg,
         sing.min_leg_length
-    );
-    Ok(())
+    )?;
+    emit(&o)
 }

@@ -169,7 +169,12 @@ pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
     o
 }
 
-fn render_line(line: &str, deltalab: &Robot, certify: bool) -> String {
+/// One output line for one input line (`None`: the line was not UTF-8).
+fn render_line(line: Option<&str>, deltalab: &Robot, certify: bool) -> String {
+    let Some(line) = line else {
+        return serde_json::json!({"id": null, "error": "malformed line: not valid UTF-8"})
+            .to_string();
+    };
     let (id, problem) = batch::parse_line(line);
     match problem.and_then(|p| p.solve(deltalab)) {
         Ok(fk) => {
@@ -189,13 +194,15 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let chunk_size = a.chunk.max(1);
-    let mut chunk: Vec<String> = Vec::with_capacity(chunk_size);
-    let mut lines = reader.lines();
+    let mut chunk: Vec<Option<String>> = Vec::with_capacity(chunk_size);
+    // Lines as bytes: a line that is not UTF-8 is a bad line (an error line), not the end.
+    let mut lines = reader.split(b'\n');
     loop {
         chunk.clear();
         for line in lines.by_ref() {
-            let line = line.with_context(|| format!("cannot read batch file {path}"))?;
-            if line.trim().is_empty() {
+            let bytes = line.with_context(|| format!("cannot read batch file {path}"))?;
+            let line = String::from_utf8(bytes).ok();
+            if line.as_deref().is_some_and(|l| l.trim().is_empty()) {
                 continue;
             }
             chunk.push(line);
@@ -208,7 +215,7 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
         }
         let rendered: Vec<String> = chunk
             .par_iter()
-            .map(|l| render_line(l, &deltalab, a.certify))
+            .map(|l| render_line(l.as_deref(), &deltalab, a.certify))
             .collect();
         for r in rendered {
             writeln!(out, "{r}")?;

@@ -1,10 +1,12 @@
 //! `legsight map`: the accuracy map of Fig. 4 over an (x, y) grid, as CSV and PNG.
 
-use crate::args::{Common, parse_legs};
+use crate::args::{Common, check_output_path, parse_legs};
+use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use legsight_solver::Pose;
 use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -39,6 +41,9 @@ pub struct MapArgs {
     pub common: Common,
 }
 
+/// Largest grid (points in all): beyond it a run would take hours.
+const MAX_POINTS: usize = 10_000_000;
+
 /// Runs `map`.
 pub fn run(a: &MapArgs) -> Result<()> {
     let robot = a.common.robot()?;
@@ -51,6 +56,19 @@ pub fn run(a: &MapArgs) -> Result<()> {
     }
     let x = GridAxis::parse(&a.x).context("--x")?;
     let y = GridAxis::parse(&a.y).context("--y")?;
+    if x.n.saturating_mul(y.n) > MAX_POINTS {
+        bail!(
+            "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
+            x.n,
+            y.n
+        );
+    }
+    if let Some(path) = &a.csv {
+        check_output_path("--csv", path, &[])?;
+    }
+    if let Some(path) = &a.png {
+        check_output_path("--png", path, &["png", "svg"])?;
+    }
     let orientation = match &a.orientation {
         None => nalgebra::UnitQuaternion::identity(),
         Some(text) => {
@@ -96,7 +114,8 @@ pub fn run(a: &MapArgs) -> Result<()> {
         map.write_csv(std::io::BufWriter::new(file))?;
     }
     if let Some(path) = &a.png {
-        map.draw_position_heatmap(Path::new(path))?;
+        map.draw_position_heatmap(Path::new(path))
+            .with_context(|| format!("cannot write heatmap {path}"))?;
     }
     let finite: Vec<f64> = map
         .points
@@ -136,28 +155,32 @@ pub fn run(a: &MapArgs) -> Result<()> {
             "csv": a.csv,
             "png": a.png,
         });
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        emit(&serde_json::to_string_pretty(&doc)?)
     } else {
-        println!(
+        let mut o = String::new();
+        writeln!(
+            o,
             "accuracy map of legs {} at z = {} m, phi = {} deg: {} x {} points",
             spec.legs, spec.z, a.phi_deg, x.n, y.n
-        );
+        )?;
         if !finite.is_empty() {
-            println!(
+            writeln!(
+                o,
                 "max position error from {:.4} mm to {:.4} mm",
                 min * 1e3,
                 max * 1e3
-            );
+            )?;
         }
-        println!(
+        writeln!(
+            o,
             "{locus} grid points on the singularity locus, {n_singular} singular, {n_undefined} undefined (IK failed)"
-        );
+        )?;
         if let Some(p) = &a.csv {
-            println!("CSV written to {p}");
+            writeln!(o, "CSV written to {p}")?;
         }
         if let Some(p) = &a.png {
-            println!("heatmap written to {p}");
+            writeln!(o, "heatmap written to {p}")?;
         }
+        emit(&o)
     }
-    Ok(())
 }

@@ -1,11 +1,13 @@
 //! `legsight simulate`: the visual servo of the real robot (SPEC 2.8), JSON/summary, CSV time
 //! series and Figs. 5-7 style PNGs.
 
-use crate::args::{Common, parse_legs, parse_pose};
+use crate::args::{Common, check_output_path, parse_legs, parse_pose};
+use crate::output::emit;
 use anyhow::{Context, Result};
-use legsight_solver::plot::servo::write_figures;
+use legsight_solver::plot::servo::{figure_paths, write_figures};
 use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
 use serde::Serialize;
+use std::fmt::Write as _;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
@@ -117,6 +119,17 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
     if !a.noise_deg.is_finite() {
         anyhow::bail!("--noise-deg must be finite, got {}", a.noise_deg);
     }
+    if let Some(csv) = &a.csv {
+        check_output_path("--csv", csv, &[])?;
+    }
+    if let Some(png) = &a.png {
+        if Path::new(png).is_dir() {
+            anyhow::bail!("--png {png} is a directory, not a file");
+        }
+        for f in figure_paths(Path::new(png)) {
+            check_output_path("--png", &f.display().to_string(), &["png", "svg"])?;
+        }
+    }
     let options = SimOptions {
         lambda: a.lambda,
         dt: a.dt,
@@ -132,7 +145,8 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         write_csv(&sim, Path::new(csv))?;
     }
     let figures = match &a.png {
-        Some(png) => write_figures(&sim, Path::new(png))?
+        Some(png) => write_figures(&sim, Path::new(png))
+            .with_context(|| format!("cannot write figures {png}"))?
             .iter()
             .map(|p| p.display().to_string())
             .collect(),
@@ -173,10 +187,11 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         figures,
     };
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
-        return Ok(());
+        return emit(&serde_json::to_string_pretty(&doc)?);
     }
-    println!(
+    let mut o = String::new();
+    writeln!(
+        o,
         "legs {} observed, {} joint map, lambda {} 1/s, dt {} s: {}{}",
         legs,
         doc.joint_map,
@@ -184,13 +199,14 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         a.dt,
         doc.verdict.replace('_', " "),
         detail.map(|d| format!(" ({d})")).unwrap_or_default()
-    );
-    println!("final pose at t = {:.3} s: {end}", sim.last.t);
-    println!(
+    )?;
+    writeln!(o, "final pose at t = {:.3} s: {end}", sim.last.t)?;
+    writeln!(
+        o,
         "error to the goal: {:.3} mm, {:.4} deg",
         1e3 * sim.last.position_error,
         sim.last.orientation_error.to_degrees()
-    );
+    )?;
     let errs: Vec<String> = sim
         .last
         .leg_errors
@@ -204,18 +220,19 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
             )
         })
         .collect();
-    println!("e_n^T e_n (* observed): {}", errs.join("  "));
+    writeln!(o, "e_n^T e_n (* observed): {}", errs.join("  "))?;
     if let Some(e) = sim.leg_range_exit {
-        println!(
+        writeln!(
+            o,
             "leg {} left the leg range at t = {:.4} s ({:.4} m){}",
             e.leg,
             e.t,
             e.length,
             if a.ignore_leg_range { ", ignored" } else { "" }
-        );
+        )?;
     }
     for f in &doc.figures {
-        println!("wrote {f}");
+        writeln!(o, "wrote {f}")?;
     }
-    Ok(())
+    emit(&o)
 }

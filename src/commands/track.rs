@@ -1,11 +1,12 @@
 //! `legsight track`: the 8 hidden-robot assembly modes followed along a motion (SPEC 2.4).
 
 use crate::args::{Common, parse_legs, parse_path, parse_pose};
-use crate::output::complex;
+use crate::output::{complex, emit};
 use anyhow::{Context, Result};
 use legsight_solver::track::{self, CollisionKind, Destination, MotionPrediction, TrackOptions};
 use num_complex::Complex64;
 use serde::Serialize;
+use std::fmt::Write as _;
 
 /// Arguments of `track`.
 #[derive(Debug, clap::Args)]
@@ -139,11 +140,12 @@ pub fn run(a: &TrackArgs) -> Result<()> {
     let p = track::predict_motion(&robot, legs, &from, &to, kind, &TrackOptions::default())?;
     let doc = document(&p, &a.path);
     if a.common.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
-        return Ok(());
+        return emit(&serde_json::to_string_pretty(&doc)?);
     }
+    let mut o = String::new();
     let tr = &p.track;
-    println!(
+    writeln!(
+        o,
         "legs {} along the {} path: {} steps ({} shortened), {} collision(s), end solve {}",
         tr.legs,
         a.path,
@@ -155,11 +157,12 @@ pub fn run(a: &TrackArgs) -> Result<()> {
         } else {
             "DISAGREES"
         }
-    );
-    println!(
+    )?;
+    writeln!(
+        o,
         "{:>2}  {:<34} {:<34} {:>4} {:<6} {:<12}",
         "#", "t start (m)", "t end (m)", "end", "real", "collision s"
-    );
+    )?;
     for (i, b) in tr.branches.iter().enumerate() {
         let fmt = |t: &[Complex64; 3]| {
             t.iter()
@@ -167,7 +170,8 @@ pub fn run(a: &TrackArgs) -> Result<()> {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!(
+        writeln!(
+            o,
             "{:>2}{} {:<34} {:<34} {:>4} {:<6} {:<12}",
             i + 1,
             if i == p.start_branch { "*" } else { " " },
@@ -186,19 +190,23 @@ pub fn run(a: &TrackArgs) -> Result<()> {
             b.collision_s
                 .map(|s| format!("{s:.6}"))
                 .unwrap_or("-".into())
-        );
+        )?;
     }
     match p.destination {
-        Destination::Goal => println!("* the start pose's branch reaches the desired pose"),
+        Destination::Goal => writeln!(o, "* the start pose's branch reaches the desired pose"),
         Destination::OtherAssemblyMode { pose, .. } => {
-            println!("* the start pose's branch ends in another assembly mode: {pose}")
+            writeln!(
+                o,
+                "* the start pose's branch ends in another assembly mode: {pose}"
+            )
         }
-        Destination::Singularity { s } => println!(
+        Destination::Singularity { s } => writeln!(
+            o,
             "* the start pose's branch meets a Type 2 singularity at s = {s:.6}{}",
             p.collision_time
                 .map(|t| format!(" (t = {:.4} s)", t))
                 .unwrap_or_default()
         ),
-    }
-    Ok(())
+    }?;
+    emit(&o)
 }
