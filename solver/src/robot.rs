@@ -304,9 +304,39 @@ impl Robot {
 #[serde(deny_unknown_fields)]
 pub struct LegEntry {
     /// Base point `[x, y, z]` (m, base frame).
+    #[serde(deserialize_with = "exact")]
     pub base: [f64; 3],
     /// Platform point `[x, y, z]` (m, platform frame).
+    #[serde(deserialize_with = "exact")]
     pub platform: [f64; 3],
+}
+
+// Fixed-size arrays read through `Vec<f64>` with an exact length check: the TOML reader would
+// otherwise drop extra numbers (`leg_range = [0.1, 0.3, 0.5]`) without a word.
+fn to_exact<E: serde::de::Error, const N: usize>(v: Vec<f64>) -> std::result::Result<[f64; N], E> {
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| E::invalid_length(n, &format!("an array of {N} numbers").as_str()))
+}
+
+fn exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<[f64; N], D::Error> {
+    to_exact(Vec::<f64>::deserialize(d)?)
+}
+
+fn opt_exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<Option<[f64; N]>, D::Error> {
+    Option::<Vec<f64>>::deserialize(d)?.map(to_exact).transpose()
+}
+
+fn opt_points<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<Vec<[f64; 3]>>, D::Error> {
+    Option::<Vec<Vec<f64>>>::deserialize(d)?
+        .map(|points| points.into_iter().map(to_exact).collect())
+        .transpose()
 }
 
 /// The robot file format, in TOML or JSON. Exactly one of three forms:
@@ -321,10 +351,13 @@ pub struct RobotFile {
     /// Symmetric parameters.
     pub symmetric: Option<SymmetricParams>,
     /// Base points (array form).
+    #[serde(default, deserialize_with = "opt_points")]
     pub base: Option<Vec<[f64; 3]>>,
     /// Platform points (array form).
+    #[serde(default, deserialize_with = "opt_points")]
     pub platform: Option<Vec<[f64; 3]>>,
     /// Leg range `[min, max]` (m).
+    #[serde(default, deserialize_with = "opt_exact")]
     pub leg_range: Option<[f64; 2]>,
 }
 
@@ -475,6 +508,10 @@ mod tests {
         let err = Robot::new(huge, huge, None).unwrap_err().to_string();
         assert!(err.contains("out of range"), "{err}");
         assert!(Robot::from_str_with_format("legs = 3", None).is_err());
+        let sym = "[symmetric]\nbase_radius = 0.27\nplatform_radius = 0.195\nbase_half_angle_deg = 4.25\nplatform_half_angle_deg = 5.885\n";
+        let extra = format!("leg_range = [0.1, 0.3, 0.5]\n{sym}");
+        let err = Robot::from_str_with_format(&extra, None).unwrap_err().to_string();
+        assert!(err.contains("invalid length 3"), "{err}");
         assert!(Robot::from_str_with_format("{}", None).is_err());
         assert!(Robot::from_str_with_format("{\"base\": [[0,0,0]]}", None).is_err());
     }

@@ -18,7 +18,7 @@ pub struct SelectArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub to: String,
     /// Leg-set sizes to consider, e.g. `3,4,5,6`.
-    #[arg(long, default_value = "3")]
+    #[arg(long, default_value = "3", allow_hyphen_values = true)]
     pub sizes: String,
     /// Path of the assembly-mode test: `servo` (default) or `pose-line`.
     #[arg(long, default_value = "servo")]

@@ -36,7 +36,7 @@ pub struct SimulateArgs {
     #[arg(long = "noise-deg", default_value_t = 0.0, allow_hyphen_values = true)]
     pub noise_deg: f64,
     /// Seed of the noise generator.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
     pub seed: u64,
     /// Joint-rate map: `base` (eq. 5, consistent) or `centre` (eq. 4).
     #[arg(long = "joint-map", default_value = "base")]
