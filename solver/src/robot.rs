@@ -328,7 +328,9 @@ fn exact<'de, D: serde::Deserializer<'de>, const N: usize>(
 fn opt_exact<'de, D: serde::Deserializer<'de>, const N: usize>(
     d: D,
 ) -> std::result::Result<Option<[f64; N]>, D::Error> {
-    Option::<Vec<f64>>::deserialize(d)?.map(to_exact).transpose()
+    Option::<Vec<f64>>::deserialize(d)?
+        .map(to_exact)
+        .transpose()
 }
 
 fn opt_points<'de, D: serde::Deserializer<'de>>(
@@ -510,7 +512,9 @@ mod tests {
         assert!(Robot::from_str_with_format("legs = 3", None).is_err());
         let sym = "[symmetric]\nbase_radius = 0.27\nplatform_radius = 0.195\nbase_half_angle_deg = 4.25\nplatform_half_angle_deg = 5.885\n";
         let extra = format!("leg_range = [0.1, 0.3, 0.5]\n{sym}");
-        let err = Robot::from_str_with_format(&extra, None).unwrap_err().to_string();
+        let err = Robot::from_str_with_format(&extra, None)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("invalid length 3"), "{err}");
         assert!(Robot::from_str_with_format("{}", None).is_err());
         assert!(Robot::from_str_with_format("{\"base\": [[0,0,0]]}", None).is_err());
