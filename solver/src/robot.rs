@@ -11,6 +11,10 @@ use std::path::Path;
 /// triangle counts as collinear (relative to the robot's size squared).
 pub const DEGENERACY_TOLERANCE: f64 = 1e-9;
 
+/// Accepted robot sizes (m, largest distance of an attachment point from the origin): outside
+/// this range the tolerances underflow or the leg norms overflow.
+pub const SIZE_RANGE: (f64, f64) = (1e-6, 1e6);
+
 /// A six-leg Gough-Stewart platform.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
@@ -130,8 +134,8 @@ impl Robot {
 
     /// Checks the description: all coordinates finite, base points pairwise distinct, platform
     /// points pairwise distinct, no collinear platform triangle for any of the 20 leg triples
-    /// (`|(P_b - P_a) x (P_c - P_a)| > tol * L^2`, `L` the robot size), and a leg range with
-    /// `0 <= min < max`, finite.
+    /// (`|(P_b - P_a) x (P_c - P_a)| > tol * L^2`, `L` the robot size, within [`SIZE_RANGE`]),
+    /// and a leg range with `0 <= min < max`, finite.
     pub fn validate(&self) -> Result<()> {
         for (n, v) in self.base.iter().enumerate() {
             if v.iter().any(|c| !c.is_finite()) {
@@ -154,6 +158,12 @@ impl Robot {
             return Err(SolverError::InvalidRobot(
                 "all attachment points are at the origin".into(),
             ));
+        }
+        if !(SIZE_RANGE.0..=SIZE_RANGE.1).contains(&l) {
+            return Err(SolverError::InvalidRobot(format!(
+                "robot size {l:.3e} m is out of range (attachment points {:e} to {:e} m from the origin)",
+                SIZE_RANGE.0, SIZE_RANGE.1
+            )));
         }
         for a in 0..LEG_COUNT {
             for b in a + 1..LEG_COUNT {
@@ -294,9 +304,41 @@ impl Robot {
 #[serde(deny_unknown_fields)]
 pub struct LegEntry {
     /// Base point `[x, y, z]` (m, base frame).
+    #[serde(deserialize_with = "exact")]
     pub base: [f64; 3],
     /// Platform point `[x, y, z]` (m, platform frame).
+    #[serde(deserialize_with = "exact")]
     pub platform: [f64; 3],
+}
+
+// Fixed-size arrays read through `Vec<f64>` with an exact length check: the TOML reader would
+// otherwise drop extra numbers (`leg_range = [0.1, 0.3, 0.5]`) without a word.
+fn to_exact<E: serde::de::Error, const N: usize>(v: Vec<f64>) -> std::result::Result<[f64; N], E> {
+    let n = v.len();
+    v.try_into()
+        .map_err(|_| E::invalid_length(n, &format!("an array of {N} numbers").as_str()))
+}
+
+fn exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<[f64; N], D::Error> {
+    to_exact(Vec::<f64>::deserialize(d)?)
+}
+
+fn opt_exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> std::result::Result<Option<[f64; N]>, D::Error> {
+    Option::<Vec<f64>>::deserialize(d)?
+        .map(to_exact)
+        .transpose()
+}
+
+fn opt_points<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<Vec<[f64; 3]>>, D::Error> {
+    Option::<Vec<Vec<f64>>>::deserialize(d)?
+        .map(|points| points.into_iter().map(to_exact).collect())
+        .transpose()
 }
 
 /// The robot file format, in TOML or JSON. Exactly one of three forms:
@@ -311,10 +353,13 @@ pub struct RobotFile {
     /// Symmetric parameters.
     pub symmetric: Option<SymmetricParams>,
     /// Base points (array form).
+    #[serde(default, deserialize_with = "opt_points")]
     pub base: Option<Vec<[f64; 3]>>,
     /// Platform points (array form).
+    #[serde(default, deserialize_with = "opt_points")]
     pub platform: Option<Vec<[f64; 3]>>,
     /// Leg range `[min, max]` (m).
+    #[serde(default, deserialize_with = "opt_exact")]
     pub leg_range: Option<[f64; 2]>,
 }
 
@@ -461,7 +506,16 @@ mod tests {
         let mut p2 = *Robot::deltalab().platform_points();
         p2[3].x = f64::NAN;
         assert!(Robot::new(base, p2, None).is_err());
+        let huge = base.map(|v| v * 1e300);
+        let err = Robot::new(huge, huge, None).unwrap_err().to_string();
+        assert!(err.contains("out of range"), "{err}");
         assert!(Robot::from_str_with_format("legs = 3", None).is_err());
+        let sym = "[symmetric]\nbase_radius = 0.27\nplatform_radius = 0.195\nbase_half_angle_deg = 4.25\nplatform_half_angle_deg = 5.885\n";
+        let extra = format!("leg_range = [0.1, 0.3, 0.5]\n{sym}");
+        let err = Robot::from_str_with_format(&extra, None)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("invalid length 3"), "{err}");
         assert!(Robot::from_str_with_format("{}", None).is_err());
         assert!(Robot::from_str_with_format("{\"base\": [[0,0,0]]}", None).is_err());
     }
