@@ -184,6 +184,9 @@ fn has_coincident(sols: &[Polished]) -> bool {
 
 /// Snaps a nearly real polished solution onto the reals and re-polishes it there.
 fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
+    if p.t.iter().all(|v| v.im == 0.0) {
+        return (p, true);
+    }
     let size = 1.0 + p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
     let im = p.t.iter().fold(0.0f64, |m, v| m.max(v.im.abs()));
     if im <= REAL_TOLERANCE * size {

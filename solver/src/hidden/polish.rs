@@ -68,12 +68,16 @@ fn norm1(m: &C3) -> f64 {
 pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Polished {
     let mut converged = false;
     let mut last_step = f64::INFINITY;
+    // Jacobian and inverse of the last iterate, reused for `rcond` at the end.
+    let mut last: Option<(C3, C3)> = None;
     for _ in 0..max_iter {
         let f = sys.eval(&t);
         let j = sys.jacobian(&t);
         let Some((inv, _)) = inverse3(&j) else {
+            last = None;
             break;
         };
+        last = Some((j, inv));
         let mut step = 0.0f64;
         let mut nt = t;
         for r in 0..3 {
@@ -86,20 +90,17 @@ pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Pol
         }
         let size = 1.0 + nt.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
         t = nt;
-        if step <= 4.0 * f64::EPSILON * size {
-            converged = true;
-            break;
-        }
-        // A step that stops shrinking at a tiny size is rounding noise: accept.
-        if step <= 1e-12 * size && step >= 0.5 * last_step {
+        // Quadratic convergence: after a step of relative size 1e-10 the error is of the order
+        // of its square, below the rounding level; a step that stops shrinking at a tiny size
+        // is rounding noise.
+        if step <= 1e-10 * size || (step <= 1e-12 * size && step >= 0.5 * last_step) {
             converged = true;
             break;
         }
         last_step = step;
     }
-    let j = sys.jacobian(&t);
-    let rcond = match inverse3(&j) {
-        Some((inv, _)) => 1.0 / (norm1(&j) * norm1(&inv)),
+    let rcond = match last {
+        Some((j, inv)) => 1.0 / (norm1(&j) * norm1(&inv)),
         None => 0.0,
     };
     if !converged && sys.residual(&t) <= 1e-14 {

@@ -211,7 +211,13 @@ mod tests {
             let legs = LegSet::parse(text).unwrap();
             let dirs: Vec<_> = legs.indices().iter().map(|&i| u[i]).collect();
             let fk = solve_redundant(&robot, &legs, &dirs, 1e-9).unwrap();
-            assert!(fk.solutions[0].pose.distance_to(&pose) < 1e-10, "{text}");
+            // With three legs every real assembly mode is consistent; the true pose is one.
+            assert!(
+                fk.solutions
+                    .iter()
+                    .any(|s| s.pose.distance_to(&pose) < 1e-10),
+                "{text}"
+            );
             if legs.len() > 3 {
                 assert_eq!(fk.solutions.len(), 1, "{text}");
             }
