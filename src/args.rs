@@ -1,6 +1,6 @@
 //! Command-line arguments (clap derive) and the parsing of the shared argument types.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Parser, Subcommand};
 use legsight_solver::{LegSet, Pose, Robot};
 use nalgebra::Vector3;
@@ -55,23 +55,5 @@ pub fn parse_pose(text: &str) -> Result<Pose> {
 
 /// Parses `ux,uy,uz;ux,uy,uz;...` into directions (validated later, with the legs they belong to).
 pub fn parse_directions(text: &str) -> Result<Vec<Vector3<f64>>> {
-    text.split(';')
-        .map(|part| {
-            let v: Vec<f64> = part
-                .split(',')
-                .map(|s| {
-                    s.trim().parse::<f64>().with_context(|| {
-                        format!("'{}' is not a number in directions '{text}'", s.trim())
-                    })
-                })
-                .collect::<Result<_>>()?;
-            if v.len() != 3 {
-                anyhow::bail!(
-                    "a direction needs 3 components, got {} in '{part}'",
-                    v.len()
-                );
-            }
-            Ok(Vector3::new(v[0], v[1], v[2]))
-        })
-        .collect()
+    Ok(legsight_solver::legs::parse_directions(text)?)
 }

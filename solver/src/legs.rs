@@ -175,6 +175,43 @@ impl LegTriple {
     }
 }
 
+/// Parses observed leg directions `ux,uy,uz;ux,uy,uz;...` (the `--directions` argument of the
+/// CLI). Only the syntax is checked here: the count and the unit norms are validated later, with
+/// the legs they belong to.
+///
+/// ```
+/// use legsight_solver::legs::parse_directions;
+/// let d = parse_directions("0,0,1; 1,0,0").unwrap();
+/// assert_eq!(d.len(), 2);
+/// assert_eq!(d[1].x, 1.0);
+/// assert!(parse_directions("0,0").is_err());
+/// assert!(parse_directions("0,0,x").is_err());
+/// ```
+pub fn parse_directions(text: &str) -> Result<Vec<nalgebra::Vector3<f64>>> {
+    text.split(';')
+        .map(|part| {
+            let v: Vec<f64> = part
+                .split(',')
+                .map(|s| {
+                    s.trim().parse::<f64>().map_err(|_| {
+                        SolverError::InvalidDirection(format!(
+                            "'{}' is not a number in directions '{text}'",
+                            s.trim()
+                        ))
+                    })
+                })
+                .collect::<Result<_>>()?;
+            if v.len() != 3 {
+                return Err(SolverError::InvalidDirection(format!(
+                    "a direction needs 3 components, got {} in '{part}'",
+                    v.len()
+                )));
+            }
+            Ok(nalgebra::Vector3::new(v[0], v[1], v[2]))
+        })
+        .collect()
+}
+
 impl fmt::Display for LegTriple {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         self.to_set().fmt(f)
