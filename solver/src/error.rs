@@ -37,5 +37,12 @@ pub enum SolverError {
     Output(String),
 }
 
+impl From<std::io::Error> for SolverError {
+    /// An I/O error while writing an output file (see [`crate::atomic_file`]).
+    fn from(e: std::io::Error) -> Self {
+        SolverError::Output(e.to_string())
+    }
+}
+
 /// Shorthand for results of this crate.
 pub type Result<T> = std::result::Result<T, SolverError>;

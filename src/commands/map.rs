@@ -4,6 +4,7 @@ use crate::args::{Common, parse_legs};
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use legsight_solver::Pose;
+use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -92,8 +93,8 @@ pub fn run(a: &MapArgs) -> Result<()> {
     let map = accuracy_map(&robot, &spec, Some(&inc))?;
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
-        let file = std::fs::File::create(path).with_context(|| format!("cannot create {path}"))?;
-        map.write_csv(std::io::BufWriter::new(file))?;
+        // Temporary file renamed on success: Ctrl-C never leaves a partial CSV.
+        write_atomic(path, |w| map.write_csv(w)).with_context(|| format!("cannot write {path}"))?;
     }
     if let Some(path) = &a.png {
         map.draw_position_heatmap(Path::new(path))?;

@@ -1,6 +1,7 @@
 //! Heatmaps with a colour bar and a point overlay.
 
 use super::{FONT_FAMILY, draw_err, is_svg, register_font};
+use crate::atomic_file::with_temp_path;
 use crate::error::{Result, SolverError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -129,15 +130,19 @@ pub fn draw_heatmap(map: &Heatmap, path: &Path) -> Result<()> {
             map.values.len()
         )));
     }
-    if is_svg(path) {
-        let root = SVGBackend::new(path, map.size).into_drawing_area();
-        draw_on(map, &root)?;
-        root.present().map_err(draw_err)
-    } else {
-        let root = BitMapBackend::new(path, map.size).into_drawing_area();
-        draw_on(map, &root)?;
-        root.present().map_err(draw_err)
-    }
+    // Drawn to a temporary file beside `path` (same extension), renamed on success: an
+    // interrupted or failed drawing never leaves a partial picture at `path`.
+    with_temp_path(path, |tmp| {
+        if is_svg(path) {
+            let root = SVGBackend::new(tmp, map.size).into_drawing_area();
+            draw_on(map, &root)?;
+            root.present().map_err(draw_err)
+        } else {
+            let root = BitMapBackend::new(tmp, map.size).into_drawing_area();
+            draw_on(map, &root)?;
+            root.present().map_err(draw_err)
+        }
+    })
 }
 
 fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> Result<()> {

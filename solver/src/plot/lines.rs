@@ -1,6 +1,7 @@
 //! Line plots (time series), optional log `y` axis.
 
 use super::{FONT_FAMILY, draw_err, is_svg, register_font};
+use crate::atomic_file::with_temp_path;
 use crate::error::{Result, SolverError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -100,15 +101,19 @@ impl LinePlot {
 /// ```
 pub fn draw_line_plot(plot: &LinePlot, path: &Path) -> Result<()> {
     register_font()?;
-    if is_svg(path) {
-        let root = SVGBackend::new(path, plot.size).into_drawing_area();
-        draw_on(plot, &root)?;
-        root.present().map_err(draw_err)
-    } else {
-        let root = BitMapBackend::new(path, plot.size).into_drawing_area();
-        draw_on(plot, &root)?;
-        root.present().map_err(draw_err)
-    }
+    // Drawn to a temporary file beside `path` (same extension), renamed on success: an
+    // interrupted or failed drawing never leaves a partial picture at `path`.
+    with_temp_path(path, |tmp| {
+        if is_svg(path) {
+            let root = SVGBackend::new(tmp, plot.size).into_drawing_area();
+            draw_on(plot, &root)?;
+            root.present().map_err(draw_err)
+        } else {
+            let root = BitMapBackend::new(tmp, plot.size).into_drawing_area();
+            draw_on(plot, &root)?;
+            root.present().map_err(draw_err)
+        }
+    })
 }
 
 macro_rules! draw_chart {
