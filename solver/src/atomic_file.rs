@@ -120,7 +120,7 @@ where
 /// file themselves; renames the temporary file to `dest` when `write` returns `Ok` (the file
 /// must exist then), removes it otherwise.
 ///
-/// ```ignore
+/// ```text
 /// // plotters
 /// with_temp_path(path, |tmp| {
 ///     let root = BitMapBackend::new(tmp, size).into_drawing_area();

@@ -45,6 +45,9 @@ impl SymmetricParams {
     };
 }
 
+/// Largest robot file read (bytes).
+pub const MAX_ROBOT_FILE_BYTES: u64 = 1 << 20;
+
 /// DeltaLab leg range `[0.345, 0.485]` m.
 pub const DELTALAB_LEG_RANGE: (f64, f64) = (0.345, 0.485);
 
@@ -264,9 +267,23 @@ impl Robot {
 
     /// Reads a robot file (TOML, or JSON when the extension is `.json` or the text is a JSON object).
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        use std::io::Read as _;
+        let cannot = |e: std::io::Error| {
             SolverError::InvalidRobot(format!("cannot read robot file {}: {e}", path.display()))
-        })?;
+        };
+        // Bounded read: a robot file is about 1 kB; `--robot /dev/zero` must not eat the memory.
+        let mut text = String::new();
+        std::fs::File::open(path)
+            .map_err(cannot)?
+            .take(MAX_ROBOT_FILE_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(cannot)?;
+        if text.len() as u64 > MAX_ROBOT_FILE_BYTES {
+            return Err(SolverError::InvalidRobot(format!(
+                "robot file {} is larger than {MAX_ROBOT_FILE_BYTES} bytes",
+                path.display()
+            )));
+        }
         let hint = path.extension().and_then(|e| e.to_str()).map(|e| {
             if e.eq_ignore_ascii_case("json") {
                 "json"
@@ -464,5 +481,16 @@ mod tests {
         assert!(Robot::from_str_with_format("legs = 3", None).is_err());
         assert!(Robot::from_str_with_format("{}", None).is_err());
         assert!(Robot::from_str_with_format("{\"base\": [[0,0,0]]}", None).is_err());
+    }
+
+    #[test]
+    fn robot_files_are_read_bounded() {
+        // An endless "file" is refused after MAX_ROBOT_FILE_BYTES, not read to exhaustion.
+        if Path::new("/dev/zero").exists() {
+            let e = Robot::from_file(Path::new("/dev/zero")).unwrap_err();
+            assert!(e.to_string().contains("larger than"), "{e}");
+        }
+        let e = Robot::from_file(Path::new("/nonexistent/robot.toml")).unwrap_err();
+        assert!(e.to_string().contains("cannot read robot file"), "{e}");
     }
 }
