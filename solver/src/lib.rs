@@ -18,12 +18,11 @@
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
 //! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font;
-//! - [`track`]: the 8 assembly modes followed along a path of observations;
-//! - [`servo`]: the visual-servo simulator (control law of eqs. 8-13 on the real robot);
-//! - [`select`]: leg-set selection for a motion (Section IV.B).
+//! - [`atomic_file`]: output files written to a temporary file and renamed on success.
 #![deny(missing_docs)]
 
 pub mod accuracy;
+pub mod atomic_file;
 pub mod batch;
 pub mod companion;
 pub mod error;

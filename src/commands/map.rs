@@ -5,6 +5,7 @@ use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use legsight_solver::Pose;
+use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -110,8 +111,8 @@ pub fn run(a: &MapArgs) -> Result<()> {
     let map = accuracy_map(&robot, &spec, Some(&inc))?;
     bar.finish_and_clear();
     if let Some(path) = &a.csv {
-        let file = std::fs::File::create(path).with_context(|| format!("cannot create {path}"))?;
-        map.write_csv(std::io::BufWriter::new(file))?;
+        // Temporary file renamed on success: Ctrl-C never leaves a partial CSV.
+        write_atomic(path, |w| map.write_csv(w)).with_context(|| format!("cannot write {path}"))?;
     }
     if let Some(path) = &a.png {
         map.draw_position_heatmap(Path::new(path))
