@@ -3,9 +3,10 @@
 //! style figures in `--out DIR`, and a short printed summary to check against the paper.
 
 use crate::args::Common;
-use crate::commands::{fk, select as select_cmd};
+use crate::commands::{fk, select as select_cmd, simulate as simulate_cmd};
 use crate::output::emit;
 use anyhow::{Context, Result};
+use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::map::{MapSpec, accuracy_map};
 use legsight_solver::plot::servo::write_figures;
 use legsight_solver::select::{self, SelectOptions};
@@ -13,7 +14,7 @@ use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
 use legsight_solver::track::PathKind;
 use legsight_solver::{LegSet, Pose, Robot, hidden};
 use std::fmt::Write as _;
-use std::io::BufWriter;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -38,9 +39,13 @@ fn goal_2() -> Pose {
     Pose::from_position(0.0, -0.06, 0.4)
 }
 
+/// Writes `text` to `dir/name` atomically.
 fn write_text(dir: &Path, name: &str, text: &str) -> Result<PathBuf> {
     let path = dir.join(name);
-    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    write_atomic(&path, |w| -> Result<()> {
+        Ok(w.write_all(text.as_bytes())?)
+    })
+    .with_context(|| format!("cannot write {}", path.display()))?;
     Ok(path)
 }
 
@@ -64,10 +69,7 @@ fn run_sim(
         ..SimOptions::default()
     };
     let sim = simulate(robot, &legs, &start(), to, &options)?;
-    let csv = dir.join(format!("{name}.csv"));
-    let f =
-        std::fs::File::create(&csv).with_context(|| format!("cannot create {}", csv.display()))?;
-    sim.write_csv(BufWriter::new(f))?;
+    simulate_cmd::write_csv(&sim, &dir.join(format!("{name}.csv")))?;
     write_figures(&sim, &dir.join(format!("{name}.png")))?;
     Ok(sim)
 }
@@ -221,9 +223,8 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         let map = accuracy_map(&robot, &spec, None)?;
         let stem = format!("fig4-{}", legs.replace(',', ""));
         let csv = dir.join(format!("{stem}.csv"));
-        let f = std::fs::File::create(&csv)
-            .with_context(|| format!("cannot create {}", csv.display()))?;
-        map.write_csv(BufWriter::new(f))?;
+        write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
+            .with_context(|| format!("cannot write {}", csv.display()))?;
         map.draw_position_heatmap(&dir.join(format!("{stem}.png")))?;
     }
     let _ = writeln!(

@@ -4,11 +4,11 @@
 use crate::args::{Common, check_output_path, parse_legs, parse_pose};
 use crate::output::emit;
 use anyhow::{Context, Result};
+use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::plot::servo::{figure_paths, write_figures};
 use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::io::BufWriter;
 use std::path::Path;
 
 /// Arguments of `simulate`.
@@ -79,11 +79,10 @@ struct SimJson {
     figures: Vec<String>,
 }
 
-fn write_csv(sim: &Simulation, path: &Path) -> Result<()> {
-    let f =
-        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    sim.write_csv(BufWriter::new(f))?;
-    Ok(())
+/// Writes the time series atomically (temporary file beside `path`, renamed on success).
+pub fn write_csv(sim: &Simulation, path: &Path) -> Result<()> {
+    write_atomic(path, |w| -> Result<()> { Ok(sim.write_csv(w)?) })
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// Runs `simulate`.

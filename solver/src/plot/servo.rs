@@ -5,6 +5,7 @@
 //! from one prefix.
 
 use super::{FONT_FAMILY, LinePlot, Series, draw_err, draw_line_plot, is_svg, register_font};
+use crate::atomic_file::with_temp_path;
 use crate::error::Result;
 use crate::servo::Simulation;
 use plotters::coord::Shift;
@@ -71,15 +72,18 @@ pub fn pose_error_figure(sim: &Simulation, path: &Path) -> Result<()> {
 pub fn trajectory_figure(sim: &Simulation, path: &Path) -> Result<()> {
     register_font()?;
     let size = (640, 560);
-    if is_svg(path) {
-        let root = SVGBackend::new(path, size).into_drawing_area();
-        draw_trajectory(sim, &root)?;
-        root.present().map_err(draw_err)
-    } else {
-        let root = BitMapBackend::new(path, size).into_drawing_area();
-        draw_trajectory(sim, &root)?;
-        root.present().map_err(draw_err)
-    }
+    // Drawn to a temporary file beside `path`, renamed on success (see `atomic_file`).
+    with_temp_path(path, |tmp| {
+        if is_svg(path) {
+            let root = SVGBackend::new(tmp, size).into_drawing_area();
+            draw_trajectory(sim, &root)?;
+            root.present().map_err(draw_err)
+        } else {
+            let root = BitMapBackend::new(tmp, size).into_drawing_area();
+            draw_trajectory(sim, &root)?;
+            root.present().map_err(draw_err)
+        }
+    })
 }
 
 fn draw_trajectory<DB: DrawingBackend>(
