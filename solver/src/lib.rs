@@ -40,6 +40,9 @@ pub mod servo;
 pub mod singularity;
 pub mod track;
 
+#[cfg(test)]
+mod testutil;
+
 pub use error::{Result, SolverError};
 pub use legs::{LegSet, LegTriple};
 pub use pose::Pose;

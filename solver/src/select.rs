@@ -361,35 +361,8 @@ pub fn select(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{UnitQuaternion, Vector3};
 
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-        }
-        fn range(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.next()
-        }
-        fn pose(&mut self) -> Pose {
-            Pose::new(
-                Vector3::new(
-                    self.range(-0.06, 0.06),
-                    self.range(-0.06, 0.06),
-                    self.range(0.33, 0.42),
-                ),
-                UnitQuaternion::from_euler_angles(
-                    self.range(-0.15, 0.15),
-                    self.range(-0.15, 0.15),
-                    self.range(-0.2, 0.2),
-                ),
-            )
-        }
-    }
+    use crate::testutil::Lcg;
 
     #[test]
     fn section_v_first_motion() {
@@ -470,7 +443,8 @@ mod tests {
         };
         let (mut checked, mut singular, mut elsewhere) = (0, 0, 0);
         for _ in 0..4 {
-            let (from, to) = (g.pose(), g.pose());
+            let mut pose = || g.pose_within(0.06, (0.33, 0.42), 0.15, 0.2);
+            let (from, to) = (pose(), pose());
             let options = SelectOptions {
                 simulate: Some(sim),
                 ..SelectOptions::default()

@@ -404,32 +404,11 @@ fn finish(
 mod tests {
     use super::*;
     use crate::legs::LegSet;
-    use nalgebra::UnitQuaternion;
 
-    /// A small deterministic generator for reproducible random instances.
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-        }
-        fn range(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.next()
-        }
-    }
+    use crate::testutil::Lcg;
 
     fn random_pose(g: &mut Lcg) -> Pose {
-        Pose::new(
-            Vector3::new(g.range(-0.1, 0.1), g.range(-0.1, 0.1), g.range(0.25, 0.45)),
-            UnitQuaternion::from_euler_angles(
-                g.range(-0.35, 0.35),
-                g.range(-0.35, 0.35),
-                g.range(-0.5, 0.5),
-            ),
-        )
+        g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5)
     }
 
     #[test]

@@ -1,36 +1,8 @@
 use super::*;
 use crate::kinematics::inverse;
 use crate::legs::LegSet;
-use nalgebra::{UnitQuaternion, Vector3};
 
-/// A small deterministic generator for reproducible random instances.
-pub(crate) struct Lcg(pub u64);
-impl Lcg {
-    pub fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-    pub fn pose(&mut self) -> Pose {
-        Pose::new(
-            Vector3::new(
-                self.range(-0.1, 0.1),
-                self.range(-0.1, 0.1),
-                self.range(0.28, 0.45),
-            ),
-            UnitQuaternion::from_euler_angles(
-                self.range(-0.25, 0.25),
-                self.range(-0.25, 0.25),
-                self.range(-0.35, 0.35),
-            ),
-        )
-    }
-}
+pub(crate) use crate::testutil::Lcg;
 
 fn triple(l: [i64; 3]) -> LegTriple {
     LegTriple::from_one_based(l).unwrap()
