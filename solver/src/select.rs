@@ -163,8 +163,6 @@ pub fn assess(
     let goal_accuracy = accuracy(robot, legs, to, options.phi).ok();
     let (feasible, reason, n_real, samples, end_pose) = match legs.as_triple() {
         Some(triple) => {
-            let n0 = hidden::solve_at_pose(robot, triple, from)?.n_real();
-            let n1 = hidden::solve_at_pose(robot, triple, to)?.n_real();
             let prediction = predict_motion(
                 robot,
                 triple,
@@ -205,6 +203,14 @@ pub fn assess(
                 }
             };
             let end_pose = prediction.as_ref().ok().and_then(|p| p.end_pose);
+            // Step 1: the forward model at both ends (the tracker solved it already).
+            let (n0, n1) = match &prediction {
+                Ok(p) => (p.track.start.n_real(), p.track.end.n_real()),
+                Err(_) => (
+                    hidden::solve_at_pose(robot, triple, from)?.n_real(),
+                    hidden::solve_at_pose(robot, triple, to)?.n_real(),
+                ),
+            };
             (feasible, reason, (n0, n1), poses, end_pose)
         }
         None => {
