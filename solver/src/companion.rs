@@ -121,12 +121,12 @@ pub fn roots_into(coeffs: &[f64], out: &mut [Complex64]) -> Result<usize, Compan
     roots_impl(coeffs, out, true)
 }
 
-/// Root finder with optional Newton polishing (exposed to the tests to measure its effect).
-fn roots_impl(
+/// Checks coefficients (ascending) for a root finder writing into a buffer of `out_len` roots,
+/// and returns the degree `n` and the number `nz` of exact zero roots (`c[0] = ... = c[nz-1] = 0`).
+pub(crate) fn check_coefficients(
     coeffs: &[f64],
-    out: &mut [Complex64],
-    polish: bool,
-) -> Result<usize, CompanionError> {
+    out_len: usize,
+) -> Result<(usize, usize), CompanionError> {
     if coeffs.is_empty() {
         return Err(CompanionError::Empty);
     }
@@ -143,14 +143,24 @@ fn roots_impl(
             max: MAX_DEGREE,
         });
     }
-    if out.len() < n {
+    if out_len < n {
         return Err(CompanionError::BufferTooSmall {
             needed: n,
-            got: out.len(),
+            got: out_len,
         });
     }
-    // Split off exact zero roots: c[0] = ... = c[nz-1] = 0.
     let nz = coeffs.iter().take_while(|&&c| c == 0.0).count();
+    Ok((n, nz))
+}
+
+/// Root finder with optional Newton polishing (exposed to the tests to measure its effect).
+fn roots_impl(
+    coeffs: &[f64],
+    out: &mut [Complex64],
+    polish: bool,
+) -> Result<usize, CompanionError> {
+    let (n, nz) = check_coefficients(coeffs, out.len())?;
+    // Split off exact zero roots: c[0] = ... = c[nz-1] = 0.
     let b = &coeffs[nz..];
     let d = n - nz;
     for z in out[d..n].iter_mut() {
@@ -665,7 +675,7 @@ fn newton_complex(b: &[f64], z: Complex64) -> Option<Complex64> {
 /// Guarded Newton steps (`STEPS` per root) on the polynomial `b` (ascending, degree
 /// `roots.len()`); each root moves by at most a quarter of its distance to the nearest other
 /// root. Real roots stay real; conjugate pairs stay exact conjugates.
-fn polish_roots(b: &[f64], roots: &mut [Complex64]) {
+pub(crate) fn polish_roots(b: &[f64], roots: &mut [Complex64]) {
     const STEPS: usize = 2;
     let d = roots.len();
     // Squared move budget per root.

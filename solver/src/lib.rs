@@ -9,7 +9,8 @@
 //! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files;
 //! - [`pose`]: positions and unit quaternions;
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
-//! - [`poly`], [`companion`]: small polynomials and their roots by a companion eigensolver;
+//! - [`poly`], [`laguerre`], [`companion`]: small polynomials and their roots, by Laguerre's
+//!   method with deflation (fast) and by a companion eigensolver (robust fallback);
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
 //! - [`rigid`]: rigid fits of platform points;
 //! - [`batch`]: the JSON-lines batch input format;
@@ -28,6 +29,7 @@ pub mod companion;
 pub mod error;
 pub mod hidden;
 pub mod kinematics;
+pub mod laguerre;
 pub mod legs;
 pub mod map;
 pub mod plot;

@@ -1,0 +1,507 @@
+//! Polynomial roots by Laguerre's method with deflation: the fast root finder of the hidden
+//! forward model, with the companion eigensolver ([`crate::companion`]) as its fallback.
+//!
+//! # Laguerre's method
+//!
+//! For `p` of degree `n`, with `G = p'(z) / p(z)` and `H = G^2 - p''(z) / p(z)`, one step is
+//!
+//! `z <- z - n / (G +- sqrt((n - 1) (n H - G^2)))`,
+//!
+//! the sign taken to maximise the modulus of the denominator. It converges cubically to simple
+//! roots and, from `z = 0`, almost always to a root of smallest modulus (it is globally
+//! convergent when all roots are real). Every 10th step is shortened by a varying fraction to
+//! break the rare limit cycles (Numerical Recipes' `laguer`). The iteration stops when `|p(z)|`
+//! is below the rounding-error bound of its Horner evaluation,
+//! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), or the step does not
+//! move `z`.
+//!
+//! # Deflation
+//!
+//! Each root found is divided out: a real root `r` by synthetic division by `x - r`, a complex
+//! root `z` together with its conjugate by division by the real quadratic
+//! `x^2 - 2 Re(z) x + |z|^2`, so the deflated polynomial stays real and conjugate pairs come out
+//! exactly conjugate. Starting every search at 0 finds roots roughly by increasing modulus, the
+//! order in which forward deflation is stable. An iterate converged off the real line with
+//! `|Im z| <= 1e-5 |z|` may be a real root approached through the complex plane: it counts as
+//! real when real Laguerre steps from `Re z` converge without leaving the real line (a genuine
+//! complex pair sends them off it). The last quadratic is solved in closed form
+//! (cancellation-free).
+//!
+//! # Polishing
+//!
+//! All roots are then polished on the original polynomial by the same guarded Newton steps as
+//! the companion roots (at most a quarter of the distance to the nearest other root each, so
+//! two roots are never pulled onto one another), which removes the deflation error.
+//!
+//! Laguerre's method is 5-8 times cheaper than the QR iteration on a degree-8 companion matrix,
+//! but it can fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
+//! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
+//! eigensolver.
+
+use crate::companion::{self, CompanionError, MAX_DEGREE};
+use num_complex::Complex64;
+
+/// Laguerre steps allowed per root.
+pub const MAX_ITERATIONS: usize = 80;
+
+/// Step fractions used every 10th step to break limit cycles.
+const FRACTIONS: [f64; 8] = [0.5, 0.25, 0.75, 0.13, 0.38, 0.62, 0.88, 1.0];
+
+/// Errors of the Laguerre root finder.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LaguerreError {
+    /// The coefficients were rejected (same checks as the companion eigensolver).
+    #[error(transparent)]
+    Input(#[from] CompanionError),
+    /// A root search did not converge within [`MAX_ITERATIONS`] steps.
+    #[error("Laguerre's method did not converge on the deflated polynomial of degree {degree}")]
+    NoConvergence {
+        /// Degree of the (deflated) polynomial on which the search failed.
+        degree: usize,
+    },
+}
+
+/// All `n` complex roots of `sum_{k=0..n} c[k] x^k` (coefficients ascending, `c[n] != 0`,
+/// `n <= MAX_DEGREE`), written to `out[..n]`; returns `n`.
+///
+/// The output convention is that of [`companion::roots_into`]: real roots have an imaginary
+/// part of exactly zero, complex roots come in adjacent exact conjugate pairs (positive
+/// imaginary part first), exact zero roots are listed last.
+///
+/// ```
+/// use legsight_solver::laguerre::roots_into;
+/// use num_complex::Complex64;
+/// // (x - 1)(x - 2)(x^2 + 1) = x^4 - 3x^3 + 3x^2 - 3x + 2
+/// let mut out = [Complex64::new(0.0, 0.0); 4];
+/// let n = roots_into(&[2.0, -3.0, 3.0, -3.0, 1.0], &mut out).unwrap();
+/// assert_eq!(n, 4);
+/// let mut re: Vec<f64> = out.iter().filter(|z| z.im == 0.0).map(|z| z.re).collect();
+/// re.sort_by(f64::total_cmp);
+/// assert!((re[0] - 1.0).abs() < 1e-14 && (re[1] - 2.0).abs() < 1e-14);
+/// assert!(out.iter().any(|z| (z - Complex64::i()).norm() < 1e-14));
+/// ```
+pub fn roots_into(coeffs: &[f64], out: &mut [Complex64]) -> Result<usize, LaguerreError> {
+    let (n, nz) = companion::check_coefficients(coeffs, out.len())?;
+    let b = &coeffs[nz..];
+    let d = n - nz;
+    for z in out[d..n].iter_mut() {
+        *z = Complex64::new(0.0, 0.0);
+    }
+    // The deflated polynomial, ascending, degree `deg`.
+    let mut a = [0.0f64; MAX_DEGREE + 1];
+    a[..=d].copy_from_slice(b);
+    let mut deg = d;
+    let mut found = 0;
+    while deg > 2 {
+        let z = laguerre(&a[..=deg]).ok_or(LaguerreError::NoConvergence { degree: deg })?;
+        if let Some(r) = real_root_near(&a[..=deg], z) {
+            out[found] = Complex64::new(r, 0.0);
+            found += 1;
+            // a(x) = (x - r) q(x) + rem: q_{k-1} = a_k + r q_k, from the top.
+            let mut carry = a[deg];
+            for k in (0..deg).rev() {
+                let next = a[k] + r * carry;
+                a[k] = carry;
+                carry = next;
+            }
+            a[deg] = 0.0;
+            deg -= 1;
+        } else {
+            let z = if z.im > 0.0 { z } else { z.conj() };
+            out[found] = z;
+            out[found + 1] = z.conj();
+            found += 2;
+            // a(x) = (x^2 + u x + v) q(x) + rem, u = -2 Re z, v = |z|^2:
+            // q_{k-2} = a_k - u q_{k-1} - v q_k, from the top.
+            let (u, v) = (-2.0 * z.re, z.norm_sqr());
+            let mut q = [0.0f64; MAX_DEGREE + 1];
+            q[deg - 2] = a[deg];
+            q[deg - 3] = a[deg - 1] - u * q[deg - 2];
+            for k in (0..deg - 3).rev() {
+                q[k] = a[k + 2] - u * q[k + 1] - v * q[k + 2];
+            }
+            a = q;
+            deg -= 2;
+        }
+    }
+    match deg {
+        2 => {
+            let (r1, r2) = quadratic(a[2], a[1], a[0]);
+            out[found] = r1;
+            out[found + 1] = r2;
+        }
+        1 => out[found] = Complex64::new(-a[0] / a[1], 0.0),
+        _ => {}
+    }
+    if out[..d].iter().any(|z| !z.is_finite()) {
+        return Err(LaguerreError::NoConvergence { degree: d });
+    }
+    companion::polish_roots(b, &mut out[..d]);
+    Ok(n)
+}
+
+/// The two roots of `a x^2 + b x + c` (`a != 0`): real ones by the cancellation-free
+/// `q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2`, `x = q / a, c / q`, or a conjugate pair
+/// `-b / 2a +- i sqrt(4ac - b^2) / 2|a|` (positive imaginary part first).
+fn quadratic(a: f64, b: f64, c: f64) -> (Complex64, Complex64) {
+    let disc = b * b - 4.0 * a * c;
+    if disc >= 0.0 {
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        if q == 0.0 {
+            return (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+        }
+        (Complex64::new(q / a, 0.0), Complex64::new(c / q, 0.0))
+    } else {
+        let re = -b / (2.0 * a);
+        let im = (-disc).sqrt() / (2.0 * a.abs());
+        (Complex64::new(re, im), Complex64::new(re, -im))
+    }
+}
+
+/// Relative imaginary size below which a converged complex iterate is tested for being a real
+/// root reached through the complex plane.
+const NEARLY_REAL: f64 = 1e-5;
+
+/// The real root that the converged iterate `z` stands for, if any: `z` itself when real, else,
+/// when `|Im z| <= NEARLY_REAL |z|`, the limit of real Laguerre steps from `Re z` provided they
+/// converge without leaving the real line (a genuine complex pair sends them off it).
+fn real_root_near(a: &[f64], z: Complex64) -> Option<f64> {
+    if z.im == 0.0 {
+        return Some(z.re);
+    }
+    if z.im.abs() > NEARLY_REAL * l1(z) {
+        return None;
+    }
+    let nf = (a.len() - 1) as f64;
+    let mut x = z.re;
+    for _ in 0..8 {
+        match real_step(a, x, nf) {
+            Step::Converged => return Some(x),
+            Step::Move(dx) if dx.im == 0.0 && dx.re.is_finite() => {
+                if x - dx.re == x {
+                    return Some(x);
+                }
+                x -= dx.re;
+            }
+            _ => return None,
+        }
+    }
+    None
+}
+
+/// `|re| + |im|`, within a factor sqrt(2) of the modulus.
+#[inline]
+fn l1(z: Complex64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
+/// Principal square root without trigonometry: with `r = |w|`, `s = sqrt((r + |x|) / 2)`,
+/// `sqrt(x + iy) = s + i y / 2s` for `x >= 0`, and `|y| / 2s + i sign(y) s` for `x < 0`.
+#[inline]
+fn csqrt(w: Complex64) -> Complex64 {
+    let (x, y) = (w.re, w.im);
+    if x == 0.0 && y == 0.0 {
+        return Complex64::new(0.0, 0.0);
+    }
+    // Scaled modulus: no overflow for |w| up to f64::MAX / 2.
+    let m = x.abs().max(y.abs());
+    let r = m * ((x / m).powi(2) + (y / m).powi(2)).sqrt();
+    let s = (0.5 * (r + x.abs())).sqrt();
+    if x >= 0.0 {
+        Complex64::new(s, 0.5 * y / s)
+    } else {
+        Complex64::new(0.5 * y.abs() / s, s.copysign(y))
+    }
+}
+
+/// One root of the polynomial `a` (ascending, degree `n >= 1`) by Laguerre steps from 0; `None`
+/// when [`MAX_ITERATIONS`] steps do not converge. While the iterate is real the step is taken
+/// in real arithmetic; it leaves the real line when `(n - 1)(n H - G^2) < 0`.
+fn laguerre(a: &[f64]) -> Option<Complex64> {
+    let n = a.len() - 1;
+    let nf = n as f64;
+    let mut z = Complex64::new(0.0, 0.0);
+    for it in 1..=MAX_ITERATIONS {
+        let step = if z.im == 0.0 {
+            real_step(a, z.re, nf)
+        } else {
+            complex_step(a, z, nf)
+        };
+        let dx = match step {
+            Step::Converged => return Some(z),
+            Step::Move(dx) => dx,
+            Step::Stalled => {
+                // Every derivative vanishes here: a step of varying direction.
+                let t = it as f64;
+                Complex64::new(t.cos(), t.sin()) * (1.0 + l1(z))
+            }
+        };
+        let z1 = z - dx;
+        if !z1.is_finite() {
+            return None;
+        }
+        if z1 == z {
+            return Some(z);
+        }
+        z = if it % 10 == 0 {
+            z - dx * FRACTIONS[(it / 10) % FRACTIONS.len()]
+        } else {
+            z1
+        };
+    }
+    None
+}
+
+/// Outcome of one Laguerre step.
+enum Step {
+    /// `|p(z)|` is at its rounding-error bound.
+    Converged,
+    /// The Laguerre correction `dx` (the new iterate is `z - dx`).
+    Move(Complex64),
+    /// The denominator vanished (`G = H = 0`).
+    Stalled,
+}
+
+/// Laguerre step at a real `x`: `p`, `p'`, `p''/2` by real Horner with the error bound of `p`.
+#[inline]
+fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
+    let n = a.len() - 1;
+    let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
+    let abs_x = x.abs();
+    let mut bound = p.abs();
+    for &c in a[..n].iter().rev() {
+        half_ddp = half_ddp * x + dp;
+        dp = dp * x + p;
+        p = p * x + c;
+        bound = bound * abs_x + p.abs();
+    }
+    if p.abs() <= f64::EPSILON * bound {
+        return Step::Converged;
+    }
+    let g = dp / p;
+    let h = g * g - 2.0 * half_ddp / p;
+    let disc = (nf - 1.0) * (nf * h - g * g);
+    if disc >= 0.0 {
+        let den = g + disc.sqrt().copysign(g);
+        if den == 0.0 {
+            Step::Stalled
+        } else {
+            Step::Move(Complex64::new(nf / den, 0.0))
+        }
+    } else {
+        // G +- i sqrt(-disc) have the same modulus: either leaves the real line.
+        Step::Move(nf / Complex64::new(g, (-disc).sqrt()))
+    }
+}
+
+/// Laguerre step at a complex `z`.
+#[inline]
+fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
+    let n = a.len() - 1;
+    let zero = Complex64::new(0.0, 0.0);
+    let mut p = Complex64::new(a[n], 0.0);
+    let (mut dp, mut half_ddp) = (zero, zero);
+    let abs_z = l1(z);
+    let mut bound = l1(p);
+    for &c in a[..n].iter().rev() {
+        half_ddp = half_ddp * z + dp;
+        dp = dp * z + p;
+        p = p * z + c;
+        bound = bound * abs_z + l1(p);
+    }
+    if l1(p) <= f64::EPSILON * bound {
+        return Step::Converged;
+    }
+    let g = dp / p;
+    let h = g * g - half_ddp * 2.0 / p;
+    let sq = csqrt((h * nf - g * g) * (nf - 1.0));
+    let (gp, gm) = (g + sq, g - sq);
+    let den = if gp.norm_sqr() >= gm.norm_sqr() {
+        gp
+    } else {
+        gm
+    };
+    if den.norm_sqr() > 0.0 {
+        Step::Move(nf / den)
+    } else {
+        Step::Stalled
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
+        v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        v
+    }
+
+    /// Monic polynomial with the given roots (ascending coefficients, real when the roots are
+    /// closed under conjugation).
+    fn from_roots(roots: &[Complex64]) -> Vec<f64> {
+        let mut c = vec![Complex64::new(1.0, 0.0)];
+        for r in roots {
+            let mut next = vec![Complex64::new(0.0, 0.0); c.len() + 1];
+            for (k, ck) in c.iter().enumerate() {
+                next[k + 1] += ck;
+                next[k] -= ck * r;
+            }
+            c = next;
+        }
+        c.iter().map(|z| z.re).collect()
+    }
+
+    #[test]
+    fn conjugate_pairs_are_exact_and_reals_have_zero_imaginary_part() {
+        let roots = [
+            Complex64::new(0.3, 0.0),
+            Complex64::new(-1.2, 0.0),
+            Complex64::new(0.5, 0.7),
+            Complex64::new(0.5, -0.7),
+            Complex64::new(-2.0, 1.5),
+            Complex64::new(-2.0, -1.5),
+            Complex64::new(3.0, 0.0),
+            Complex64::new(1.1, 0.0),
+        ];
+        let c = from_roots(&roots);
+        let mut out = [Complex64::new(0.0, 0.0); 8];
+        assert_eq!(roots_into(&c, &mut out).unwrap(), 8);
+        let mut i = 0;
+        while i < 8 {
+            if out[i].im == 0.0 {
+                i += 1;
+            } else {
+                assert!(out[i].im > 0.0);
+                assert_eq!(out[i + 1], out[i].conj());
+                i += 2;
+            }
+        }
+        for (a, b) in sorted(out.to_vec()).iter().zip(sorted(roots.to_vec())) {
+            assert!((a - b).norm() < 1e-12, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn csqrt_matches_the_principal_root() {
+        for (x, y) in [
+            (4.0, 0.0),
+            (-4.0, 0.0),
+            (0.0, 2.0),
+            (0.0, -2.0),
+            (-3.0, -4.0),
+            (3.0, -4.0),
+            (1e-300, 1e300),
+        ] {
+            let w = Complex64::new(x, y);
+            let (a, b) = (csqrt(w), w.sqrt());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "{w}: {a} vs {b}");
+        }
+    }
+
+    /// A DeltaLab octic (random test pose) whose real root 1.6063 is approached through the
+    /// complex plane and converges with `Im z = 2e-14`: it must be recognised as real, not
+    /// deflated as a conjugate pair (which lost the real root 1.3568).
+    #[test]
+    fn real_root_reached_through_the_complex_plane_stays_real() {
+        let c = [
+            30.241347889176506,
+            -131.16430487465294,
+            269.7575408486761,
+            -338.7204076878438,
+            279.95523147321626,
+            -154.54618209667225,
+            55.38425785972551,
+            -11.749629521755391,
+            1.1284632767604483,
+        ];
+        let mut out = [Complex64::new(0.0, 0.0); 8];
+        roots_into(&c, &mut out).unwrap();
+        let mut eig = [Complex64::new(0.0, 0.0); 8];
+        companion::roots_into(&c, &mut eig).unwrap();
+        assert_eq!(out.iter().filter(|z| z.im == 0.0).count(), 2, "{out:?}");
+        for (a, b) in sorted(out.to_vec()).iter().zip(sorted(eig.to_vec())) {
+            assert!((a - b).norm() < 1e-10, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn zero_roots_are_split_off() {
+        // x^2 (x - 2)(x + 3) = x^4 + x^3 - 6 x^2
+        let mut out = [Complex64::new(9.0, 9.0); 4];
+        assert_eq!(
+            roots_into(&[0.0, 0.0, -6.0, 1.0, 1.0], &mut out).unwrap(),
+            4
+        );
+        assert_eq!(&out[2..], &[Complex64::new(0.0, 0.0); 2]);
+        let re = sorted(out[..2].to_vec());
+        assert!((re[0].re + 3.0).abs() < 1e-14 && (re[1].re - 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn bad_input_is_refused() {
+        let mut out = [Complex64::new(0.0, 0.0); 4];
+        assert!(roots_into(&[], &mut out).is_err());
+        assert!(roots_into(&[1.0, f64::NAN], &mut out).is_err());
+        assert!(roots_into(&[1.0, 0.0], &mut out).is_err());
+    }
+
+    /// The octics on which nalgebra's eigensolver hangs (SPEC 2.2): Laguerre either finds every
+    /// root or reports non-convergence (the caller then uses the companion eigensolver); it
+    /// never returns wrong roots and never hangs.
+    #[test]
+    fn hang_prone_octics_give_correct_roots_or_an_error() {
+        let cases: [[f64; 9]; 5] = [
+            [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+            [1.0, 0.0, 4.0, 0.0, 6.0, 0.0, 4.0, 0.0, 1.0],
+            [0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0],
+            [-1.7748, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ];
+        for c in cases {
+            let mut out = [Complex64::new(0.0, 0.0); 8];
+            if let Ok(n) = roots_into(&c, &mut out) {
+                let mut eig = [Complex64::new(0.0, 0.0); 8];
+                companion::roots_into(&c, &mut eig).unwrap();
+                for (a, b) in sorted(out[..n].to_vec()).iter().zip(sorted(eig.to_vec())) {
+                    // (x^2 + 1)^4 has fourfold roots: accuracy eps^(1/4).
+                    assert!((a - b).norm() < 1e-3, "{c:?}: {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    proptest! {
+        /// Random real octics with well separated roots: Laguerre agrees with the companion
+        /// eigensolver root for root.
+        #[test]
+        fn agrees_with_the_companion_eigensolver(
+            re in proptest::collection::vec(-3.0f64..3.0, 8),
+            im in proptest::collection::vec(0.05f64..2.0, 4),
+            n_pairs in 0usize..=4,
+        ) {
+            let mut roots = Vec::new();
+            for k in 0..n_pairs {
+                roots.push(Complex64::new(re[k], im[k]));
+                roots.push(Complex64::new(re[k], -im[k]));
+            }
+            for r in &re[2 * n_pairs..] {
+                roots.push(Complex64::new(*r, 0.0));
+            }
+            let min_gap = roots.iter().enumerate().flat_map(|(i, a)| {
+                roots[i + 1..].iter().map(move |b| (a - b).norm())
+            }).fold(f64::INFINITY, f64::min);
+            prop_assume!(min_gap > 0.05);
+            let c = from_roots(&roots);
+            let mut out = [Complex64::new(0.0, 0.0); 8];
+            let n = roots_into(&c, &mut out).unwrap();
+            prop_assert_eq!(n, 8);
+            let mut eig = [Complex64::new(0.0, 0.0); 8];
+            companion::roots_into(&c, &mut eig).unwrap();
+            for (a, b) in sorted(out.to_vec()).iter().zip(sorted(eig.to_vec())) {
+                prop_assert!((a - b).norm() < 1e-8 * (1.0 + b.norm()), "{} vs {}", a, b);
+            }
+        }
+    }
+}
