@@ -217,12 +217,17 @@ fn accurate_octic(
     el: &mut Elimination,
     force: bool,
 ) -> (Poly<f64>, [f64; 9], bool) {
-    let mag = el.octic_in::<Mag>(sys);
     let f = el.octic;
-    let lead_error = OCTIC_GAMMA * mag.c[8].0 / f.c[8].abs();
-    if !force && lead_error <= EXTENDED_THRESHOLD {
-        return (f, mag.c.map(|m| OCTIC_GAMMA * m.0), false);
+    if !force {
+        let lead_error = OCTIC_GAMMA * el.leading_in::<Mag>(sys).0 / f.c[8].abs();
+        if lead_error <= EXTENDED_THRESHOLD {
+            // Then |c_8| > gamma M_8: the degree is 8 and the other noise floors are not needed.
+            let mut noise = [0.0; 9];
+            noise[8] = lead_error * f.c[8].abs();
+            return (f, noise, false);
+        }
     }
+    let mag = el.octic_in::<Mag>(sys);
     el.extend(sys);
     (
         el.octic,
@@ -290,7 +295,23 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
     }
     let mut sols = Vec::with_capacity(8);
     let mut ok = true;
-    for root in &roots[..n] {
+    for (i, root) in roots[..n].iter().enumerate() {
+        // All coefficients are real and every operation below commutes with conjugation
+        // exactly (IEEE arithmetic is symmetric in the sign of the imaginary part), so the
+        // partner of a conjugate pair is the conjugate of the solution just computed.
+        if i > 0 && root.im != 0.0 && *root == roots[i - 1].conj() {
+            let prev: Polished = sols[i - 1];
+            let real = prev.t.iter().all(|v| v.im == 0.0);
+            sols.push(Polished {
+                t: if real {
+                    prev.t
+                } else {
+                    prev.t.map(|v| v.conj())
+                },
+                ..prev
+            });
+            continue;
+        }
         let t0 = el.back_substitute(*root);
         let size = t0.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
         let p = if size > PROJECTIVE_THRESHOLD {
@@ -389,40 +410,47 @@ fn finish(
     clustered: bool,
 ) -> HiddenFk {
     let l = system.scale;
-    let mut out: Vec<HiddenSolution> = sols
-        .iter()
-        .map(|p| {
-            let real = p.t.iter().all(|v| v.im == 0.0);
-            let residual = system.residual(&p.t);
-            let t = p.t.map(|v| v * l);
-            let pose = if real {
-                let b: [Vector3<f64>; 3] = std::array::from_fn(|m| {
-                    (system.base[m] + system.directions[m] * p.t[m].re) * l
-                });
-                let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
-                fit_triangle(&pp, &b)
-            } else {
-                None
-            };
-            let physical = real && t.iter().all(|v| v.re > 0.0 && robot.length_in_range(v.re));
-            HiddenSolution {
-                t,
-                real,
-                physical,
-                pose,
-                residual,
-                rcond: p.rcond,
-                converged: p.converged,
-            }
-        })
-        .collect();
-    out.sort_by(|a, b| {
+    let mut all: Vec<HiddenSolution> = Vec::with_capacity(sols.len());
+    for (i, p) in sols.iter().enumerate() {
+        let real = p.t.iter().all(|v| v.im == 0.0);
+        // A conjugate partner has the same residual (see `attempt`).
+        let residual = match all.last() {
+            Some(prev) if i > 0 && !real && p.t == sols[i - 1].t.map(|v| v.conj()) => prev.residual,
+            _ => system.residual(&p.t),
+        };
+        let t = p.t.map(|v| v * l);
+        let pose = if real {
+            let b: [Vector3<f64>; 3] =
+                std::array::from_fn(|m| (system.base[m] + system.directions[m] * p.t[m].re) * l);
+            let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
+            fit_triangle(&pp, &b)
+        } else {
+            None
+        };
+        let physical = real && t.iter().all(|v| v.re > 0.0 && robot.length_in_range(v.re));
+        all.push(HiddenSolution {
+            t,
+            real,
+            physical,
+            pose,
+            residual,
+            rcond: p.rcond,
+            converged: p.converged,
+        });
+    }
+    // Real ones first (physical first), then by t_0 and imaginary part descending; sorted by
+    // index so the (large) solutions move once.
+    let mut order: Vec<usize> = (0..all.len()).collect();
+    order.sort_unstable_by(|&i, &j| {
+        let (a, b) = (&all[i], &all[j]);
         let key = |s: &HiddenSolution| (!s.real, !s.physical);
         key(a)
             .cmp(&key(b))
             .then(a.t[0].re.total_cmp(&b.t[0].re))
             .then(b.t[0].im.total_cmp(&a.t[0].im))
+            .then(i.cmp(&j))
     });
+    let out: Vec<HiddenSolution> = order.iter().map(|&i| all[i]).collect();
     HiddenFk {
         legs: system.legs,
         solutions: out,

@@ -114,7 +114,37 @@ fn parts<T: Scalar>(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> Parts<T> {
     }
 }
 
+/// The leading (`t_e^8`) coefficient of the octic by the formulas of [`parts`] restricted to
+/// top-degree terms (the top coefficient of a product is the product of the top coefficients):
+/// `D_2 = c^2 - 1`, `P_2 = b_j^2 + D_j2 + b_k^2 + D_k2 - 2 c_jk b_j b_k`, `Q_1 = 2 b_j - 2 c_jk b_k`,
+/// `R_1 = 2 b_k - 2 c_jk b_j`, `X_4 = P_2^2 + S^2 D_j2 D_k2 - Q_1^2 D_j2 - R_1^2 D_k2`,
+/// `Y_2 = 2 S P_2 - 2 Q_1 R_1`, `N_8 = X_4^2 - Y_2^2 D_j2 D_k2` (`b = c` of the quadrics `(e, j)`,
+/// `(e, k)`). In [`crate::poly::Mag`] arithmetic it is the magnitude that bounds the rounding
+/// error of the `f64` leading coefficient, at a fraction of the cost of the whole octic.
+fn leading<T: Scalar>(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> T {
+    let f = T::from_f64;
+    let (bj, bk) = (f(ej.c), f(ek.c));
+    let one = f(1.0);
+    let (dj, dk) = (bj * bj - one, bk * bk - one);
+    let c2 = f(2.0 * jk.c);
+    let p = bj * bj + dj + bk * bk + dk - bj * bk * c2;
+    let q = bj * f(2.0) - bk * c2;
+    let r = bk * f(2.0) - bj * c2;
+    let s = f(-2.0 * jk.c);
+    let djdk = dj * dk;
+    let x = p * p + djdk * (s * s) - q * q * dj - r * r * dk;
+    let y = p * (s * f(2.0)) - q * r * f(2.0);
+    x * x - y * y * djdk
+}
+
 impl Elimination {
+    /// The leading coefficient of the octic in the arithmetic `T` (see [`leading`]): in
+    /// [`crate::poly::Mag`] the bound on the rounding error of `octic.c[8]`.
+    pub fn leading_in<T: Scalar>(&self, sys: &HiddenSystem) -> T {
+        let (ej, ek, jk, _) = oriented(sys, self.e);
+        leading::<T>(&ej, &ek, &jk)
+    }
+
     /// Builds the elimination towards `t_e` (`e` in 0..3), in `f64`.
     pub fn new(sys: &HiddenSystem, e: usize) -> Self {
         let (ej, ek, jk, pair) = oriented(sys, e);
@@ -249,6 +279,31 @@ mod tests {
     use super::*;
     use crate::kinematics::inverse;
     use crate::{LegTriple, Pose, Robot};
+
+    #[test]
+    fn leading_coefficient_matches_the_whole_octic() {
+        use crate::poly::Mag;
+        let robot = Robot::deltalab();
+        let mut g = crate::testutil::Lcg(11);
+        for case in 0..200 {
+            let pose = g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5);
+            let legs = LegTriple::from_one_based([1 + case % 2, 3, 4 + case % 3]).unwrap();
+            let state = inverse(&robot, &pose).unwrap();
+            let sys =
+                HiddenSystem::new(&robot, legs, &legs.0.map(|i| state.directions[i])).unwrap();
+            for e in 0..3 {
+                let el = Elimination::new(&sys, e);
+                let (lead, full) = (el.leading_in::<f64>(&sys), el.octic.c[8]);
+                let mag = el.octic_in::<Mag>(&sys).c[8].0;
+                assert!(
+                    (lead - full).abs() <= 1e-13 * mag,
+                    "case {case} e={e}: {lead} vs {full}"
+                );
+                let lead_mag = el.leading_in::<Mag>(&sys).0;
+                assert!((lead_mag - mag).abs() <= 1e-14 * mag, "{lead_mag} vs {mag}");
+            }
+        }
+    }
 
     #[test]
     fn octic_vanishes_at_the_true_pose_for_every_elimination() {
