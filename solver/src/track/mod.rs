@@ -317,41 +317,94 @@ fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], 
     (f, j, fs)
 }
 
-/// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting.
+/// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting
+/// (in column `c`, the row of largest `|a_rc|^2`, the last one on ties), then back substitution
+/// `y_r = (b_r - sum_{k > r} a_rk y_k) / a_rr`.
+///
+/// Unrolled on split real and imaginary parts of the augmented rows `[a_r0 .. a_r3 | b_r]`,
+/// with the operations of `num_complex` in the same order: the result is the one of the
+/// textbook complex elimination, bit for bit. `None` when a pivot is zero or NaN or the
+/// solution is not finite.
 #[allow(clippy::needless_range_loop)]
-fn solve4(mut a: [C4; 4], mut b: C4) -> Option<C4> {
-    for c in 0..4 {
-        let p = (c..4).max_by(|&i, &k| a[i][c].norm_sqr().total_cmp(&a[k][c].norm_sqr()))?;
-        let pivot = a[p][c].norm_sqr();
-        if pivot.is_nan() || pivot == 0.0 {
+fn solve4(a: &[C4; 4], b: &C4) -> Option<C4> {
+    let mut m = Aug {
+        re: [[0.0; 5]; 4],
+        im: [[0.0; 5]; 4],
+        ir: [0.0; 4],
+        ii: [0.0; 4],
+    };
+    for r in 0..4 {
+        for k in 0..4 {
+            m.re[r][k] = a[r][k].re;
+            m.im[r][k] = a[r][k].im;
+        }
+        m.re[r][4] = b[r].re;
+        m.im[r][4] = b[r].im;
+    }
+    m.eliminate::<0>()?;
+    m.eliminate::<1>()?;
+    m.eliminate::<2>()?;
+    m.eliminate::<3>()?;
+    let (re, im, ir, ii) = (&m.re, &m.im, &m.ir, &m.ii);
+    let mut yr = [0.0f64; 4];
+    let mut yi = [0.0f64; 4];
+    for r in (0..4).rev() {
+        let (mut ar, mut ai) = (re[r][4], im[r][4]);
+        for k in r + 1..4 {
+            ar -= re[r][k] * yr[k] - im[r][k] * yi[k];
+            ai -= re[r][k] * yi[k] + im[r][k] * yr[k];
+        }
+        yr[r] = ar * ir[r] - ai * ii[r];
+        yi[r] = ar * ii[r] + ai * ir[r];
+    }
+    let y: C4 = std::array::from_fn(|m| Complex64::new(yr[m], yi[m]));
+    y.iter().all(|v| v.is_finite()).then_some(y)
+}
+
+/// The augmented rows `[a_r0 .. a_r3 | b_r]` of [`solve4`], split, and the pivot reciprocals.
+struct Aug {
+    re: [[f64; 5]; 4],
+    im: [[f64; 5]; 4],
+    ir: [f64; 4],
+    ii: [f64; 4],
+}
+
+impl Aug {
+    /// Column `C`: pivot, store `1 / a_CC`, eliminate below.
+    #[inline(always)]
+    fn eliminate<const C: usize>(&mut self) -> Option<()> {
+        let (re, im) = (&mut self.re, &mut self.im);
+        let mut p = C;
+        let mut best = re[C][C] * re[C][C] + im[C][C] * im[C][C];
+        for r in C + 1..4 {
+            let v = re[r][C] * re[r][C] + im[r][C] * im[r][C];
+            if v >= best || v.is_nan() {
+                (p, best) = (r, v);
+            }
+        }
+        if best.is_nan() || best == 0.0 {
             return None;
         }
-        a.swap(c, p);
-        b.swap(c, p);
-        let inv = a[c][c].inv();
-        a[c][c] = inv;
-        for r in c + 1..4 {
-            let f = a[r][c] * inv;
-            if f.norm_sqr().sqrt() == 0.0 {
+        if p != C {
+            re.swap(C, p);
+            im.swap(C, p);
+        }
+        let (pr, pi) = (re[C][C] / best, -im[C][C] / best);
+        (self.ir[C], self.ii[C]) = (pr, pi);
+        for r in C + 1..4 {
+            let fr = re[r][C] * pr - im[r][C] * pi;
+            let fi = re[r][C] * pi + im[r][C] * pr;
+            if fr * fr + fi * fi == 0.0 {
                 continue;
             }
-            for k in c + 1..4 {
-                let v = a[c][k];
-                a[r][k] -= f * v;
+            for k in C + 1..5 {
+                let (vr, vi) = (re[C][k], im[C][k]);
+                re[r][k] -= fr * vr - fi * vi;
+                im[r][k] -= fr * vi + fi * vr;
             }
-            let v = b[c];
-            b[r] -= f * v;
         }
+        Some(())
     }
-    let mut y = [zero(); 4];
-    for r in (0..4).rev() {
-        let mut acc = b[r];
-        for k in r + 1..4 {
-            acc -= a[r][k] * y[k];
-        }
-        y[r] = acc * a[r][r];
-    }
-    y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
 /// The chart `a . X = 1` through `X`: `a = conj(X) / |X|^2` (real for a real `X`).
@@ -370,7 +423,7 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
         for m in 0..4 {
             g += a[m] * x[m];
         }
-        let d = solve4([j[0], j[1], j[2], *a], [f[0], f[1], f[2], g - 1.0])?;
+        let d = solve4(&[j[0], j[1], j[2], *a], &[f[0], f[1], f[2], g - 1.0])?;
         let mut step = 0.0f64;
         for m in 0..4 {
             x[m] -= d[m];
@@ -405,7 +458,7 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
 fn ptangent(sys: &HiddenSystem, dq: &Dq, x: &C4) -> Option<C4> {
     let (_, j, fs) = homogeneous(sys, Some(dq), x);
     let a = chart(x);
-    solve4([j[0], j[1], j[2], a], [-fs[0], -fs[1], -fs[2], zero()])
+    solve4(&[j[0], j[1], j[2], a], &[-fs[0], -fs[1], -fs[2], zero()])
 }
 
 /// `dF/ds` coefficients per quadric: `(dc, dg_m, dg_n)`.
