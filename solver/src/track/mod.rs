@@ -255,6 +255,36 @@ fn real4(x: &C4) -> bool {
     x.iter().all(|v| v.im == 0.0)
 }
 
+/// `conj(X)`.
+fn conj4(x: &C4) -> C4 {
+    x.map(|v| v.conj())
+}
+
+/// For each point, the index of an earlier point that is its exact complex conjugate
+/// (`x_c = conj(x_l)`, not real), if any; each earlier point serves at most one later one.
+///
+/// The quadrics have real coefficients and every operation of the predictor and the corrector
+/// (complex products and sums, divisions by real norms, pivoting on `|a|^2`) commutes exactly
+/// with conjugation in IEEE arithmetic, so the tangent and the corrected point of `x_c` are
+/// the conjugates of those of `x_l`, to the bit: they are computed once.
+fn conjugate_leaders(x: &[C4]) -> Vec<Option<usize>> {
+    let mut leaders = vec![None; x.len()];
+    let mut taken = vec![false; x.len()];
+    for c in 0..x.len() {
+        if real4(&x[c]) {
+            continue;
+        }
+        let mate = (0..c).find(|&l| {
+            !taken[l] && leaders[l].is_none() && (0..4).all(|m| x[l][m] == x[c][m].conj())
+        });
+        if let Some(l) = mate {
+            leaders[c] = Some(l);
+            taken[l] = true;
+        }
+    }
+    leaders
+}
+
 /// `(1, t) / |(1, t)|`.
 fn lift(t: &C3) -> C4 {
     let x = [Complex64::new(1.0, 0.0), t[0], t[1], t[2]];
@@ -834,15 +864,21 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             (s - DERIVATIVE_STEP, -1.0)
         };
         let dq = coefficient_rates(&sys, &system_at(se)?, sign * DERIVATIVE_STEP);
-        let xp: Vec<C4> = x
-            .iter()
-            .map(|p| ptangent(&sys, &dq, p))
-            .collect::<Option<_>>()
-            .ok_or_else(|| {
-                SolverError::NoConvergence(format!(
-                    "tracking: singular Jacobian on a branch at s = {s:.9}"
-                ))
-            })?;
+        // A branch that is the exact conjugate of an earlier one gets the conjugate tangent
+        // and correction (`conjugate_leaders`).
+        let leaders = conjugate_leaders(&x);
+        let mut xp: Vec<C4> = Vec::with_capacity(n);
+        for (c, p) in x.iter().enumerate() {
+            let t = match leaders[c] {
+                Some(l) => conj4(&xp[l]),
+                None => ptangent(&sys, &dq, p).ok_or_else(|| {
+                    SolverError::NoConvergence(format!(
+                        "tracking: singular Jacobian on a branch at s = {s:.9}"
+                    ))
+                })?,
+            };
+            xp.push(t);
+        }
         // Collisions are located in affine coordinates, for branches not too far out.
         let views: Views = (0..n)
             .map(|c| {
@@ -900,8 +936,14 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         let mut ok = true;
         let mut worst = 0usize;
         for a in 0..n {
-            let pred: C4 = std::array::from_fn(|m| x[a][m] + xp[a][m] * h_try);
-            match newton(&sys1, pred, &chart(&x[a]), iters) {
+            let corrected = match leaders[a] {
+                Some(l) => Some((conj4(&next[l]), 0)),
+                None => {
+                    let pred: C4 = std::array::from_fn(|m| x[a][m] + xp[a][m] * h_try);
+                    newton(&sys1, pred, &chart(&x[a]), iters)
+                }
+            };
+            match corrected {
                 Some((y, k)) if pdist(&y, &x[a]) < 0.45 * gaps[a] => {
                     next[a] = y;
                     worst = worst.max(k);
