@@ -307,7 +307,13 @@ fn affine_rate(x: &C4, xp: &C4) -> Option<C3> {
 
 /// Chordal distance of two projective points (phases aligned): `|X^ - e^{i phi} Y^|`.
 fn pdist(x: &C4, y: &C4) -> f64 {
-    let (ix, iy) = (1.0 / norm4(x), 1.0 / norm4(y));
+    let ix = 1.0 / norm4(x);
+    pdist_scaled(x, &x.map(|v| v * ix), y, 1.0 / norm4(y))
+}
+
+/// [`pdist`] with `X^ = X / |X|` and `1 / |Y|` given: `e^{i phi} = (Y^H X) / |Y^H X|`,
+/// `|X^ - e^{i phi} Y / |Y||`.
+fn pdist_scaled(x: &C4, xs: &C4, y: &C4, iy: f64) -> f64 {
     let mut dot = zero();
     for m in 0..4 {
         dot += y[m].conj() * x[m];
@@ -319,29 +325,44 @@ fn pdist(x: &C4, y: &C4) -> f64 {
         Complex64::new(iy, 0.0)
     };
     (0..4)
-        .map(|m| (x[m] * ix - y[m] * phase).norm_sqr())
+        .map(|m| (xs[m] - y[m] * phase).norm_sqr())
         .sum::<f64>()
         .sqrt()
 }
 
 /// The homogenised quadrics `F(X)`, their Jacobian (3x4) and `dF/ds` (with the coefficient
-/// rates `dq`).
+/// rates `dq`). For the pair `(m, n)`, with `X = (x_0, .., x_3)`, `x_m = X_{m+1}`, `x_n = X_{n+1}`:
+///
+/// `F = x_m^2 + x_n^2 - 2 c x_m x_n + 2 g_m x_m x_0 - 2 g_n x_n x_0 + k x_0^2`,
+/// `dF/ds = -2 c' x_m x_n + 2 g_m' x_m x_0 - 2 g_n' x_n x_0`.
+///
+/// The ten monomials `x_a x_b` are formed once for the three quadrics (complex products are
+/// exactly commutative, so this changes no bit).
+#[inline]
 fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], [C4; 3], C3) {
+    let mut p = [[zero(); 4]; 4];
+    for a in 0..4 {
+        for b in a..4 {
+            p[a][b] = x[a] * x[b];
+            p[b][a] = p[a][b];
+        }
+    }
     let mut f = [zero(); 3];
     let mut j = [[zero(); 4]; 3];
     let mut fs = [zero(); 3];
     for (q, &(m, n)) in hidden::system::PAIRS.iter().enumerate() {
         let qd = &sys.quadrics[q];
-        let (x0, xm, xn) = (x[0], x[m + 1], x[n + 1]);
-        f[q] = xm * xm + xn * xn - xm * xn * (2.0 * qd.c) + xm * x0 * (2.0 * qd.gm)
-            - xn * x0 * (2.0 * qd.gn)
-            + x0 * x0 * qd.k;
-        j[q][m + 1] = (xm - xn * qd.c + x0 * qd.gm) * 2.0;
-        j[q][n + 1] = (xn - xm * qd.c - x0 * qd.gn) * 2.0;
+        let (m, n) = (m + 1, n + 1);
+        let (x0, xm, xn) = (x[0], x[m], x[n]);
+        f[q] = p[m][m] + p[n][n] - p[m][n] * (2.0 * qd.c) + p[m][0] * (2.0 * qd.gm)
+            - p[n][0] * (2.0 * qd.gn)
+            + p[0][0] * qd.k;
+        j[q][m] = (xm - xn * qd.c + x0 * qd.gm) * 2.0;
+        j[q][n] = (xn - xm * qd.c - x0 * qd.gn) * 2.0;
         j[q][0] = (xm * qd.gm - xn * qd.gn + x0 * qd.k) * 2.0;
         if let Some(dq) = dq {
             let [dc, dgm, dgn] = dq[q];
-            fs[q] = xm * xn * (-2.0 * dc) + xm * x0 * (2.0 * dgm) - xn * x0 * (2.0 * dgn);
+            fs[q] = p[m][n] * (-2.0 * dc) + p[m][0] * (2.0 * dgm) - p[n][0] * (2.0 * dgn);
         }
     }
     (f, j, fs)
@@ -351,90 +372,61 @@ fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], 
 /// (in column `c`, the row of largest `|a_rc|^2`, the last one on ties), then back substitution
 /// `y_r = (b_r - sum_{k > r} a_rk y_k) / a_rr`.
 ///
-/// Unrolled on split real and imaginary parts of the augmented rows `[a_r0 .. a_r3 | b_r]`,
-/// with the operations of `num_complex` in the same order: the result is the one of the
-/// textbook complex elimination, bit for bit. `None` when a pivot is zero or NaN or the
-/// solution is not finite.
+/// The augmented rows `[a_r0 .. a_r3 | b_r]` are eliminated column by column with the column
+/// index a constant ([`eliminate`]), so that every loop unrolls; the complex operations are the
+/// textbook ones in the textbook order, so the result does not depend on the unrolling.
+/// `None` when a pivot is zero or NaN or the solution is not finite.
 #[allow(clippy::needless_range_loop)]
 fn solve4(a: &[C4; 4], b: &C4) -> Option<C4> {
-    let mut m = Aug {
-        re: [[0.0; 5]; 4],
-        im: [[0.0; 5]; 4],
-        ir: [0.0; 4],
-        ii: [0.0; 4],
-    };
-    for r in 0..4 {
-        for k in 0..4 {
-            m.re[r][k] = a[r][k].re;
-            m.im[r][k] = a[r][k].im;
-        }
-        m.re[r][4] = b[r].re;
-        m.im[r][4] = b[r].im;
-    }
-    m.eliminate::<0>()?;
-    m.eliminate::<1>()?;
-    m.eliminate::<2>()?;
-    m.eliminate::<3>()?;
-    let (re, im, ir, ii) = (&m.re, &m.im, &m.ir, &m.ii);
-    let mut yr = [0.0f64; 4];
-    let mut yi = [0.0f64; 4];
+    let mut m: [[Complex64; 5]; 4] =
+        std::array::from_fn(|r| [a[r][0], a[r][1], a[r][2], a[r][3], b[r]]);
+    let mut inv = [zero(); 4];
+    eliminate::<0>(&mut m, &mut inv)?;
+    eliminate::<1>(&mut m, &mut inv)?;
+    eliminate::<2>(&mut m, &mut inv)?;
+    eliminate::<3>(&mut m, &mut inv)?;
+    let mut y = [zero(); 4];
     for r in (0..4).rev() {
-        let (mut ar, mut ai) = (re[r][4], im[r][4]);
+        let mut acc = m[r][4];
         for k in r + 1..4 {
-            ar -= re[r][k] * yr[k] - im[r][k] * yi[k];
-            ai -= re[r][k] * yi[k] + im[r][k] * yr[k];
+            acc -= m[r][k] * y[k];
         }
-        yr[r] = ar * ir[r] - ai * ii[r];
-        yi[r] = ar * ii[r] + ai * ir[r];
+        y[r] = acc * inv[r];
     }
-    let y: C4 = std::array::from_fn(|m| Complex64::new(yr[m], yi[m]));
     y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
-/// The augmented rows `[a_r0 .. a_r3 | b_r]` of [`solve4`], split, and the pivot reciprocals.
-struct Aug {
-    re: [[f64; 5]; 4],
-    im: [[f64; 5]; 4],
-    ir: [f64; 4],
-    ii: [f64; 4],
-}
-
-impl Aug {
-    /// Column `C`: pivot, store `1 / a_CC`, eliminate below.
-    #[inline(always)]
-    fn eliminate<const C: usize>(&mut self) -> Option<()> {
-        let (re, im) = (&mut self.re, &mut self.im);
-        let mut p = C;
-        let mut best = re[C][C] * re[C][C] + im[C][C] * im[C][C];
-        for r in C + 1..4 {
-            let v = re[r][C] * re[r][C] + im[r][C] * im[r][C];
-            if v >= best || v.is_nan() {
-                (p, best) = (r, v);
-            }
+/// Column `C` of [`solve4`]: pivot, store `1 / a_CC`, eliminate below.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn eliminate<const C: usize>(m: &mut [[Complex64; 5]; 4], inv: &mut C4) -> Option<()> {
+    let mut p = C;
+    let mut best = m[C][C].norm_sqr();
+    for r in C + 1..4 {
+        let v = m[r][C].norm_sqr();
+        if v >= best || v.is_nan() {
+            (p, best) = (r, v);
         }
-        if best.is_nan() || best == 0.0 {
-            return None;
-        }
-        if p != C {
-            re.swap(C, p);
-            im.swap(C, p);
-        }
-        let (pr, pi) = (re[C][C] / best, -im[C][C] / best);
-        (self.ir[C], self.ii[C]) = (pr, pi);
-        for r in C + 1..4 {
-            let fr = re[r][C] * pr - im[r][C] * pi;
-            let fi = re[r][C] * pi + im[r][C] * pr;
-            if fr * fr + fi * fi == 0.0 {
-                continue;
-            }
-            for k in C + 1..5 {
-                let (vr, vi) = (re[C][k], im[C][k]);
-                re[r][k] -= fr * vr - fi * vi;
-                im[r][k] -= fr * vi + fi * vr;
-            }
-        }
-        Some(())
     }
+    if best.is_nan() || best == 0.0 {
+        return None;
+    }
+    if p != C {
+        m.swap(C, p);
+    }
+    let pv = Complex64::new(m[C][C].re / best, -m[C][C].im / best);
+    inv[C] = pv;
+    for r in C + 1..4 {
+        let f = m[r][C] * pv;
+        if f.norm_sqr() == 0.0 {
+            continue;
+        }
+        for k in C + 1..5 {
+            let v = m[C][k];
+            m[r][k] -= f * v;
+        }
+    }
+    Some(())
 }
 
 /// The chart `a . X = 1` through `X`: `a = conj(X) / |X|^2` (real for a real `X`).
@@ -888,9 +880,11 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             })
             .collect();
         gaps.iter_mut().for_each(|g| *g = f64::INFINITY);
+        let inv: Vec<f64> = x.iter().map(|p| 1.0 / norm4(p)).collect();
         for a in 0..n {
+            let xs = x[a].map(|v| v * inv[a]);
             for b in a + 1..n {
-                let d = pdist(&x[a], &x[b]);
+                let d = pdist_scaled(&x[a], &xs, &x[b], inv[b]);
                 gaps[a] = gaps[a].min(d);
                 gaps[b] = gaps[b].min(d);
             }
