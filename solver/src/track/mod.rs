@@ -711,6 +711,42 @@ fn cross(
     }
 }
 
+/// What the branches met on the way (indexed by branch, not by position in the state).
+struct Events {
+    /// [`Branch::stayed_real`].
+    stayed_real: Vec<bool>,
+    /// [`Branch::collision_s`].
+    collision_s: Vec<Option<f64>>,
+    /// [`Track::collisions`].
+    collisions: Vec<Collision>,
+}
+
+impl Events {
+    /// Continues past the collision of the branches `pair` that `jump` went through: records
+    /// it (their first collision is `s*`; they stay real only through a crossing of two real
+    /// branches) and returns the state after it, `(X, s_after, system, next step)` with the
+    /// next step `growth (s_after - s*)`, at least `min_step`.
+    fn pass(
+        &mut self,
+        pair: [usize; 2],
+        jump: Jump,
+        growth: f64,
+        min_step: f64,
+    ) -> (Vec<C4>, f64, HiddenSystem, f64) {
+        for c in pair {
+            self.stayed_real[c] &= jump.kind == CollisionKind::Crossing;
+            self.collision_s[c].get_or_insert(jump.s_star);
+        }
+        self.collisions.push(Collision {
+            s: jump.s_star,
+            branches: pair,
+            kind: jump.kind,
+        });
+        let h = (growth * (jump.s_after - jump.s_star)).max(min_step);
+        (jump.x, jump.s_after, jump.sys, h)
+    }
+}
+
 fn closest_pair(x: &[C4]) -> (usize, usize) {
     let (mut a, mut b, mut best) = (0, 1, f64::INFINITY);
     for c in 0..x.len() {
@@ -828,9 +864,11 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         .map(|s| lift(&s.t.map(|v| v / l)))
         .collect();
     let start_real: Vec<bool> = x.iter().map(real4).collect();
-    let mut stayed_real = start_real.clone();
-    let mut collision_s: Vec<Option<f64>> = vec![None; n];
-    let mut collisions = Vec::new();
+    let mut events = Events {
+        stayed_real: start_real.clone(),
+        collision_s: vec![None; n],
+        collisions: Vec::new(),
+    };
     let mut sys = start.system.clone();
     let (mut s, mut h) = (0.0f64, options.initial_step);
     let (mut steps, mut rejected) = (0usize, 0usize);
@@ -910,20 +948,8 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 options.fold_window,
             )?
         {
-            for c in [ids[a], ids[b]] {
-                stayed_real[c] &= jump.kind == CollisionKind::Crossing;
-                collision_s[c].get_or_insert(jump.s_star);
-            }
-            collisions.push(Collision {
-                s: jump.s_star,
-                branches: [ids[a], ids[b]],
-                kind: jump.kind,
-            });
-            x = jump.x;
-            s = jump.s_after;
-            sys = jump.sys;
+            (x, s, sys, h) = events.pass([ids[a], ids[b]], jump, 4.0, options.min_step);
             steps += 1;
-            h = (4.0 * (s - jump.s_star)).max(options.min_step);
             continue;
         }
         let sys1 = system_at(s1)?;
@@ -991,19 +1017,8 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             && let Some(jump) = cross_any(&x, &xp, s, &system_at, iters)
         {
             let (a, b) = closest_pair(&x);
-            for c in [ids[a], ids[b]] {
-                collision_s[c].get_or_insert(jump.s_star);
-            }
-            collisions.push(Collision {
-                s: jump.s_star,
-                branches: [ids[a], ids[b]],
-                kind: jump.kind,
-            });
-            x = jump.x;
-            s = jump.s_after;
-            sys = jump.sys;
+            (x, s, sys, h) = events.pass([ids[a], ids[b]], jump, 1.0, options.min_step);
             steps += 1;
-            h = (s - jump.s_star).max(options.min_step);
             continue;
         }
         if h < options.min_step {
@@ -1067,9 +1082,9 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 end_index,
                 end_distance,
                 start_real: start_real[a],
-                stayed_real: stayed_real[a],
+                stayed_real: events.stayed_real[a],
                 end_real,
-                collision_s: collision_s[a],
+                collision_s: events.collision_s[a],
                 lost_s: lost[a],
             }
         })
@@ -1079,7 +1094,7 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         start,
         end,
         branches,
-        collisions,
+        collisions: events.collisions,
         steps,
         rejected_steps: rejected,
     })
