@@ -19,6 +19,9 @@
 //!
 //! Real starting solutions have zero imaginary parts and real coefficients, so complex
 //! arithmetic keeps them exactly real: [`Branch::stayed_real`] is exact, not thresholded.
+//! For the same reason the conjugate of a branch is a branch, to the bit: a branch that is the
+//! exact conjugate of another one takes the conjugate of its tangent and correction instead of
+//! computing them (complex branches come in such pairs, so this halves their cost).
 //!
 //! **Collisions.** On a real path, two solutions generically meet only at a fold: two real
 //! solutions merge and leave as a complex-conjugate pair, or the reverse. This is a Type 2
