@@ -19,6 +19,9 @@
 //!
 //! Real starting solutions have zero imaginary parts and real coefficients, so complex
 //! arithmetic keeps them exactly real: [`Branch::stayed_real`] is exact, not thresholded.
+//! For the same reason the conjugate of a branch is a branch, to the bit: a branch that is the
+//! exact conjugate of another one takes the conjugate of its tangent and correction instead of
+//! computing them (complex branches come in such pairs, so this halves their cost).
 //!
 //! **Collisions.** On a real path, two solutions generically meet only at a fold: two real
 //! solutions merge and leave as a complex-conjugate pair, or the reverse. This is a Type 2
@@ -255,6 +258,36 @@ fn real4(x: &C4) -> bool {
     x.iter().all(|v| v.im == 0.0)
 }
 
+/// `conj(X)`.
+fn conj4(x: &C4) -> C4 {
+    x.map(|v| v.conj())
+}
+
+/// For each point, the index of an earlier point that is its exact complex conjugate
+/// (`x_c = conj(x_l)`, not real), if any; each earlier point serves at most one later one.
+///
+/// The quadrics have real coefficients and every operation of the predictor and the corrector
+/// (complex products and sums, divisions by real norms, pivoting on `|a|^2`) commutes exactly
+/// with conjugation in IEEE arithmetic, so the tangent and the corrected point of `x_c` are
+/// the conjugates of those of `x_l`, to the bit: they are computed once.
+fn conjugate_leaders(x: &[C4]) -> Vec<Option<usize>> {
+    let mut leaders = vec![None; x.len()];
+    let mut taken = vec![false; x.len()];
+    for c in 0..x.len() {
+        if real4(&x[c]) {
+            continue;
+        }
+        let mate = (0..c).find(|&l| {
+            !taken[l] && leaders[l].is_none() && (0..4).all(|m| x[l][m] == x[c][m].conj())
+        });
+        if let Some(l) = mate {
+            leaders[c] = Some(l);
+            taken[l] = true;
+        }
+    }
+    leaders
+}
+
 /// `(1, t) / |(1, t)|`.
 fn lift(t: &C3) -> C4 {
     let x = [Complex64::new(1.0, 0.0), t[0], t[1], t[2]];
@@ -277,7 +310,13 @@ fn affine_rate(x: &C4, xp: &C4) -> Option<C3> {
 
 /// Chordal distance of two projective points (phases aligned): `|X^ - e^{i phi} Y^|`.
 fn pdist(x: &C4, y: &C4) -> f64 {
-    let (ix, iy) = (1.0 / norm4(x), 1.0 / norm4(y));
+    let ix = 1.0 / norm4(x);
+    pdist_scaled(x, &x.map(|v| v * ix), y, 1.0 / norm4(y))
+}
+
+/// [`pdist`] with `X^ = X / |X|` and `1 / |Y|` given: `e^{i phi} = (Y^H X) / |Y^H X|`,
+/// `|X^ - e^{i phi} Y / |Y||`.
+fn pdist_scaled(x: &C4, xs: &C4, y: &C4, iy: f64) -> f64 {
     let mut dot = zero();
     for m in 0..4 {
         dot += y[m].conj() * x[m];
@@ -289,69 +328,108 @@ fn pdist(x: &C4, y: &C4) -> f64 {
         Complex64::new(iy, 0.0)
     };
     (0..4)
-        .map(|m| (x[m] * ix - y[m] * phase).norm_sqr())
+        .map(|m| (xs[m] - y[m] * phase).norm_sqr())
         .sum::<f64>()
         .sqrt()
 }
 
 /// The homogenised quadrics `F(X)`, their Jacobian (3x4) and `dF/ds` (with the coefficient
-/// rates `dq`).
+/// rates `dq`). For the pair `(m, n)`, with `X = (x_0, .., x_3)`, `x_m = X_{m+1}`, `x_n = X_{n+1}`:
+///
+/// `F = x_m^2 + x_n^2 - 2 c x_m x_n + 2 g_m x_m x_0 - 2 g_n x_n x_0 + k x_0^2`,
+/// `dF/ds = -2 c' x_m x_n + 2 g_m' x_m x_0 - 2 g_n' x_n x_0`.
+///
+/// The ten monomials `x_a x_b` are formed once for the three quadrics (complex products are
+/// exactly commutative, so this changes no bit).
+#[inline]
 fn homogeneous(sys: &HiddenSystem, dq: Option<&Dq>, x: &C4) -> ([Complex64; 3], [C4; 3], C3) {
+    let mut p = [[zero(); 4]; 4];
+    for a in 0..4 {
+        for b in a..4 {
+            p[a][b] = x[a] * x[b];
+            p[b][a] = p[a][b];
+        }
+    }
     let mut f = [zero(); 3];
     let mut j = [[zero(); 4]; 3];
     let mut fs = [zero(); 3];
     for (q, &(m, n)) in hidden::system::PAIRS.iter().enumerate() {
         let qd = &sys.quadrics[q];
-        let (x0, xm, xn) = (x[0], x[m + 1], x[n + 1]);
-        f[q] = xm * xm + xn * xn - xm * xn * (2.0 * qd.c) + xm * x0 * (2.0 * qd.gm)
-            - xn * x0 * (2.0 * qd.gn)
-            + x0 * x0 * qd.k;
-        j[q][m + 1] = (xm - xn * qd.c + x0 * qd.gm) * 2.0;
-        j[q][n + 1] = (xn - xm * qd.c - x0 * qd.gn) * 2.0;
+        let (m, n) = (m + 1, n + 1);
+        let (x0, xm, xn) = (x[0], x[m], x[n]);
+        f[q] = p[m][m] + p[n][n] - p[m][n] * (2.0 * qd.c) + p[m][0] * (2.0 * qd.gm)
+            - p[n][0] * (2.0 * qd.gn)
+            + p[0][0] * qd.k;
+        j[q][m] = (xm - xn * qd.c + x0 * qd.gm) * 2.0;
+        j[q][n] = (xn - xm * qd.c - x0 * qd.gn) * 2.0;
         j[q][0] = (xm * qd.gm - xn * qd.gn + x0 * qd.k) * 2.0;
         if let Some(dq) = dq {
             let [dc, dgm, dgn] = dq[q];
-            fs[q] = xm * xn * (-2.0 * dc) + xm * x0 * (2.0 * dgm) - xn * x0 * (2.0 * dgn);
+            fs[q] = p[m][n] * (-2.0 * dc) + p[m][0] * (2.0 * dgm) - p[n][0] * (2.0 * dgn);
         }
     }
     (f, j, fs)
 }
 
-/// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting.
+/// Solves the complex 4x4 system `A y = b` by Gaussian elimination with partial pivoting
+/// (in column `c`, the row of largest `|a_rc|^2`, the last one on ties), then back substitution
+/// `y_r = (b_r - sum_{k > r} a_rk y_k) / a_rr`.
+///
+/// The augmented rows `[a_r0 .. a_r3 | b_r]` are eliminated column by column with the column
+/// index a constant ([`eliminate`]), so that every loop unrolls; the complex operations are the
+/// textbook ones in the textbook order, so the result does not depend on the unrolling.
+/// `None` when a pivot is zero or NaN or the solution is not finite.
 #[allow(clippy::needless_range_loop)]
-fn solve4(mut a: [C4; 4], mut b: C4) -> Option<C4> {
-    for c in 0..4 {
-        let p = (c..4).max_by(|&i, &k| a[i][c].norm_sqr().total_cmp(&a[k][c].norm_sqr()))?;
-        let pivot = a[p][c].norm_sqr();
-        if pivot.is_nan() || pivot == 0.0 {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        let inv = a[c][c].inv();
-        a[c][c] = inv;
-        for r in c + 1..4 {
-            let f = a[r][c] * inv;
-            if f.norm_sqr().sqrt() == 0.0 {
-                continue;
-            }
-            for k in c + 1..4 {
-                let v = a[c][k];
-                a[r][k] -= f * v;
-            }
-            let v = b[c];
-            b[r] -= f * v;
-        }
-    }
+fn solve4(a: &[C4; 4], b: &C4) -> Option<C4> {
+    let mut m: [[Complex64; 5]; 4] =
+        std::array::from_fn(|r| [a[r][0], a[r][1], a[r][2], a[r][3], b[r]]);
+    let mut inv = [zero(); 4];
+    eliminate::<0>(&mut m, &mut inv)?;
+    eliminate::<1>(&mut m, &mut inv)?;
+    eliminate::<2>(&mut m, &mut inv)?;
+    eliminate::<3>(&mut m, &mut inv)?;
     let mut y = [zero(); 4];
     for r in (0..4).rev() {
-        let mut acc = b[r];
+        let mut acc = m[r][4];
         for k in r + 1..4 {
-            acc -= a[r][k] * y[k];
+            acc -= m[r][k] * y[k];
         }
-        y[r] = acc * a[r][r];
+        y[r] = acc * inv[r];
     }
     y.iter().all(|v| v.is_finite()).then_some(y)
+}
+
+/// Column `C` of [`solve4`]: pivot, store `1 / a_CC`, eliminate below.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)]
+fn eliminate<const C: usize>(m: &mut [[Complex64; 5]; 4], inv: &mut C4) -> Option<()> {
+    let mut p = C;
+    let mut best = m[C][C].norm_sqr();
+    for r in C + 1..4 {
+        let v = m[r][C].norm_sqr();
+        if v >= best || v.is_nan() {
+            (p, best) = (r, v);
+        }
+    }
+    if best.is_nan() || best == 0.0 {
+        return None;
+    }
+    if p != C {
+        m.swap(C, p);
+    }
+    let pv = Complex64::new(m[C][C].re / best, -m[C][C].im / best);
+    inv[C] = pv;
+    for r in C + 1..4 {
+        let f = m[r][C] * pv;
+        if f.norm_sqr() == 0.0 {
+            continue;
+        }
+        for k in C + 1..5 {
+            let v = m[C][k];
+            m[r][k] -= f * v;
+        }
+    }
+    Some(())
 }
 
 /// The chart `a . X = 1` through `X`: `a = conj(X) / |X|^2` (real for a real `X`).
@@ -370,7 +448,7 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
         for m in 0..4 {
             g += a[m] * x[m];
         }
-        let d = solve4([j[0], j[1], j[2], *a], [f[0], f[1], f[2], g - 1.0])?;
+        let d = solve4(&[j[0], j[1], j[2], *a], &[f[0], f[1], f[2], g - 1.0])?;
         let mut step = 0.0f64;
         for m in 0..4 {
             x[m] -= d[m];
@@ -405,7 +483,7 @@ fn newton(sys: &HiddenSystem, mut x: C4, a: &C4, max_iter: usize) -> Option<(C4,
 fn ptangent(sys: &HiddenSystem, dq: &Dq, x: &C4) -> Option<C4> {
     let (_, j, fs) = homogeneous(sys, Some(dq), x);
     let a = chart(x);
-    solve4([j[0], j[1], j[2], a], [-fs[0], -fs[1], -fs[2], zero()])
+    solve4(&[j[0], j[1], j[2], a], &[-fs[0], -fs[1], -fs[2], zero()])
 }
 
 /// `dF/ds` coefficients per quadric: `(dc, dg_m, dg_n)`.
@@ -636,6 +714,42 @@ fn cross(
     }
 }
 
+/// What the branches met on the way (indexed by branch, not by position in the state).
+struct Events {
+    /// [`Branch::stayed_real`].
+    stayed_real: Vec<bool>,
+    /// [`Branch::collision_s`].
+    collision_s: Vec<Option<f64>>,
+    /// [`Track::collisions`].
+    collisions: Vec<Collision>,
+}
+
+impl Events {
+    /// Continues past the collision of the branches `pair` that `jump` went through: records
+    /// it (their first collision is `s*`; they stay real only through a crossing of two real
+    /// branches) and returns the state after it, `(X, s_after, system, next step)` with the
+    /// next step `growth (s_after - s*)`, at least `min_step`.
+    fn pass(
+        &mut self,
+        pair: [usize; 2],
+        jump: Jump,
+        growth: f64,
+        min_step: f64,
+    ) -> (Vec<C4>, f64, HiddenSystem, f64) {
+        for c in pair {
+            self.stayed_real[c] &= jump.kind == CollisionKind::Crossing;
+            self.collision_s[c].get_or_insert(jump.s_star);
+        }
+        self.collisions.push(Collision {
+            s: jump.s_star,
+            branches: pair,
+            kind: jump.kind,
+        });
+        let h = (growth * (jump.s_after - jump.s_star)).max(min_step);
+        (jump.x, jump.s_after, jump.sys, h)
+    }
+}
+
 fn closest_pair(x: &[C4]) -> (usize, usize) {
     let (mut a, mut b, mut best) = (0, 1, f64::INFINITY);
     for c in 0..x.len() {
@@ -753,9 +867,11 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         .map(|s| lift(&s.t.map(|v| v / l)))
         .collect();
     let start_real: Vec<bool> = x.iter().map(real4).collect();
-    let mut stayed_real = start_real.clone();
-    let mut collision_s: Vec<Option<f64>> = vec![None; n];
-    let mut collisions = Vec::new();
+    let mut events = Events {
+        stayed_real: start_real.clone(),
+        collision_s: vec![None; n],
+        collisions: Vec::new(),
+    };
     let mut sys = start.system.clone();
     let (mut s, mut h) = (0.0f64, options.initial_step);
     let (mut steps, mut rejected) = (0usize, 0usize);
@@ -781,15 +897,21 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             (s - DERIVATIVE_STEP, -1.0)
         };
         let dq = coefficient_rates(&sys, &system_at(se)?, sign * DERIVATIVE_STEP);
-        let xp: Vec<C4> = x
-            .iter()
-            .map(|p| ptangent(&sys, &dq, p))
-            .collect::<Option<_>>()
-            .ok_or_else(|| {
-                SolverError::NoConvergence(format!(
-                    "tracking: singular Jacobian on a branch at s = {s:.9}"
-                ))
-            })?;
+        // A branch that is the exact conjugate of an earlier one gets the conjugate tangent
+        // and correction (`conjugate_leaders`).
+        let leaders = conjugate_leaders(&x);
+        let mut xp: Vec<C4> = Vec::with_capacity(n);
+        for (c, p) in x.iter().enumerate() {
+            let t = match leaders[c] {
+                Some(l) => conj4(&xp[l]),
+                None => ptangent(&sys, &dq, p).ok_or_else(|| {
+                    SolverError::NoConvergence(format!(
+                        "tracking: singular Jacobian on a branch at s = {s:.9}"
+                    ))
+                })?,
+            };
+            xp.push(t);
+        }
         // Collisions are located in affine coordinates, for branches not too far out.
         let views: Views = (0..n)
             .map(|c| {
@@ -799,9 +921,11 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             })
             .collect();
         gaps.iter_mut().for_each(|g| *g = f64::INFINITY);
+        let inv: Vec<f64> = x.iter().map(|p| 1.0 / norm4(p)).collect();
         for a in 0..n {
+            let xs = x[a].map(|v| v * inv[a]);
             for b in a + 1..n {
-                let d = pdist(&x[a], &x[b]);
+                let d = pdist_scaled(&x[a], &xs, &x[b], inv[b]);
                 gaps[a] = gaps[a].min(d);
                 gaps[b] = gaps[b].min(d);
             }
@@ -827,28 +951,22 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 options.fold_window,
             )?
         {
-            for c in [ids[a], ids[b]] {
-                stayed_real[c] &= jump.kind == CollisionKind::Crossing;
-                collision_s[c].get_or_insert(jump.s_star);
-            }
-            collisions.push(Collision {
-                s: jump.s_star,
-                branches: [ids[a], ids[b]],
-                kind: jump.kind,
-            });
-            x = jump.x;
-            s = jump.s_after;
-            sys = jump.sys;
+            (x, s, sys, h) = events.pass([ids[a], ids[b]], jump, 4.0, options.min_step);
             steps += 1;
-            h = (4.0 * (s - jump.s_star)).max(options.min_step);
             continue;
         }
         let sys1 = system_at(s1)?;
         let mut ok = true;
         let mut worst = 0usize;
         for a in 0..n {
-            let pred: C4 = std::array::from_fn(|m| x[a][m] + xp[a][m] * h_try);
-            match newton(&sys1, pred, &chart(&x[a]), iters) {
+            let corrected = match leaders[a] {
+                Some(l) => Some((conj4(&next[l]), 0)),
+                None => {
+                    let pred: C4 = std::array::from_fn(|m| x[a][m] + xp[a][m] * h_try);
+                    newton(&sys1, pred, &chart(&x[a]), iters)
+                }
+            };
+            match corrected {
                 Some((y, k)) if pdist(&y, &x[a]) < 0.45 * gaps[a] => {
                     next[a] = y;
                     worst = worst.max(k);
@@ -902,19 +1020,8 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
             && let Some(jump) = cross_any(&x, &xp, s, &system_at, iters)
         {
             let (a, b) = closest_pair(&x);
-            for c in [ids[a], ids[b]] {
-                collision_s[c].get_or_insert(jump.s_star);
-            }
-            collisions.push(Collision {
-                s: jump.s_star,
-                branches: [ids[a], ids[b]],
-                kind: jump.kind,
-            });
-            x = jump.x;
-            s = jump.s_after;
-            sys = jump.sys;
+            (x, s, sys, h) = events.pass([ids[a], ids[b]], jump, 1.0, options.min_step);
             steps += 1;
-            h = (s - jump.s_star).max(options.min_step);
             continue;
         }
         if h < options.min_step {
@@ -978,9 +1085,9 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
                 end_index,
                 end_distance,
                 start_real: start_real[a],
-                stayed_real: stayed_real[a],
+                stayed_real: events.stayed_real[a],
                 end_real,
-                collision_s: collision_s[a],
+                collision_s: events.collision_s[a],
                 lost_s: lost[a],
             }
         })
@@ -990,7 +1097,7 @@ pub fn track(robot: &Robot, path: &dyn ObservationPath, options: &TrackOptions) 
         start,
         end,
         branches,
-        collisions,
+        collisions: events.collisions,
         steps,
         rejected_steps: rejected,
     })
