@@ -12,8 +12,9 @@
 //! convergent when all roots are real). Every 10th step is shortened by a varying fraction to
 //! break the rare limit cycles (Numerical Recipes' `laguer`). The iteration stops when `|p(z)|`
 //! is below the rounding-error bound of its Horner evaluation,
-//! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), or the step does not
-//! move `z`.
+//! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), after a step of
+//! relative size at most `1e-8` (the next error is of the order of its cube), or when the step
+//! does not move `z`.
 //!
 //! # Deflation
 //!
@@ -29,7 +30,7 @@
 //!
 //! # Polishing
 //!
-//! All roots are then polished on the original polynomial by the same guarded Newton steps as
+//! On request, all roots are then polished on the original polynomial by the same guarded Newton steps as
 //! the companion roots (at most a quarter of the distance to the nearest other root each, so
 //! two roots are never pulled onto one another), which removes the deflation error.
 //!
@@ -43,6 +44,10 @@ use num_complex::Complex64;
 
 /// Laguerre steps allowed per root.
 pub const MAX_ITERATIONS: usize = 80;
+
+/// Relative step size after which an iterate counts as converged (the next error is of the
+/// order of its cube).
+const CONVERGED_STEP: f64 = 1e-8;
 
 /// Step fractions used every 10th step to break limit cycles.
 const FRACTIONS: [f64; 8] = [0.5, 0.25, 0.75, 0.13, 0.38, 0.62, 0.88, 1.0];
@@ -66,21 +71,28 @@ pub enum LaguerreError {
 ///
 /// The output convention is that of [`companion::roots_into`]: real roots have an imaginary
 /// part of exactly zero, complex roots come in adjacent exact conjugate pairs (positive
-/// imaginary part first), exact zero roots are listed last.
+/// imaginary part first), exact zero roots are listed last. With `polish`, every root gets the
+/// guarded Newton steps on the original polynomial (module docs); without, the roots carry the
+/// deflation error (about `1e-13` relative on random octics), which suits a caller that polishes
+/// on its own equations, as the hidden forward model does on its quadrics.
 ///
 /// ```
 /// use legsight_solver::laguerre::roots_into;
 /// use num_complex::Complex64;
 /// // (x - 1)(x - 2)(x^2 + 1) = x^4 - 3x^3 + 3x^2 - 3x + 2
 /// let mut out = [Complex64::new(0.0, 0.0); 4];
-/// let n = roots_into(&[2.0, -3.0, 3.0, -3.0, 1.0], &mut out).unwrap();
+/// let n = roots_into(&[2.0, -3.0, 3.0, -3.0, 1.0], &mut out, true).unwrap();
 /// assert_eq!(n, 4);
 /// let mut re: Vec<f64> = out.iter().filter(|z| z.im == 0.0).map(|z| z.re).collect();
 /// re.sort_by(f64::total_cmp);
 /// assert!((re[0] - 1.0).abs() < 1e-14 && (re[1] - 2.0).abs() < 1e-14);
 /// assert!(out.iter().any(|z| (z - Complex64::i()).norm() < 1e-14));
 /// ```
-pub fn roots_into(coeffs: &[f64], out: &mut [Complex64]) -> Result<usize, LaguerreError> {
+pub fn roots_into(
+    coeffs: &[f64],
+    out: &mut [Complex64],
+    polish: bool,
+) -> Result<usize, LaguerreError> {
     let (n, nz) = companion::check_coefficients(coeffs, out.len())?;
     let b = &coeffs[nz..];
     let d = n - nz;
@@ -136,7 +148,9 @@ pub fn roots_into(coeffs: &[f64], out: &mut [Complex64]) -> Result<usize, Laguer
     if out[..d].iter().any(|z| !z.is_finite()) {
         return Err(LaguerreError::NoConvergence { degree: d });
     }
-    companion::polish_roots(b, &mut out[..d]);
+    if polish {
+        companion::polish_roots(b, &mut out[..d]);
+    }
     Ok(n)
 }
 
@@ -243,6 +257,10 @@ fn laguerre(a: &[f64]) -> Option<Complex64> {
         if z1 == z {
             return Some(z);
         }
+        // Cubic convergence: after a step this small the error of `z1` is far below rounding.
+        if l1(dx) <= CONVERGED_STEP * l1(z1) {
+            return Some(z1);
+        }
         z = if it % 10 == 0 {
             z - dx * FRACTIONS[(it / 10) % FRACTIONS.len()]
         } else {
@@ -338,6 +356,28 @@ mod tests {
         v
     }
 
+    /// Largest distance from a root of `a` to its match in `b` (greedy nearest-unused
+    /// matching; infinite if the lengths differ).
+    fn match_distance(a: &[Complex64], b: &[Complex64]) -> f64 {
+        if a.len() != b.len() {
+            return f64::INFINITY;
+        }
+        let mut used = vec![false; b.len()];
+        let mut worst = 0.0f64;
+        for x in a {
+            let (k, d) = b
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !used[*k])
+                .map(|(k, y)| (k, (x - y).norm()))
+                .min_by(|p, q| p.1.total_cmp(&q.1))
+                .unwrap();
+            used[k] = true;
+            worst = worst.max(d);
+        }
+        worst
+    }
+
     /// Monic polynomial with the given roots (ascending coefficients, real when the roots are
     /// closed under conjugation).
     fn from_roots(roots: &[Complex64]) -> Vec<f64> {
@@ -367,7 +407,7 @@ mod tests {
         ];
         let c = from_roots(&roots);
         let mut out = [Complex64::new(0.0, 0.0); 8];
-        assert_eq!(roots_into(&c, &mut out).unwrap(), 8);
+        assert_eq!(roots_into(&c, &mut out, true).unwrap(), 8);
         let mut i = 0;
         while i < 8 {
             if out[i].im == 0.0 {
@@ -417,7 +457,7 @@ mod tests {
             1.1284632767604483,
         ];
         let mut out = [Complex64::new(0.0, 0.0); 8];
-        roots_into(&c, &mut out).unwrap();
+        roots_into(&c, &mut out, true).unwrap();
         let mut eig = [Complex64::new(0.0, 0.0); 8];
         companion::roots_into(&c, &mut eig).unwrap();
         assert_eq!(out.iter().filter(|z| z.im == 0.0).count(), 2, "{out:?}");
@@ -431,7 +471,7 @@ mod tests {
         // x^2 (x - 2)(x + 3) = x^4 + x^3 - 6 x^2
         let mut out = [Complex64::new(9.0, 9.0); 4];
         assert_eq!(
-            roots_into(&[0.0, 0.0, -6.0, 1.0, 1.0], &mut out).unwrap(),
+            roots_into(&[0.0, 0.0, -6.0, 1.0, 1.0], &mut out, false).unwrap(),
             4
         );
         assert_eq!(&out[2..], &[Complex64::new(0.0, 0.0); 2]);
@@ -442,9 +482,9 @@ mod tests {
     #[test]
     fn bad_input_is_refused() {
         let mut out = [Complex64::new(0.0, 0.0); 4];
-        assert!(roots_into(&[], &mut out).is_err());
-        assert!(roots_into(&[1.0, f64::NAN], &mut out).is_err());
-        assert!(roots_into(&[1.0, 0.0], &mut out).is_err());
+        assert!(roots_into(&[], &mut out, true).is_err());
+        assert!(roots_into(&[1.0, f64::NAN], &mut out, true).is_err());
+        assert!(roots_into(&[1.0, 0.0], &mut out, true).is_err());
     }
 
     /// The octics on which nalgebra's eigensolver hangs (SPEC 2.2): Laguerre either finds every
@@ -461,13 +501,12 @@ mod tests {
         ];
         for c in cases {
             let mut out = [Complex64::new(0.0, 0.0); 8];
-            if let Ok(n) = roots_into(&c, &mut out) {
+            if let Ok(n) = roots_into(&c, &mut out, false) {
                 let mut eig = [Complex64::new(0.0, 0.0); 8];
                 companion::roots_into(&c, &mut eig).unwrap();
-                for (a, b) in sorted(out[..n].to_vec()).iter().zip(sorted(eig.to_vec())) {
-                    // (x^2 + 1)^4 has fourfold roots: accuracy eps^(1/4).
-                    assert!((a - b).norm() < 1e-3, "{c:?}: {a} vs {b}");
-                }
+                // (x^2 + 1)^4 has fourfold roots: accuracy eps^(1/4).
+                let d = match_distance(&out[..n], &eig);
+                assert!(d < 1e-3, "{c:?}: {out:?} vs {eig:?}");
             }
         }
     }
@@ -494,13 +533,14 @@ mod tests {
             }).fold(f64::INFINITY, f64::min);
             prop_assume!(min_gap > 0.05);
             let c = from_roots(&roots);
-            let mut out = [Complex64::new(0.0, 0.0); 8];
-            let n = roots_into(&c, &mut out).unwrap();
-            prop_assert_eq!(n, 8);
             let mut eig = [Complex64::new(0.0, 0.0); 8];
             companion::roots_into(&c, &mut eig).unwrap();
-            for (a, b) in sorted(out.to_vec()).iter().zip(sorted(eig.to_vec())) {
-                prop_assert!((a - b).norm() < 1e-8 * (1.0 + b.norm()), "{} vs {}", a, b);
+            for polish in [false, true] {
+                let mut out = [Complex64::new(0.0, 0.0); 8];
+                let n = roots_into(&c, &mut out, polish).unwrap();
+                prop_assert_eq!(n, 8);
+                let d = match_distance(&out, &eig);
+                prop_assert!(d < 1e-9, "polish {}: {:?} vs {:?}", polish, out, eig);
             }
         }
     }

@@ -232,6 +232,7 @@ impl<T: Scalar> Poly<T> {
     };
 
     /// A constant.
+    #[inline]
     pub fn constant(a: f64) -> Self {
         let mut p = Self::ZERO;
         p.c[0] = T::from_f64(a);
@@ -239,6 +240,7 @@ impl<T: Scalar> Poly<T> {
     }
 
     /// `a + b x`.
+    #[inline]
     pub fn linear(a: f64, b: f64) -> Self {
         let mut p = Self::constant(a);
         p.c[1] = T::from_f64(b);
@@ -247,6 +249,7 @@ impl<T: Scalar> Poly<T> {
     }
 
     /// `a + b x + c x^2`.
+    #[inline]
     pub fn quadratic(a: f64, b: f64, c: f64) -> Self {
         let mut p = Self::linear(a, b);
         p.c[2] = T::from_f64(c);
@@ -255,6 +258,7 @@ impl<T: Scalar> Poly<T> {
     }
 
     /// `s p`.
+    #[inline]
     pub fn scale(&self, s: f64) -> Self {
         let s = T::from_f64(s);
         let mut p = *self;
@@ -285,6 +289,7 @@ impl Poly<f64> {
     }
 
     /// `p(z)` by Horner's rule over the complex numbers.
+    #[inline]
     pub fn eval_complex(&self, z: Complex64) -> Complex64 {
         self.coeffs()
             .iter()
@@ -334,6 +339,7 @@ impl Poly<Dd> {
 
 impl<T: Scalar> Add for Poly<T> {
     type Output = Poly<T>;
+    #[inline]
     fn add(self, o: Poly<T>) -> Poly<T> {
         let mut p = Poly::ZERO;
         p.deg = self.deg.max(o.deg);
@@ -346,6 +352,7 @@ impl<T: Scalar> Add for Poly<T> {
 
 impl<T: Scalar> Sub for Poly<T> {
     type Output = Poly<T>;
+    #[inline]
     fn sub(self, o: Poly<T>) -> Poly<T> {
         let mut p = Poly::ZERO;
         p.deg = self.deg.max(o.deg);
@@ -358,6 +365,7 @@ impl<T: Scalar> Sub for Poly<T> {
 
 impl<T: Scalar> Neg for Poly<T> {
     type Output = Poly<T>;
+    #[inline]
     fn neg(self) -> Poly<T> {
         let mut p = self;
         for v in p.c[..=p.deg].iter_mut() {
@@ -370,6 +378,7 @@ impl<T: Scalar> Neg for Poly<T> {
 impl<T: Scalar> Mul for Poly<T> {
     type Output = Poly<T>;
     /// Product; the degrees must add to at most 8.
+    #[inline]
     fn mul(self, o: Poly<T>) -> Poly<T> {
         debug_assert!(self.deg + o.deg < CAPACITY);
         let mut p = Poly::ZERO;

@@ -42,7 +42,7 @@ use nalgebra::Vector3;
 use num_complex::Complex64;
 pub use octic::Elimination;
 use polish::l1;
-pub use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective};
+pub use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective, polish_real};
 pub use system::{HiddenInput, HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
@@ -264,7 +264,8 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
     let n = if deg == 0 {
         0
     } else if finder == RootFinder::Laguerre {
-        match laguerre::roots_into(&coeffs[..=deg], &mut roots) {
+        // Unpolished: the quadric Newton polishing below removes the deflation error.
+        match laguerre::roots_into(&coeffs[..=deg], &mut roots, false) {
             Ok(n) => n,
             Err(_) => {
                 // Not a failure of the problem, only of the fast root finder.
@@ -316,6 +317,8 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
         let size = t0.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
         let p = if size > PROJECTIVE_THRESHOLD {
             polish_projective(sys, t0, POLISH_ITERATIONS)
+        } else if t0.iter().all(|v| v.im == 0.0) {
+            polish_real(sys, t0.map(|v| v.re), POLISH_ITERATIONS)
         } else {
             polish(sys, t0, POLISH_ITERATIONS)
         };

@@ -220,20 +220,28 @@ impl Elimination {
     /// satisfies the `(j, k)` quadric is taken instead; Newton polishing follows in every case.
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
         let [bj, bk, dj, dk, p, q, r, x, y] = match &self.extended {
-            Some(e) => [e.beta_j, e.beta_k, e.d_j, e.d_k, e.p, e.q, e.r, e.x, e.y]
-                .map(|poly| poly.eval_complex_dd(te)),
-            None => [
-                self.beta_j,
-                self.beta_k,
-                self.d_j,
-                self.d_k,
-                self.p,
-                self.q,
-                self.r,
-                self.x,
-                self.y,
+            Some(e) => [
+                &e.beta_j, &e.beta_k, &e.d_j, &e.d_k, &e.p, &e.q, &e.r, &e.x, &e.y,
             ]
-            .map(|poly| poly.eval_complex(te)),
+            .map(|poly| poly.eval_complex_dd(te)),
+            None => [
+                &self.beta_j,
+                &self.beta_k,
+                &self.d_j,
+                &self.d_k,
+                &self.p,
+                &self.q,
+                &self.r,
+                &self.x,
+                &self.y,
+            ]
+            .map(|poly| {
+                if te.im == 0.0 {
+                    Complex64::new(poly.eval(te.re), 0.0)
+                } else {
+                    poly.eval_complex(te)
+                }
+            }),
         };
         let scale = 1.0 + l1(dj) + l1(dk);
         let mut sj_sk = None;

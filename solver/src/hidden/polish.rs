@@ -3,7 +3,7 @@
 //! `t <- t - J(t)^{-1} F(t)` over `C^3`, with `J^{-1}` by the adjugate (3x3), until the step is at
 //! the rounding level. Real starts stay real (all coefficients are real).
 
-use super::system::HiddenSystem;
+use super::system::{HiddenSystem, Unknown};
 use num_complex::Complex64;
 
 /// Result of polishing one solution.
@@ -18,38 +18,29 @@ pub struct Polished {
     pub rcond: f64,
 }
 
-type C3 = [[Complex64; 3]; 3];
+type M3<T> = [[T; 3]; 3];
 
-/// Inverse of a complex 3x3 matrix by the adjugate, with its determinant.
-#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
-pub(crate) fn inverse3(m: &C3) -> Option<(C3, Complex64)> {
-    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
-    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
-    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-    let det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
-    if !det.is_finite() || l1(det) == 0.0 {
+/// Inverse of the quadrics' Jacobian by the adjugate. `J = dF/dt` has zeros where a quadric does
+/// not involve an unknown: `J = [[a0, a1, 0], [b0, 0, b2], [0, c1, c2]]`, so
+/// `det J = -a0 b2 c1 - a1 b0 c2` and
+/// `adj J = [[-b2 c1, -a1 c2, a1 b2], [-b0 c2, a0 c2, -a0 b2], [b0 c1, -a0 c1, -a1 b0]]`.
+/// `None` when the determinant is zero or not finite.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+pub(crate) fn jacobian_inverse<T: Unknown>(m: &M3<T>) -> Option<M3<T>> {
+    let (a0, a1) = (m[0][0], m[0][1]);
+    let (b0, b2) = (m[1][0], m[1][2]);
+    let (c1, c2) = (m[2][1], m[2][2]);
+    let (b2c1, b0c2) = (b2 * c1, b0 * c2);
+    let det = T::ZERO - a0 * b2c1 - a1 * b0c2;
+    if !det.finite() || det.l1() == 0.0 {
         return None;
     }
-    let inv_det = det.inv();
-    let adj = [
-        [
-            c00,
-            m[0][2] * m[2][1] - m[0][1] * m[2][2],
-            m[0][1] * m[1][2] - m[0][2] * m[1][1],
-        ],
-        [
-            c01,
-            m[0][0] * m[2][2] - m[0][2] * m[2][0],
-            m[0][2] * m[1][0] - m[0][0] * m[1][2],
-        ],
-        [
-            c02,
-            m[0][1] * m[2][0] - m[0][0] * m[2][1],
-            m[0][0] * m[1][1] - m[0][1] * m[1][0],
-        ],
-    ];
-    let inv = adj.map(|row| row.map(|v| v * inv_det));
-    Some((inv, det))
+    let r = det.recip();
+    Some([
+        [T::ZERO - b2c1 * r, T::ZERO - a1 * c2 * r, a1 * b2 * r],
+        [T::ZERO - b0c2 * r, a0 * c2 * r, T::ZERO - a0 * b2 * r],
+        [b0 * c1 * r, T::ZERO - a0 * c1 * r, T::ZERO - a1 * b0 * r],
+    ])
 }
 
 /// `|re| + |im|`: a cheap norm within a factor sqrt(2) of the modulus (no `hypot`).
@@ -58,22 +49,53 @@ pub(crate) fn l1(z: Complex64) -> f64 {
     z.re.abs() + z.im.abs()
 }
 
-fn norm1(m: &C3) -> f64 {
+fn norm1<T: Unknown>(m: &M3<T>) -> f64 {
     (0..3)
-        .map(|c| (0..3).map(|r| l1(m[r][c])).sum::<f64>())
+        .map(|c| (0..3).map(|r| m[r][c].l1()).sum::<f64>())
         .fold(0.0, f64::max)
 }
 
+/// Reciprocal condition number `1 / (||J||_1 ||J^{-1}||_1)` of the Jacobian at `t` (0 when
+/// singular).
+fn rcond_at<T: Unknown>(sys: &HiddenSystem, t: &[T; 3]) -> f64 {
+    let j = sys.jacobian(t);
+    match jacobian_inverse(&j) {
+        Some(inv) => 1.0 / (norm1(&j) * norm1(&inv)),
+        None => 0.0,
+    }
+}
+
 /// Polishes `t` by at most `max_iter` Newton steps.
-pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Polished {
+pub fn polish(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize) -> Polished {
+    let (t, converged, rcond) = newton(sys, t, max_iter);
+    Polished {
+        t,
+        converged,
+        rcond,
+    }
+}
+
+/// [`polish`] for a real start, in real arithmetic (the iterates of a real start stay real).
+pub fn polish_real(sys: &HiddenSystem, t: [f64; 3], max_iter: usize) -> Polished {
+    let (t, converged, rcond) = newton(sys, t, max_iter);
+    Polished {
+        t: t.map(|v| Complex64::new(v, 0.0)),
+        converged,
+        rcond,
+    }
+}
+
+/// Newton's method `t <- t - J(t)^{-1} F(t)`; returns the iterate, whether it converged and the
+/// reciprocal condition number of the last Jacobian.
+fn newton<T: Unknown>(sys: &HiddenSystem, mut t: [T; 3], max_iter: usize) -> ([T; 3], bool, f64) {
     let mut converged = false;
     let mut last_step = f64::INFINITY;
     // Jacobian and inverse of the last iterate, reused for `rcond` at the end.
-    let mut last: Option<(C3, C3)> = None;
+    let mut last: Option<(M3<T>, M3<T>)> = None;
     for _ in 0..max_iter {
         let f = sys.eval(&t);
         let j = sys.jacobian(&t);
-        let Some((inv, _)) = inverse3(&j) else {
+        let Some(inv) = jacobian_inverse(&j) else {
             last = None;
             break;
         };
@@ -82,13 +104,13 @@ pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Pol
         let mut nt = t;
         for r in 0..3 {
             let d = inv[r][0] * f[0] + inv[r][1] * f[1] + inv[r][2] * f[2];
-            nt[r] -= d;
-            step = step.max(l1(d));
+            nt[r] = nt[r] - d;
+            step = step.max(d.l1());
         }
-        if !nt.iter().all(|v| v.is_finite()) {
+        if !nt.iter().all(|v| v.finite()) {
             break;
         }
-        let size = 1.0 + nt.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+        let size = 1.0 + nt.iter().fold(0.0f64, |m, v| m.max(v.l1()));
         t = nt;
         // Quadratic convergence: after a step of relative size 1e-10 the error is of the order
         // of its square, below the rounding level; a step that stops shrinking at a tiny size
@@ -106,11 +128,7 @@ pub fn polish(sys: &HiddenSystem, mut t: [Complex64; 3], max_iter: usize) -> Pol
     if !converged && sys.residual(&t) <= 1e-14 {
         converged = true;
     }
-    Polished {
-        t,
-        converged,
-        rcond,
-    }
+    (t, converged, rcond)
 }
 
 /// Size (normalised units) above which a solution is polished in projective coordinates.
@@ -205,15 +223,38 @@ pub fn polish_projective(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize)
             rcond: 0.0,
         };
     }
-    let j = sys.jacobian(&t);
-    let rcond = match inverse3(&j) {
-        Some((inv, _)) => 1.0 / (norm1(&j) * norm1(&inv)),
-        None => 0.0,
-    };
+    let rcond = rcond_at(sys, &t);
     let converged = converged || sys.residual(&t) <= 1e-14;
     Polished {
         t,
         converged,
         rcond,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::Lcg;
+
+    #[test]
+    fn sparse_jacobian_inverse_is_the_inverse() {
+        let mut g = Lcg(5);
+        for _ in 0..200 {
+            let mut c = || Complex64::new(g.range(-2.0, 2.0), g.range(-2.0, 2.0));
+            let z = Complex64::new(0.0, 0.0);
+            let j = [[c(), c(), z], [c(), z, c()], [z, c(), c()]];
+            let inv = jacobian_inverse(&j).unwrap();
+            for r in 0..3 {
+                for k in 0..3 {
+                    let v: Complex64 = (0..3).map(|m| j[r][m] * inv[m][k]).sum();
+                    let e = if r == k { 1.0 } else { 0.0 };
+                    assert!((v - e).norm() < 1e-9 * norm1(&j) * norm1(&inv), "{v}");
+                }
+            }
+        }
+        let z = Complex64::new(0.0, 0.0);
+        let one = Complex64::new(1.0, 0.0);
+        assert!(jacobian_inverse(&[[one, z, z], [one, z, z], [z, one, one]]).is_none());
     }
 }

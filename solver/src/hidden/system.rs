@@ -17,6 +17,72 @@ use crate::legs::LegTriple;
 use crate::robot::Robot;
 use nalgebra::Vector3;
 use num_complex::Complex64;
+use std::ops::{Add, Div, Mul, Sub};
+
+/// The numbers the unknowns `t_m` are taken in: `f64` for real solutions (four times cheaper),
+/// [`Complex64`] for all of them. Every quadric coefficient is real.
+pub trait Unknown:
+    Copy
+    + PartialEq
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Mul<f64, Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+{
+    /// The zero.
+    const ZERO: Self;
+    /// `|re| + |im|`: a cheap norm within a factor sqrt(2) of the modulus.
+    fn l1(self) -> f64;
+    /// `|z|^2`.
+    fn norm_sqr(self) -> f64;
+    /// Whether every part is finite.
+    fn finite(self) -> bool;
+    /// `1 / z`.
+    fn recip(self) -> Self;
+}
+
+impl Unknown for f64 {
+    const ZERO: Self = 0.0;
+    #[inline]
+    fn l1(self) -> f64 {
+        self.abs()
+    }
+    #[inline]
+    fn norm_sqr(self) -> f64 {
+        self * self
+    }
+    #[inline]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    #[inline]
+    fn recip(self) -> Self {
+        1.0 / self
+    }
+}
+
+impl Unknown for Complex64 {
+    const ZERO: Self = Complex64::new(0.0, 0.0);
+    #[inline]
+    fn l1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+    #[inline]
+    fn norm_sqr(self) -> f64 {
+        Complex64::norm_sqr(&self)
+    }
+    #[inline]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    #[inline]
+    fn recip(self) -> Self {
+        self.inv()
+    }
+}
 
 /// Tolerance on `| |u| - 1 |` for an observed direction (it is then normalised).
 pub const DIRECTION_NORM_TOLERANCE: f64 = 1e-5;
@@ -59,16 +125,16 @@ impl Quadric {
         }
     }
 
-    /// `f(t_m, t_n)` over the complex numbers.
+    /// `f(t_m, t_n)` over the reals or the complex numbers.
     #[inline]
-    pub fn eval(&self, tm: Complex64, tn: Complex64) -> Complex64 {
+    pub fn eval<T: Unknown>(&self, tm: T, tn: T) -> T {
         tm * tm + tn * tn - tm * tn * (2.0 * self.c) + tm * (2.0 * self.gm) - tn * (2.0 * self.gn)
             + self.k
     }
 
     /// `(df/dt_m, df/dt_n) = (2 t_m - 2 c t_n + 2 g_m, 2 t_n - 2 c t_m - 2 g_n)`.
     #[inline]
-    pub fn gradient(&self, tm: Complex64, tn: Complex64) -> (Complex64, Complex64) {
+    pub fn gradient<T: Unknown>(&self, tm: T, tn: T) -> (T, T) {
         (
             (tm - tn * self.c + self.gm) * 2.0,
             (tn - tm * self.c - self.gn) * 2.0,
@@ -76,8 +142,8 @@ impl Quadric {
     }
 
     /// `|f| / (size + |t_m|^2 + |t_n|^2)`: the residual relative to the magnitude of the terms.
-    pub fn relative_residual(&self, tm: Complex64, tn: Complex64) -> f64 {
-        self.eval(tm, tn).norm() / (self.size + tm.norm_sqr() + tn.norm_sqr())
+    pub fn relative_residual<T: Unknown>(&self, tm: T, tn: T) -> f64 {
+        self.eval(tm, tn).norm_sqr().sqrt() / (self.size + tm.norm_sqr() + tn.norm_sqr())
     }
 }
 
@@ -164,7 +230,7 @@ impl HiddenSystem {
 
     /// `F(t) = (f_01, f_02, f_12)`.
     #[inline]
-    pub fn eval(&self, t: &[Complex64; 3]) -> [Complex64; 3] {
+    pub fn eval<T: Unknown>(&self, t: &[T; 3]) -> [T; 3] {
         let q = &self.quadrics;
         [
             q[0].eval(t[0], t[1]),
@@ -175,8 +241,8 @@ impl HiddenSystem {
 
     /// The Jacobian `dF/dt` (rows: quadrics, columns: t_0, t_1, t_2).
     #[inline]
-    pub fn jacobian(&self, t: &[Complex64; 3]) -> [[Complex64; 3]; 3] {
-        let z = Complex64::new(0.0, 0.0);
+    pub fn jacobian<T: Unknown>(&self, t: &[T; 3]) -> [[T; 3]; 3] {
+        let z = T::ZERO;
         let q = &self.quadrics;
         let (a0, a1) = q[0].gradient(t[0], t[1]);
         let (b0, b2) = q[1].gradient(t[0], t[2]);
@@ -185,7 +251,7 @@ impl HiddenSystem {
     }
 
     /// Largest relative residual of the three quadrics (see [`Quadric::relative_residual`]).
-    pub fn residual(&self, t: &[Complex64; 3]) -> f64 {
+    pub fn residual<T: Unknown>(&self, t: &[T; 3]) -> f64 {
         let q = &self.quadrics;
         q[0].relative_residual(t[0], t[1])
             .max(q[1].relative_residual(t[0], t[2]))
