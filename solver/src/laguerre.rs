@@ -284,16 +284,25 @@ enum Step {
 #[inline]
 fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
     let n = a.len() - 1;
-    let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
-    let abs_x = x.abs();
-    let mut bound = p.abs();
-    for &c in a[..n].iter().rev() {
-        half_ddp = half_ddp * x + dp;
-        dp = dp * x + p;
-        p = p * x + c;
-        bound = bound * abs_x + p.abs();
-    }
-    if p.abs() <= f64::EPSILON * bound {
+    let (p, dp, half_ddp) = if x == 0.0 {
+        // Every search starts at 0, where the Taylor coefficients are the coefficients.
+        (a[0], a[1], if n >= 2 { a[2] } else { 0.0 })
+    } else {
+        let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
+        let abs_x = x.abs();
+        let mut bound = p.abs();
+        for &c in a[..n].iter().rev() {
+            half_ddp = half_ddp * x + dp;
+            dp = dp * x + p;
+            p = p * x + c;
+            bound = bound * abs_x + p.abs();
+        }
+        if p.abs() <= f64::EPSILON * bound {
+            return Step::Converged;
+        }
+        (p, dp, half_ddp)
+    };
+    if p == 0.0 {
         return Step::Converged;
     }
     let g = dp / p;

@@ -179,10 +179,22 @@ fn coincide(a: &[Complex64; 3], b: &[Complex64; 3]) -> bool {
     (0..3).all(|m| l1(a[m] - b[m]) <= COINCIDENCE_TOLERANCE * size)
 }
 
+/// Whether two of the solutions coincide ([`coincide`] for every pair, with each solution's
+/// size computed once and the first unknown compared first).
 fn has_coincident(sols: &[Polished]) -> bool {
+    let mut size = [0.0f64; BEZOUT_BOUND];
+    for (s, p) in size.iter_mut().zip(sols) {
+        *s = p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+    }
+    if sols.len() > BEZOUT_BOUND {
+        return (0..sols.len())
+            .any(|i| (i + 1..sols.len()).any(|j| coincide(&sols[i].t, &sols[j].t)));
+    }
     for i in 0..sols.len() {
         for j in i + 1..sols.len() {
-            if coincide(&sols[i].t, &sols[j].t) {
+            let tol = COINCIDENCE_TOLERANCE * (1.0 + size[i].max(size[j]));
+            let (a, b) = (&sols[i].t, &sols[j].t);
+            if (0..3).all(|m| l1(a[m] - b[m]) <= tol) {
                 return true;
             }
         }
@@ -413,47 +425,73 @@ fn finish(
     clustered: bool,
 ) -> HiddenFk {
     let l = system.scale;
-    let mut all: Vec<HiddenSolution> = Vec::with_capacity(sols.len());
-    for (i, p) in sols.iter().enumerate() {
+    // At most 8 solutions (one per octic root); order them first on small keys, then build
+    // each solution once, in its final place. Real ones first (physical first), then by t_0 and
+    // imaginary part descending.
+    debug_assert!(sols.len() <= BEZOUT_BOUND);
+    let n = sols.len().min(BEZOUT_BOUND);
+    let mut key = [(0u8, 0.0f64, 0.0f64); BEZOUT_BOUND];
+    for (k, p) in key.iter_mut().zip(&sols) {
         let real = p.t.iter().all(|v| v.im == 0.0);
-        // A conjugate partner has the same residual (see `attempt`).
-        let residual = match all.last() {
-            Some(prev) if i > 0 && !real && p.t == sols[i - 1].t.map(|v| v.conj()) => prev.residual,
-            _ => system.residual(&p.t),
-        };
-        let t = p.t.map(|v| v * l);
-        let pose = if real {
-            let b: [Vector3<f64>; 3] =
-                std::array::from_fn(|m| (system.base[m] + system.directions[m] * p.t[m].re) * l);
-            let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
-            fit_triangle(&pp, &b)
+        let physical = real
+            && p.t
+                .iter()
+                .all(|v| v.re > 0.0 && robot.length_in_range(v.re * l));
+        let class = if physical {
+            0
+        } else if real {
+            1
         } else {
-            None
+            2
         };
-        let physical = real && t.iter().all(|v| v.re > 0.0 && robot.length_in_range(v.re));
-        all.push(HiddenSolution {
-            t,
-            real,
-            physical,
-            pose,
-            residual,
-            rcond: p.rcond,
-            converged: p.converged,
-        });
+        *k = (class, p.t[0].re, -p.t[0].im);
     }
-    // Real ones first (physical first), then by t_0 and imaginary part descending; sorted by
-    // index so the (large) solutions move once.
-    let mut order: Vec<usize> = (0..all.len()).collect();
-    order.sort_unstable_by(|&i, &j| {
-        let (a, b) = (&all[i], &all[j]);
-        let key = |s: &HiddenSolution| (!s.real, !s.physical);
-        key(a)
-            .cmp(&key(b))
-            .then(a.t[0].re.total_cmp(&b.t[0].re))
-            .then(b.t[0].im.total_cmp(&a.t[0].im))
+    let mut order = [0usize; BEZOUT_BOUND];
+    for (i, o) in order.iter_mut().enumerate() {
+        *o = i;
+    }
+    order[..n].sort_unstable_by(|&i, &j| {
+        let (a, b) = (key[i], key[j]);
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.total_cmp(&b.2))
             .then(i.cmp(&j))
     });
-    let out: Vec<HiddenSolution> = order.iter().map(|&i| all[i]).collect();
+    // A conjugate partner has the same residual (see `attempt`).
+    let mut residual = [0.0f64; BEZOUT_BOUND];
+    for i in 0..n {
+        let partner = i > 0 && key[i].0 == 2 && sols[i].t == sols[i - 1].t.map(|v| v.conj());
+        residual[i] = if partner {
+            residual[i - 1]
+        } else {
+            system.residual(&sols[i].t)
+        };
+    }
+    let out: Vec<HiddenSolution> = order[..n]
+        .iter()
+        .map(|&i| {
+            let p = &sols[i];
+            let real = key[i].0 < 2;
+            let pose = if real {
+                let b: [Vector3<f64>; 3] = std::array::from_fn(|m| {
+                    (system.base[m] + system.directions[m] * p.t[m].re) * l
+                });
+                let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
+                fit_triangle(&pp, &b)
+            } else {
+                None
+            };
+            HiddenSolution {
+                t: p.t.map(|v| v * l),
+                real,
+                physical: key[i].0 == 0,
+                pose,
+                residual: residual[i],
+                rcond: p.rcond,
+                converged: p.converged,
+            }
+        })
+        .collect();
     HiddenFk {
         legs: system.legs,
         solutions: out,
