@@ -10,9 +10,9 @@
 //! ([`crate::laguerre`], about 5 times cheaper); when it fails or its solutions do not pass the
 //! checks below (a lost or duplicated solution, a Newton run that does not converge), the same
 //! elimination is solved again with the eigenvalues of the balanced companion matrix
-//! ([`crate::companion`]), and every recovery step below uses the eigensolver. Measured on 3,000
-//! random DeltaLab instances: the fast path is accepted in 2,989; of the 11 others, 10 also
-//! fail with the eigensolver and go on to the recovery.
+//! ([`crate::companion`]), and every recovery step below uses the eigensolver. Measured on the
+//! 3,000 random DeltaLab instances of the tests: the fast path is accepted in 2,988; of the 12
+//! others, 10 also fail with the eigensolver and go on to the recovery.
 //!
 //! **Clustered projections.** Distinct solutions can have nearly equal `t_e` while their other
 //! unknowns differ widely; the octic in double precision then cannot separate them, back
