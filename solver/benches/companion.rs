@@ -1,6 +1,8 @@
-//! Criterion bench: degree-8 polynomial roots by the companion eigensolver.
+//! Criterion bench: degree-8 polynomial roots by the companion eigensolver and by Laguerre's
+//! method with deflation (the hidden FK's fast path).
 use criterion::{Criterion, criterion_group, criterion_main};
 use legsight_solver::companion::{MAX_DEGREE, roots_into};
+use legsight_solver::laguerre;
 use num_complex::Complex64;
 use std::hint::black_box;
 
@@ -58,6 +60,16 @@ fn bench(c: &mut Criterion) {
     c.bench_function("roots_into degree 8 (random coefficients)", |b| {
         b.iter(|| roots_into(black_box(&random), black_box(&mut out)).unwrap())
     });
+    for (name, coeffs) in [("typical", &typical[..]), ("random coefficients", &random[..])] {
+        for polish in [false, true] {
+            let label = if polish { ", polished" } else { "" };
+            c.bench_function(&format!("laguerre degree 8 ({name}{label})"), |b| {
+                b.iter(|| {
+                    laguerre::roots_into(black_box(coeffs), black_box(&mut out), polish).unwrap()
+                })
+            });
+        }
+    }
 }
 
 criterion_group!(benches, bench);
