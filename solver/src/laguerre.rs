@@ -30,12 +30,14 @@
 //!
 //! # Polishing
 //!
-//! On request, all roots are then polished on the original polynomial by the same guarded Newton steps as
-//! the companion roots (at most a quarter of the distance to the nearest other root each, so
-//! two roots are never pulled onto one another), which removes the deflation error.
+//! On request, all roots are then polished on the original polynomial by the same guarded
+//! Newton steps as the companion roots (at most a quarter of the distance to the nearest other
+//! root each, so two roots are never pulled onto one another), which removes the deflation
+//! error.
 //!
-//! Laguerre's method is 5-8 times cheaper than the QR iteration on a degree-8 companion matrix,
-//! but it can fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
+//! On a Section V octic Laguerre's method is about 4 times cheaper than the QR iteration on the
+//! companion matrix (1.4 against 5.6 us, measured side by side under the same load), but it can
+//! fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
 
@@ -73,8 +75,9 @@ pub enum LaguerreError {
 /// part of exactly zero, complex roots come in adjacent exact conjugate pairs (positive
 /// imaginary part first), exact zero roots are listed last. With `polish`, every root gets the
 /// guarded Newton steps on the original polynomial (module docs); without, the roots carry the
-/// deflation error (about `1e-13` relative on random octics), which suits a caller that polishes
-/// on its own equations, as the hidden forward model does on its quadrics.
+/// deflation error (below `1e-9` on the random octics with separated roots of the tests), which
+/// suits a caller that polishes on its own equations, as the hidden forward model does on its
+/// quadrics.
 ///
 /// ```
 /// use legsight_solver::laguerre::roots_into;
