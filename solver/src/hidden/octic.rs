@@ -138,8 +138,12 @@ fn leading<T: Scalar>(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> T {
 }
 
 impl Elimination {
-    /// The leading coefficient of the octic in the arithmetic `T` (see [`leading`]): in
-    /// [`crate::poly::Mag`] the bound on the rounding error of `octic.c[8]`.
+    /// The leading coefficient of the octic in the arithmetic `T`, by the formulas of the
+    /// module docs restricted to top-degree terms (the top coefficient of a product is the
+    /// product of the top coefficients): `D_2 = c^2 - 1`,
+    /// `P_2 = b_j^2 + D_j2 + b_k^2 + D_k2 - 2 c_jk b_j b_k`, ..., `N_8 = X_4^2 - Y_2^2 D_j2 D_k2`.
+    /// In [`crate::poly::Mag`] it bounds the rounding error of `octic.c[8]` (times `gamma`), at
+    /// a fraction of the cost of the whole octic.
     pub fn leading_in<T: Scalar>(&self, sys: &HiddenSystem) -> T {
         let (ej, ek, jk, _) = oriented(sys, self.e);
         leading::<T>(&ej, &ek, &jk)

@@ -75,7 +75,7 @@ pub fn polish(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize) -> Polishe
     }
 }
 
-/// [`polish`] for a real start, in real arithmetic (the iterates of a real start stay real).
+/// [`fn@polish`] for a real start, in real arithmetic (the iterates of a real start stay real).
 pub fn polish_real(sys: &HiddenSystem, t: [f64; 3], max_iter: usize) -> Polished {
     let (t, converged, rcond) = newton(sys, t, max_iter);
     Polished {
