@@ -60,7 +60,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("roots_into degree 8 (random coefficients)", |b| {
         b.iter(|| roots_into(black_box(&random), black_box(&mut out)).unwrap())
     });
-    for (name, coeffs) in [("typical", &typical[..]), ("random coefficients", &random[..])] {
+    for (name, coeffs) in [
+        ("typical", &typical[..]),
+        ("random coefficients", &random[..]),
+    ] {
         for polish in [false, true] {
             let label = if polish { ", polished" } else { "" };
             c.bench_function(&format!("laguerre degree 8 ({name}{label})"), |b| {

@@ -238,6 +238,32 @@ mod tests {
     use crate::testutil::Lcg;
 
     #[test]
+    fn real_polish_agrees_with_complex_polish_from_a_real_start() {
+        use crate::kinematics::inverse;
+        use crate::{LegTriple, Robot};
+        let robot = Robot::deltalab();
+        let mut g = Lcg(9);
+        for case in 0..100 {
+            let pose = g.pose_within(0.1, (0.25, 0.45), 0.3, 0.5);
+            let legs = LegTriple::from_one_based([1, 2 + case % 3, 5]).unwrap();
+            let state = inverse(&robot, &pose).unwrap();
+            let sys =
+                HiddenSystem::new(&robot, legs, &legs.0.map(|i| state.directions[i])).unwrap();
+            let truth = legs.0.map(|i| state.lengths[i] / robot.scale());
+            let start = truth.map(|v| v * (1.0 + 1e-4 * g.range(-1.0, 1.0)));
+            let r = polish_real(&sys, start, 20);
+            let c = polish(&sys, start.map(|v| Complex64::new(v, 0.0)), 20);
+            assert!(r.converged && c.converged, "case {case}");
+            for m in 0..3 {
+                assert_eq!(c.t[m].im, 0.0);
+                assert!((r.t[m].re - truth[m]).abs() < 1e-12, "case {case}");
+                assert!((r.t[m].re - c.t[m].re).abs() < 1e-13, "case {case}");
+            }
+            assert!((r.rcond - c.rcond).abs() <= 1e-9 * c.rcond);
+        }
+    }
+
+    #[test]
     fn sparse_jacobian_inverse_is_the_inverse() {
         let mut g = Lcg(5);
         for _ in 0..200 {
