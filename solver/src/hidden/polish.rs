@@ -254,10 +254,10 @@ mod tests {
             let r = polish_real(&sys, start, 20);
             let c = polish(&sys, start.map(|v| Complex64::new(v, 0.0)), 20);
             assert!(r.converged && c.converged, "case {case}");
-            for m in 0..3 {
-                assert_eq!(c.t[m].im, 0.0);
-                assert!((r.t[m].re - truth[m]).abs() < 1e-12, "case {case}");
-                assert!((r.t[m].re - c.t[m].re).abs() < 1e-13, "case {case}");
+            for ((rm, cm), tm) in r.t.iter().zip(&c.t).zip(&truth) {
+                assert_eq!(cm.im, 0.0);
+                assert!((rm.re - tm).abs() < 1e-12, "case {case}");
+                assert!((rm.re - cm.re).abs() < 1e-13, "case {case}");
             }
             assert!((r.rcond - c.rcond).abs() <= 1e-9 * c.rcond);
         }
