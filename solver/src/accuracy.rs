@@ -324,32 +324,41 @@ pub struct ErrorBlocks {
 /// (singularity distance below [`TYPE2_TOLERANCE`]). Fails on a Type 1 singularity or a
 /// non-finite pose.
 ///
-/// For three legs `J^{-1} = diag(I, I/L) H^{-1} Q` from one SVD of the homogeneous `H`; for more
-/// legs the column-scaled `J diag(I, I/L) = Q^{-1} H` is pseudo-inverted by SVD (column scaling
-/// commutes with the pseudo-inverse at full column rank; row scaling would not).
+/// The singularity distance is `sigma_min(H) / sigma_max(H)` from the singular values of `H`
+/// alone (no singular vectors). For three legs `J^{-1} = diag(I, I/L) H^{-1} Q` with `H^{-1}`
+/// from an LU factorisation with partial pivoting; for more legs the column-scaled
+/// `Jc = J diag(I, I/L) = Q^{-1} H` is pseudo-inverted through its thin QR factorisation,
+/// `Jc^+ = R^{-1} Q_r^T` (column scaling commutes with the pseudo-inverse at full column rank;
+/// row scaling would not). `Jc` is also refused when `sigma_min(Jc) <= TYPE2_TOLERANCE
+/// sigma_max(Jc)`; its singular values are only computed when the bound
+/// `sigma_min(Jc) / sigma_max(Jc) >= (q_min / q_max) sigma_min(H) / sigma_max(H)` does not
+/// settle that.
 pub fn error_blocks(robot: &Robot, legs: &LegSet, pose: &Pose) -> Result<Option<ErrorBlocks>> {
     let jac = ObservedJacobian::new(robot, legs, pose)?;
     let k = jac.k;
     let l = jac.scale;
     // pinv: 6 x 2k pseudo-inverse of Jc = Q^{-1} H (column-scaled J).
     let mut pinv = SMatrix::<f64, 6, 12>::zeros();
-    let distance;
-    if let Some(h) = jac.square() {
-        let svd = h.svd(true, true);
-        let (smin, smax) = (svd.singular_values.min(), svd.singular_values.max());
-        distance = if smax > 0.0 { smin / smax } else { 0.0 };
-        if distance.is_nan() || distance < TYPE2_TOLERANCE {
+    let square = jac.square();
+    // The same singular values as `analyse` (of the 6x6 H for three legs).
+    let (smin, smax) = match &square {
+        Some(h) => {
+            let s = h.singular_values();
+            (s.min(), s.max())
+        }
+        None => {
+            let s = jac.h.singular_values();
+            (s.min(), s.max())
+        }
+    };
+    let distance = if smax > 0.0 { smin / smax } else { 0.0 };
+    if distance.is_nan() || distance < TYPE2_TOLERANCE {
+        return Ok(None);
+    }
+    if let Some(h) = square {
+        let Some(inv) = h.try_inverse() else {
             return Ok(None);
-        }
-        let (u, vt) = (svd.u.expect("u"), svd.v_t.expect("v_t"));
-        let mut vs = vt.transpose();
-        for j in 0..6 {
-            let sj = svd.singular_values[j];
-            for i in 0..6 {
-                vs[(i, j)] /= sj;
-            }
-        }
-        let inv = vs * u.transpose();
+        };
         for j in 0..6 {
             let q = jac.lengths[j / 2];
             for i in 0..6 {
@@ -357,31 +366,31 @@ pub fn error_blocks(robot: &Robot, legs: &LegSet, pose: &Pose) -> Result<Option<
             }
         }
     } else {
-        let hs = jac.h.singular_values();
-        let (smin, smax) = (hs.min(), hs.max());
-        distance = if smax > 0.0 { smin / smax } else { 0.0 };
-        if distance.is_nan() || distance < TYPE2_TOLERANCE {
-            return Ok(None);
-        }
         let mut jc = jac.h;
+        let (mut qmin, mut qmax) = (f64::INFINITY, 0.0f64);
         for row in 0..2 * k {
             let q = jac.lengths[row / 2];
+            (qmin, qmax) = (qmin.min(q), qmax.max(q));
             for c in 0..6 {
                 jc[(row, c)] /= q;
             }
         }
-        let svd = jc.svd(true, true);
-        let (u, vt) = (svd.u.expect("u"), svd.v_t.expect("v_t"));
-        let smax_j = svd.singular_values.max();
-        for j in 0..6 {
-            let sj = svd.singular_values[j];
-            if sj <= TYPE2_TOLERANCE * smax_j {
+        // sigma_min(Q^-1 H) >= sigma_min(H) / q_max and sigma_max(Q^-1 H) <= sigma_max(H) / q_min:
+        // only when that bound does not clear the tolerance (with a factor 2 for rounding) are
+        // the singular values of Jc computed.
+        if distance * qmin / qmax <= 2.0 * TYPE2_TOLERANCE {
+            let js = jc.singular_values();
+            if js.min() <= TYPE2_TOLERANCE * js.max() {
                 return Ok(None);
             }
-            let vj = vt.row(j).transpose() / sj;
-            let uj = u.column(j);
-            pinv += vj * uj.transpose();
         }
+        // Full column rank: Jc = Q_r R (thin QR) and Jc^+ = R^-1 Q_r^T.
+        let qr = jc.qr();
+        let qt = qr.q().transpose();
+        let Some(x) = qr.r().solve_upper_triangular(&qt) else {
+            return Ok(None);
+        };
+        pinv.copy_from(&x);
     }
     let mut position = [Matrix3x2::zeros(); MAX_BLOCKS];
     let mut orientation = [Matrix3x2::zeros(); MAX_BLOCKS];
@@ -694,6 +703,73 @@ mod tests {
             }
             assert!((dx - tau.fixed_rows::<3>(0)).norm() < 1e-12);
             assert!((dw - tau.fixed_rows::<3>(3)).norm() < 1e-12);
+        }
+    }
+
+    /// Uniform numbers in `[0, 1)` from a fixed-seed LCG.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// `count` random poses of the workspace (every fifth with a larger rotation).
+    fn random_poses(seed: u64, count: usize) -> Vec<Pose> {
+        let mut rnd = uniform(seed);
+        (0..count)
+            .map(|i| {
+                let a = if i % 5 == 0 { 0.6 } else { 0.2 };
+                let p = Vector3::new(0.24 * rnd() - 0.12, 0.24 * rnd() - 0.12, 0.3 + 0.15 * rnd());
+                let (r, y, w) = (2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0);
+                Pose::new(
+                    p,
+                    UnitQuaternion::from_euler_angles(a * r, a * y, 1.5 * a * w),
+                )
+            })
+            .collect()
+    }
+
+    fn all_sets() -> Vec<LegSet> {
+        (3..=6)
+            .flat_map(|size| LegSet::all_of_size(size).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn blocks_are_the_pseudo_inverse() {
+        // With J (rows (1/q_n) [e^T, (r_n x e)^T]) and J^+ stacked from the blocks: J^+ J = I
+        // and, for more than three legs, J J^+ symmetric (the Moore-Penrose conditions at full
+        // column rank), to rounding amplified by the condition number.
+        let robot = Robot::deltalab();
+        let sets = all_sets();
+        for (i, pose) in random_poses(99, 200).iter().enumerate() {
+            let set = &sets[(5 * i + 3) % sets.len()];
+            let jac = ObservedJacobian::new(&robot, set, pose).unwrap();
+            let b = error_blocks(&robot, set, pose).unwrap().unwrap();
+            let k = b.k;
+            let mut j = nalgebra::DMatrix::<f64>::zeros(2 * k, 6);
+            let mut pinv = nalgebra::DMatrix::<f64>::zeros(6, 2 * k);
+            for row in 0..2 * k {
+                for c in 0..6 {
+                    let scale = if c < 3 { 1.0 } else { robot.scale() };
+                    j[(row, c)] = jac.h[(row, c)] * scale / jac.lengths[row / 2];
+                }
+            }
+            for n in 0..k {
+                pinv.view_mut((0, 2 * n), (3, 2)).copy_from(&b.position[n]);
+                pinv.view_mut((3, 2 * n), (3, 2))
+                    .copy_from(&b.orientation[n]);
+            }
+            let tol = 1e-13 / b.singularity_distance;
+            let eye = nalgebra::DMatrix::<f64>::identity(6, 6);
+            let left = &pinv * &j;
+            assert!((&left - &eye).amax() <= tol, "{set} at {pose}: {left}");
+            let proj = &j * &pinv;
+            assert!((&proj - proj.transpose()).amax() <= tol, "{set} at {pose}");
         }
     }
 
