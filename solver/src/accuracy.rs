@@ -102,11 +102,22 @@ fn maximise_with_gram(g: &Vector2<f64>, s: &Matrix2<f64>, rho: f64) -> Vector2<f
 
 /// The circle step with the eigen-decomposition of `S` given (see [`maximise_on_circle`]).
 /// `warm` is a guess of the secular root `s` (0: none), updated with the root found.
+///
+/// With `r_1 = 1/s`, `r_2 = 1/(s + d)` (`d = lambda_1 - lambda_2`), `c(s) = (gamma_1 r_1,
+/// gamma_2 r_2)` and `w = c_1^2 r_1 + c_2^2 r_2`, the Newton step on `psi(s) = 1/|c(s)| - 1/rho`
+/// is `s <- s - (1 - |c|/rho) |c|^2 / w` (three divisions and a square root per iteration). It
+/// stops once a step is below `1e-9 s`: Newton's error is then `O(step^2 / s)`, below rounding.
 fn maximise_with_eig(g: &Vector2<f64>, eig: &Eig2, rho: f64, warm: &mut f64) -> Vector2<f64> {
     let &(l1, l2, v1, v2) = eig;
     let d = (l1 - l2).max(0.0);
     let (g1, g2) = (v1.dot(g), v2.dot(g));
-    let gn = g1.hypot(g2);
+    let gg = g1 * g1 + g2 * g2;
+    // sqrt of the sum of squares unless it under- or overflows (then the slower hypot).
+    let gn = if gg > 1e-290 && gg < 1e290 {
+        gg.sqrt()
+    } else {
+        g1.hypot(g2)
+    };
     if gn <= 1e-300 {
         return v1 * rho;
     }
@@ -118,27 +129,30 @@ fn maximise_with_eig(g: &Vector2<f64>, eig: &Eig2, rho: f64, warm: &mut f64) -> 
             return v1 * x1 + v2 * x2;
         }
     }
-    let (mut lo, mut hi) = (g1.abs() / rho, gn / rho);
+    let inv_rho = 1.0 / rho;
+    let (mut lo, mut hi) = (g1.abs() * inv_rho, gn * inv_rho);
     let mut t = if *warm > lo && *warm < hi {
         *warm
     } else {
         lo.max(1e-300)
     };
     for _ in 0..100 {
-        // psi(t) = 1/|c(t)| - 1/rho: increasing and concave, <= 0 left of the root.
-        let (c1, c2) = (g1 / t, g2 / (t + d));
+        // psi(t) = 1/|c(t)| - 1/rho: increasing and concave, < 0 (|c| > rho) left of the root.
+        let (r1, r2) = (1.0 / t, 1.0 / (t + d));
+        let (c1, c2) = (g1 * r1, g2 * r2);
         let n2 = c1 * c1 + c2 * c2;
         let nc = n2.sqrt();
-        let psi = 1.0 / nc - 1.0 / rho;
-        if psi < 0.0 {
+        if nc > rho {
             lo = lo.max(t);
         } else {
             hi = hi.min(t);
         }
-        // d|c|/dt = -(c1^2/t + c2^2/(t+d)) / |c|, so psi' = -(d|c|/dt) / |c|^2 > 0.
-        let dpsi = (c1 * c1 / t + c2 * c2 / (t + d)) / (n2 * nc);
-        let newton = t - psi / dpsi;
-        if (newton - t).abs() <= 4.0 * f64::EPSILON * t {
+        // psi' = w / |c|^3, so psi / psi' = (1 - |c|/rho) |c|^2 / w.
+        let w = c1 * c1 * r1 + c2 * c2 * r2;
+        let step = (1.0 - nc * inv_rho) * n2 / w;
+        let newton = t - step;
+        if step.abs() <= 1e-9 * t {
+            t = newton;
             break;
         }
         t = if newton > lo && newton < hi && newton.is_finite() {
