@@ -264,7 +264,15 @@ fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS
     (best.0.max(0.0), best.1, bound)
 }
 
+/// Most sweeps of one ascent.
+const MAX_SWEEPS: usize = 200;
+
 /// Coordinate ascent with exact per-block steps from `c` (updated in place); returns the norm.
+///
+/// With the gain `g_j = |T_j|^2 - |T_{j-1}|^2 >= 0` of sweep `j` (`T` the sum `sum_n B_n c_n`)
+/// and its rate `r = g_j / g_{j-1}`, the ascent stops when `g_j <= 1e-15 |T_j|^2` (rounding),
+/// or when `g_j <= 1e-12 |T_j|^2` and the gains still to come at that linear rate,
+/// `g_j r / (1 - r)`, are at most `1e-14 |T_j|^2` (`r < 1`); at most [`MAX_SWEEPS`] sweeps.
 fn ascend(
     blocks: &[Matrix3x2<f64>],
     gram: &[Eig2; MAX_BLOCKS],
@@ -277,7 +285,8 @@ fn ascend(
     }
     let mut value = total.norm_squared();
     let mut warm = [0.0; MAX_BLOCKS];
-    for _ in 0..200 {
+    let mut last_gain = f64::INFINITY;
+    for _ in 0..MAX_SWEEPS {
         let old = value;
         for n in 0..k {
             let a = total - blocks[n] * c[n];
@@ -291,9 +300,15 @@ fn ascend(
             }
         }
         value = total.norm_squared();
-        if value - old <= 1e-12 * value {
+        // Guarded steps never decrease the norm: gain >= 0.
+        let gain = value - old;
+        let rate = gain / last_gain;
+        if gain <= 1e-15 * value
+            || (gain <= 1e-12 * value && rate < 1.0 && gain * rate <= 1e-14 * value * (1.0 - rate))
+        {
             break;
         }
+        last_gain = gain;
     }
     value.sqrt()
 }
