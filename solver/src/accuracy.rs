@@ -19,7 +19,9 @@
 //!   which each per-leg step is the *exact global* maximiser over its circle given the others
 //!   ([`maximise_on_circle`]), from several starts (each block's top right singular vector, and
 //!   alignments with the three left singular directions of the whole row block), iterated to
-//!   convergence ([`max_norm_over_discs`]);
+//!   convergence ([`max_norm_over_discs`]). Starts usually end on the same maximiser (up to the
+//!   sign of `c`); an ascent that is visibly converging to a maximiser already found is stopped
+//!   there rather than run to the end;
 //! - the **guaranteed upper bound** `rho * sum_n ||G_n||_2` (triangle inequality).
 //!
 //! The maximum is never above the bound and equals it for a single leg.
@@ -218,6 +220,36 @@ pub fn max_norm_over_discs(blocks: &[Matrix3x2<f64>]) -> Result<DiscMax> {
 
 /// The solver behind [`max_norm_over_discs`], allocation free: `(max, maximiser, bound)`.
 fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
+    maximise_blocks_with(blocks, true)
+}
+
+/// Most ascent starts: three from the whole row block and one per block.
+const MAX_STARTS: usize = 3 + MAX_BLOCKS;
+
+/// Most sweeps of one ascent.
+const MAX_SWEEPS: usize = 200;
+
+/// An ascent whose iterate `c`, after a sweep, is within this distance of a maximiser `p` already
+/// found, `max_n |c_n - s p_n| < SAME_MAXIMISER` for a sign `s = +-1` (`c -> -c` keeps the norm
+/// and commutes with the exact steps), is abandoned: it converges to that maximiser.
+const SAME_MAXIMISER: f64 = 1e-6;
+
+/// An ascent is also abandoned when its distance to a maximiser already found is below
+/// `JOINING` and fell by at least the factor `JOINING_RATE` in the last sweep: it is then in
+/// the linear regime of the ascent's convergence to that maximiser (typical rates are
+/// 1e-2 to 1e-4 per sweep), two sweeps before it would meet [`SAME_MAXIMISER`].
+const JOINING: f64 = 1e-3;
+
+/// See [`JOINING`].
+const JOINING_RATE: f64 = 0.1;
+
+/// [`maximise_blocks`], with (`dedupe`) or without the abandoning of ascents that join a
+/// maximiser already found ([`SAME_MAXIMISER`], [`JOINING`]); without, every start runs to
+/// convergence (the reference the tests compare with).
+fn maximise_blocks_with(
+    blocks: &[Matrix3x2<f64>],
+    dedupe: bool,
+) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
     let k = blocks.len();
     let mut gram = [(0.0, 0.0, Vector2::x(), Vector2::y()); MAX_BLOCKS];
     let mut top = [Vector2::x(); MAX_BLOCKS];
@@ -231,10 +263,16 @@ fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS
         whole += blocks[n] * blocks[n].transpose();
     }
     let mut best = (-1.0, [Vector2::x(); MAX_BLOCKS]);
+    let mut found = [[Vector2::zeros(); MAX_BLOCKS]; MAX_STARTS];
+    let mut nfound = 0;
     let mut run = |c: &mut [Vector2<f64>; MAX_BLOCKS]| {
-        let v = ascend(blocks, &gram, c);
-        if v > best.0 {
-            best = (v, *c);
+        let known = if dedupe { &found[..nfound] } else { &[] };
+        if let Some(v) = ascend(blocks, &gram, c, known) {
+            if v > best.0 {
+                best = (v, *c);
+            }
+            found[nfound] = *c;
+            nfound += 1;
         }
     };
     // Starts aligned with the left singular directions of the whole row block [B_1 ... B_k].
@@ -264,10 +302,8 @@ fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS
     (best.0.max(0.0), best.1, bound)
 }
 
-/// Most sweeps of one ascent.
-const MAX_SWEEPS: usize = 200;
-
-/// Coordinate ascent with exact per-block steps from `c` (updated in place); returns the norm.
+/// Coordinate ascent with exact per-block steps from `c` (updated in place); returns the norm,
+/// or `None` as soon as the iterate joins one of the `known` maximisers (see [`JOINING`]).
 ///
 /// With the gain `g_j = |T_j|^2 - |T_{j-1}|^2 >= 0` of sweep `j` (`T` the sum `sum_n B_n c_n`)
 /// and its rate `r = g_j / g_{j-1}`, the ascent stops when `g_j <= 1e-15 |T_j|^2` (rounding),
@@ -277,7 +313,8 @@ fn ascend(
     blocks: &[Matrix3x2<f64>],
     gram: &[Eig2; MAX_BLOCKS],
     c: &mut [Vector2<f64>; MAX_BLOCKS],
-) -> f64 {
+    known: &[[Vector2<f64>; MAX_BLOCKS]],
+) -> Option<f64> {
     let k = blocks.len();
     let mut total = Vector3::zeros();
     for n in 0..k {
@@ -285,6 +322,19 @@ fn ascend(
     }
     let mut value = total.norm_squared();
     let mut warm = [0.0; MAX_BLOCKS];
+    // Distance to each known maximiser (up to sign) before the sweep.
+    let distance = |c: &[Vector2<f64>; MAX_BLOCKS], p: &[Vector2<f64>; MAX_BLOCKS]| {
+        let (mut same, mut opposite) = (0.0f64, 0.0f64);
+        for n in 0..k {
+            same = same.max((c[n] - p[n]).norm_squared());
+            opposite = opposite.max((c[n] + p[n]).norm_squared());
+        }
+        same.min(opposite).sqrt()
+    };
+    let mut last = [f64::INFINITY; MAX_STARTS];
+    for (j, p) in known.iter().enumerate() {
+        last[j] = distance(c, p);
+    }
     let mut last_gain = f64::INFINITY;
     for _ in 0..MAX_SWEEPS {
         let old = value;
@@ -309,8 +359,15 @@ fn ascend(
             break;
         }
         last_gain = gain;
+        for (j, p) in known.iter().enumerate() {
+            let dist = distance(c, p);
+            if dist < SAME_MAXIMISER || (dist < JOINING && dist < JOINING_RATE * last[j]) {
+                return None;
+            }
+            last[j] = dist;
+        }
     }
-    value.sqrt()
+    Some(value.sqrt())
 }
 
 /// Accuracy figures of one observed leg set at one pose for cones of half angle `phi`.
@@ -766,6 +823,44 @@ mod tests {
         (3..=6)
             .flat_map(|size| LegSet::all_of_size(size).unwrap())
             .collect()
+    }
+
+    #[test]
+    fn abandoning_joined_ascents_keeps_the_maximum() {
+        // Every start run to convergence (the reference) against the abandoning of ascents that
+        // join a maximiser already found: on error blocks of random poses and leg sets of 3 to
+        // 6 legs, and on random blocks (more distinct local maxima).
+        let robot = Robot::deltalab();
+        let sets = all_sets();
+        let check = |blocks: &[Matrix3x2<f64>], what: &str| {
+            let (fast, c, bound) = maximise_blocks_with(blocks, true);
+            let (full, _, full_bound) = maximise_blocks_with(blocks, false);
+            assert!(
+                (fast - full).abs() <= 1e-12 * full,
+                "{what}: {fast:e} vs {full:e}"
+            );
+            assert_eq!(bound, full_bound);
+            // The maximiser attains the value.
+            let total: Vector3<f64> = blocks.iter().zip(&c).map(|(b, c)| b * c).sum();
+            assert!((total.norm() - fast).abs() <= 1e-13 * fast, "{what}");
+        };
+        for (i, pose) in random_poses(2024, 300).iter().enumerate() {
+            let set = &sets[(7 * i) % sets.len()];
+            let b = error_blocks(&robot, set, pose).unwrap().unwrap();
+            check(&b.position[..b.k], &format!("position {set} at {pose}"));
+            check(
+                &b.orientation[..b.k],
+                &format!("orientation {set} at {pose}"),
+            );
+        }
+        let mut rnd = uniform(77);
+        for case in 0..300 {
+            let k = 2 + case % 5;
+            let blocks: Vec<Matrix3x2<f64>> = (0..k)
+                .map(|_| Matrix3x2::from_fn(|_, _| 2.0 * rnd() - 1.0))
+                .collect();
+            check(&blocks, &format!("random case {case}"));
+        }
     }
 
     #[test]
