@@ -19,7 +19,9 @@
 //!   which each per-leg step is the *exact global* maximiser over its circle given the others
 //!   ([`maximise_on_circle`]), from several starts (each block's top right singular vector, and
 //!   alignments with the three left singular directions of the whole row block), iterated to
-//!   convergence ([`max_norm_over_discs`]);
+//!   convergence ([`max_norm_over_discs`]). Starts usually end on the same maximiser (up to the
+//!   sign of `c`); an ascent that is visibly converging to a maximiser already found is stopped
+//!   there rather than run to the end;
 //! - the **guaranteed upper bound** `rho * sum_n ||G_n||_2` (triangle inequality).
 //!
 //! The maximum is never above the bound and equals it for a single leg.
@@ -102,11 +104,22 @@ fn maximise_with_gram(g: &Vector2<f64>, s: &Matrix2<f64>, rho: f64) -> Vector2<f
 
 /// The circle step with the eigen-decomposition of `S` given (see [`maximise_on_circle`]).
 /// `warm` is a guess of the secular root `s` (0: none), updated with the root found.
+///
+/// With `r_1 = 1/s`, `r_2 = 1/(s + d)` (`d = lambda_1 - lambda_2`), `c(s) = (gamma_1 r_1,
+/// gamma_2 r_2)` and `w = c_1^2 r_1 + c_2^2 r_2`, the Newton step on `psi(s) = 1/|c(s)| - 1/rho`
+/// is `s <- s - (1 - |c|/rho) |c|^2 / w` (three divisions and a square root per iteration). It
+/// stops once a step is below `1e-9 s`: Newton's error is then `O(step^2 / s)`, below rounding.
 fn maximise_with_eig(g: &Vector2<f64>, eig: &Eig2, rho: f64, warm: &mut f64) -> Vector2<f64> {
     let &(l1, l2, v1, v2) = eig;
     let d = (l1 - l2).max(0.0);
     let (g1, g2) = (v1.dot(g), v2.dot(g));
-    let gn = g1.hypot(g2);
+    let gg = g1 * g1 + g2 * g2;
+    // sqrt of the sum of squares unless it under- or overflows (then the slower hypot).
+    let gn = if gg > 1e-290 && gg < 1e290 {
+        gg.sqrt()
+    } else {
+        g1.hypot(g2)
+    };
     if gn <= 1e-300 {
         return v1 * rho;
     }
@@ -118,27 +131,30 @@ fn maximise_with_eig(g: &Vector2<f64>, eig: &Eig2, rho: f64, warm: &mut f64) -> 
             return v1 * x1 + v2 * x2;
         }
     }
-    let (mut lo, mut hi) = (g1.abs() / rho, gn / rho);
+    let inv_rho = 1.0 / rho;
+    let (mut lo, mut hi) = (g1.abs() * inv_rho, gn * inv_rho);
     let mut t = if *warm > lo && *warm < hi {
         *warm
     } else {
         lo.max(1e-300)
     };
     for _ in 0..100 {
-        // psi(t) = 1/|c(t)| - 1/rho: increasing and concave, <= 0 left of the root.
-        let (c1, c2) = (g1 / t, g2 / (t + d));
+        // psi(t) = 1/|c(t)| - 1/rho: increasing and concave, < 0 (|c| > rho) left of the root.
+        let (r1, r2) = (1.0 / t, 1.0 / (t + d));
+        let (c1, c2) = (g1 * r1, g2 * r2);
         let n2 = c1 * c1 + c2 * c2;
         let nc = n2.sqrt();
-        let psi = 1.0 / nc - 1.0 / rho;
-        if psi < 0.0 {
+        if nc > rho {
             lo = lo.max(t);
         } else {
             hi = hi.min(t);
         }
-        // d|c|/dt = -(c1^2/t + c2^2/(t+d)) / |c|, so psi' = -(d|c|/dt) / |c|^2 > 0.
-        let dpsi = (c1 * c1 / t + c2 * c2 / (t + d)) / (n2 * nc);
-        let newton = t - psi / dpsi;
-        if (newton - t).abs() <= 4.0 * f64::EPSILON * t {
+        // psi' = w / |c|^3, so psi / psi' = (1 - |c|/rho) |c|^2 / w.
+        let w = c1 * c1 * r1 + c2 * c2 * r2;
+        let step = (1.0 - nc * inv_rho) * n2 / w;
+        let newton = t - step;
+        if step.abs() <= 1e-9 * t {
+            t = newton;
             break;
         }
         t = if newton > lo && newton < hi && newton.is_finite() {
@@ -204,6 +220,36 @@ pub fn max_norm_over_discs(blocks: &[Matrix3x2<f64>]) -> Result<DiscMax> {
 
 /// The solver behind [`max_norm_over_discs`], allocation free: `(max, maximiser, bound)`.
 fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
+    maximise_blocks_with(blocks, true)
+}
+
+/// Most ascent starts: three from the whole row block and one per block.
+const MAX_STARTS: usize = 3 + MAX_BLOCKS;
+
+/// Most sweeps of one ascent.
+const MAX_SWEEPS: usize = 200;
+
+/// An ascent whose iterate `c`, after a sweep, is within this distance of a maximiser `p` already
+/// found, `max_n |c_n - s p_n| < SAME_MAXIMISER` for a sign `s = +-1` (`c -> -c` keeps the norm
+/// and commutes with the exact steps), is abandoned: it converges to that maximiser.
+const SAME_MAXIMISER: f64 = 1e-6;
+
+/// An ascent is also abandoned when its distance to a maximiser already found is below
+/// `JOINING` and fell by at least the factor `JOINING_RATE` in the last sweep: it is then in
+/// the linear regime of the ascent's convergence to that maximiser (typical rates are
+/// 1e-2 to 1e-4 per sweep), two sweeps before it would meet [`SAME_MAXIMISER`].
+const JOINING: f64 = 1e-3;
+
+/// See [`JOINING`].
+const JOINING_RATE: f64 = 0.1;
+
+/// [`maximise_blocks`], with (`dedupe`) or without the abandoning of ascents that join a
+/// maximiser already found ([`SAME_MAXIMISER`], [`JOINING`]); without, every start runs to
+/// convergence (the reference the tests compare with).
+fn maximise_blocks_with(
+    blocks: &[Matrix3x2<f64>],
+    dedupe: bool,
+) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
     let k = blocks.len();
     let mut gram = [(0.0, 0.0, Vector2::x(), Vector2::y()); MAX_BLOCKS];
     let mut top = [Vector2::x(); MAX_BLOCKS];
@@ -217,10 +263,16 @@ fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS
         whole += blocks[n] * blocks[n].transpose();
     }
     let mut best = (-1.0, [Vector2::x(); MAX_BLOCKS]);
+    let mut found = [[Vector2::zeros(); MAX_BLOCKS]; MAX_STARTS];
+    let mut nfound = 0;
     let mut run = |c: &mut [Vector2<f64>; MAX_BLOCKS]| {
-        let v = ascend(blocks, &gram, c);
-        if v > best.0 {
-            best = (v, *c);
+        let known = if dedupe { &found[..nfound] } else { &[] };
+        if let Some(v) = ascend(blocks, &gram, c, known) {
+            if v > best.0 {
+                best = (v, *c);
+            }
+            found[nfound] = *c;
+            nfound += 1;
         }
     };
     // Starts aligned with the left singular directions of the whole row block [B_1 ... B_k].
@@ -250,12 +302,19 @@ fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS
     (best.0.max(0.0), best.1, bound)
 }
 
-/// Coordinate ascent with exact per-block steps from `c` (updated in place); returns the norm.
+/// Coordinate ascent with exact per-block steps from `c` (updated in place); returns the norm,
+/// or `None` as soon as the iterate joins one of the `known` maximisers (see [`JOINING`]).
+///
+/// With the gain `g_j = |T_j|^2 - |T_{j-1}|^2 >= 0` of sweep `j` (`T` the sum `sum_n B_n c_n`)
+/// and its rate `r = g_j / g_{j-1}`, the ascent stops when `g_j <= 1e-15 |T_j|^2` (rounding),
+/// or when `g_j <= 1e-12 |T_j|^2` and the gains still to come at that linear rate,
+/// `g_j r / (1 - r)`, are at most `1e-14 |T_j|^2` (`r < 1`); at most [`MAX_SWEEPS`] sweeps.
 fn ascend(
     blocks: &[Matrix3x2<f64>],
     gram: &[Eig2; MAX_BLOCKS],
     c: &mut [Vector2<f64>; MAX_BLOCKS],
-) -> f64 {
+    known: &[[Vector2<f64>; MAX_BLOCKS]],
+) -> Option<f64> {
     let k = blocks.len();
     let mut total = Vector3::zeros();
     for n in 0..k {
@@ -263,7 +322,21 @@ fn ascend(
     }
     let mut value = total.norm_squared();
     let mut warm = [0.0; MAX_BLOCKS];
-    for _ in 0..200 {
+    // Distance to each known maximiser (up to sign) before the sweep.
+    let distance = |c: &[Vector2<f64>; MAX_BLOCKS], p: &[Vector2<f64>; MAX_BLOCKS]| {
+        let (mut same, mut opposite) = (0.0f64, 0.0f64);
+        for n in 0..k {
+            same = same.max((c[n] - p[n]).norm_squared());
+            opposite = opposite.max((c[n] + p[n]).norm_squared());
+        }
+        same.min(opposite).sqrt()
+    };
+    let mut last = [f64::INFINITY; MAX_STARTS];
+    for (j, p) in known.iter().enumerate() {
+        last[j] = distance(c, p);
+    }
+    let mut last_gain = f64::INFINITY;
+    for _ in 0..MAX_SWEEPS {
         let old = value;
         for n in 0..k {
             let a = total - blocks[n] * c[n];
@@ -277,11 +350,24 @@ fn ascend(
             }
         }
         value = total.norm_squared();
-        if value - old <= 1e-12 * value {
+        // Guarded steps never decrease the norm: gain >= 0.
+        let gain = value - old;
+        let rate = gain / last_gain;
+        if gain <= 1e-15 * value
+            || (gain <= 1e-12 * value && rate < 1.0 && gain * rate <= 1e-14 * value * (1.0 - rate))
+        {
             break;
         }
+        last_gain = gain;
+        for (j, p) in known.iter().enumerate() {
+            let dist = distance(c, p);
+            if dist < SAME_MAXIMISER || (dist < JOINING && dist < JOINING_RATE * last[j]) {
+                return None;
+            }
+            last[j] = dist;
+        }
     }
-    value.sqrt()
+    Some(value.sqrt())
 }
 
 /// Accuracy figures of one observed leg set at one pose for cones of half angle `phi`.
@@ -324,32 +410,41 @@ pub struct ErrorBlocks {
 /// (singularity distance below [`TYPE2_TOLERANCE`]). Fails on a Type 1 singularity or a
 /// non-finite pose.
 ///
-/// For three legs `J^{-1} = diag(I, I/L) H^{-1} Q` from one SVD of the homogeneous `H`; for more
-/// legs the column-scaled `J diag(I, I/L) = Q^{-1} H` is pseudo-inverted by SVD (column scaling
-/// commutes with the pseudo-inverse at full column rank; row scaling would not).
+/// The singularity distance is `sigma_min(H) / sigma_max(H)` from the singular values of `H`
+/// alone (no singular vectors). For three legs `J^{-1} = diag(I, I/L) H^{-1} Q` with `H^{-1}`
+/// from an LU factorisation with partial pivoting; for more legs the column-scaled
+/// `Jc = J diag(I, I/L) = Q^{-1} H` is pseudo-inverted through its thin QR factorisation,
+/// `Jc^+ = R^{-1} Q_r^T` (column scaling commutes with the pseudo-inverse at full column rank;
+/// row scaling would not). `Jc` is also refused when `sigma_min(Jc) <= TYPE2_TOLERANCE
+/// sigma_max(Jc)`; its singular values are only computed when the bound
+/// `sigma_min(Jc) / sigma_max(Jc) >= (q_min / q_max) sigma_min(H) / sigma_max(H)` does not
+/// settle that.
 pub fn error_blocks(robot: &Robot, legs: &LegSet, pose: &Pose) -> Result<Option<ErrorBlocks>> {
     let jac = ObservedJacobian::new(robot, legs, pose)?;
     let k = jac.k;
     let l = jac.scale;
     // pinv: 6 x 2k pseudo-inverse of Jc = Q^{-1} H (column-scaled J).
     let mut pinv = SMatrix::<f64, 6, 12>::zeros();
-    let distance;
-    if let Some(h) = jac.square() {
-        let svd = h.svd(true, true);
-        let (smin, smax) = (svd.singular_values.min(), svd.singular_values.max());
-        distance = if smax > 0.0 { smin / smax } else { 0.0 };
-        if distance.is_nan() || distance < TYPE2_TOLERANCE {
+    let square = jac.square();
+    // The same singular values as `analyse` (of the 6x6 H for three legs).
+    let (smin, smax) = match &square {
+        Some(h) => {
+            let s = h.singular_values();
+            (s.min(), s.max())
+        }
+        None => {
+            let s = jac.h.singular_values();
+            (s.min(), s.max())
+        }
+    };
+    let distance = if smax > 0.0 { smin / smax } else { 0.0 };
+    if distance.is_nan() || distance < TYPE2_TOLERANCE {
+        return Ok(None);
+    }
+    if let Some(h) = square {
+        let Some(inv) = h.try_inverse() else {
             return Ok(None);
-        }
-        let (u, vt) = (svd.u.expect("u"), svd.v_t.expect("v_t"));
-        let mut vs = vt.transpose();
-        for j in 0..6 {
-            let sj = svd.singular_values[j];
-            for i in 0..6 {
-                vs[(i, j)] /= sj;
-            }
-        }
-        let inv = vs * u.transpose();
+        };
         for j in 0..6 {
             let q = jac.lengths[j / 2];
             for i in 0..6 {
@@ -357,31 +452,31 @@ pub fn error_blocks(robot: &Robot, legs: &LegSet, pose: &Pose) -> Result<Option<
             }
         }
     } else {
-        let hs = jac.h.singular_values();
-        let (smin, smax) = (hs.min(), hs.max());
-        distance = if smax > 0.0 { smin / smax } else { 0.0 };
-        if distance.is_nan() || distance < TYPE2_TOLERANCE {
-            return Ok(None);
-        }
         let mut jc = jac.h;
+        let (mut qmin, mut qmax) = (f64::INFINITY, 0.0f64);
         for row in 0..2 * k {
             let q = jac.lengths[row / 2];
+            (qmin, qmax) = (qmin.min(q), qmax.max(q));
             for c in 0..6 {
                 jc[(row, c)] /= q;
             }
         }
-        let svd = jc.svd(true, true);
-        let (u, vt) = (svd.u.expect("u"), svd.v_t.expect("v_t"));
-        let smax_j = svd.singular_values.max();
-        for j in 0..6 {
-            let sj = svd.singular_values[j];
-            if sj <= TYPE2_TOLERANCE * smax_j {
+        // sigma_min(Q^-1 H) >= sigma_min(H) / q_max and sigma_max(Q^-1 H) <= sigma_max(H) / q_min:
+        // only when that bound does not clear the tolerance (with a factor 2 for rounding) are
+        // the singular values of Jc computed.
+        if distance * qmin / qmax <= 2.0 * TYPE2_TOLERANCE {
+            let js = jc.singular_values();
+            if js.min() <= TYPE2_TOLERANCE * js.max() {
                 return Ok(None);
             }
-            let vj = vt.row(j).transpose() / sj;
-            let uj = u.column(j);
-            pinv += vj * uj.transpose();
         }
+        // Full column rank: Jc = Q_r R (thin QR) and Jc^+ = R^-1 Q_r^T.
+        let qr = jc.qr();
+        let qt = qr.q().transpose();
+        let Some(x) = qr.r().solve_upper_triangular(&qt) else {
+            return Ok(None);
+        };
+        pinv.copy_from(&x);
     }
     let mut position = [Matrix3x2::zeros(); MAX_BLOCKS];
     let mut orientation = [Matrix3x2::zeros(); MAX_BLOCKS];
@@ -694,6 +789,111 @@ mod tests {
             }
             assert!((dx - tau.fixed_rows::<3>(0)).norm() < 1e-12);
             assert!((dw - tau.fixed_rows::<3>(3)).norm() < 1e-12);
+        }
+    }
+
+    /// Uniform numbers in `[0, 1)` from a fixed-seed LCG.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// `count` random poses of the workspace (every fifth with a larger rotation).
+    fn random_poses(seed: u64, count: usize) -> Vec<Pose> {
+        let mut rnd = uniform(seed);
+        (0..count)
+            .map(|i| {
+                let a = if i % 5 == 0 { 0.6 } else { 0.2 };
+                let p = Vector3::new(0.24 * rnd() - 0.12, 0.24 * rnd() - 0.12, 0.3 + 0.15 * rnd());
+                let (r, y, w) = (2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0);
+                Pose::new(
+                    p,
+                    UnitQuaternion::from_euler_angles(a * r, a * y, 1.5 * a * w),
+                )
+            })
+            .collect()
+    }
+
+    fn all_sets() -> Vec<LegSet> {
+        (3..=6)
+            .flat_map(|size| LegSet::all_of_size(size).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn abandoning_joined_ascents_keeps_the_maximum() {
+        // Every start run to convergence (the reference) against the abandoning of ascents that
+        // join a maximiser already found: on error blocks of random poses and leg sets of 3 to
+        // 6 legs, and on random blocks (more distinct local maxima).
+        let robot = Robot::deltalab();
+        let sets = all_sets();
+        let check = |blocks: &[Matrix3x2<f64>], what: &str| {
+            let (fast, c, bound) = maximise_blocks_with(blocks, true);
+            let (full, _, full_bound) = maximise_blocks_with(blocks, false);
+            assert!(
+                (fast - full).abs() <= 1e-12 * full,
+                "{what}: {fast:e} vs {full:e}"
+            );
+            assert_eq!(bound, full_bound);
+            // The maximiser attains the value.
+            let total: Vector3<f64> = blocks.iter().zip(&c).map(|(b, c)| b * c).sum();
+            assert!((total.norm() - fast).abs() <= 1e-13 * fast, "{what}");
+        };
+        for (i, pose) in random_poses(2024, 300).iter().enumerate() {
+            let set = &sets[(7 * i) % sets.len()];
+            let b = error_blocks(&robot, set, pose).unwrap().unwrap();
+            check(&b.position[..b.k], &format!("position {set} at {pose}"));
+            check(
+                &b.orientation[..b.k],
+                &format!("orientation {set} at {pose}"),
+            );
+        }
+        let mut rnd = uniform(77);
+        for case in 0..300 {
+            let k = 2 + case % 5;
+            let blocks: Vec<Matrix3x2<f64>> = (0..k)
+                .map(|_| Matrix3x2::from_fn(|_, _| 2.0 * rnd() - 1.0))
+                .collect();
+            check(&blocks, &format!("random case {case}"));
+        }
+    }
+
+    #[test]
+    fn blocks_are_the_pseudo_inverse() {
+        // With J (rows (1/q_n) [e^T, (r_n x e)^T]) and J^+ stacked from the blocks: J^+ J = I
+        // and, for more than three legs, J J^+ symmetric (the Moore-Penrose conditions at full
+        // column rank), to rounding amplified by the condition number.
+        let robot = Robot::deltalab();
+        let sets = all_sets();
+        for (i, pose) in random_poses(99, 200).iter().enumerate() {
+            let set = &sets[(5 * i + 3) % sets.len()];
+            let jac = ObservedJacobian::new(&robot, set, pose).unwrap();
+            let b = error_blocks(&robot, set, pose).unwrap().unwrap();
+            let k = b.k;
+            let mut j = nalgebra::DMatrix::<f64>::zeros(2 * k, 6);
+            let mut pinv = nalgebra::DMatrix::<f64>::zeros(6, 2 * k);
+            for row in 0..2 * k {
+                for c in 0..6 {
+                    let scale = if c < 3 { 1.0 } else { robot.scale() };
+                    j[(row, c)] = jac.h[(row, c)] * scale / jac.lengths[row / 2];
+                }
+            }
+            for n in 0..k {
+                pinv.view_mut((0, 2 * n), (3, 2)).copy_from(&b.position[n]);
+                pinv.view_mut((3, 2 * n), (3, 2))
+                    .copy_from(&b.orientation[n]);
+            }
+            let tol = 1e-13 / b.singularity_distance;
+            let eye = nalgebra::DMatrix::<f64>::identity(6, 6);
+            let left = &pinv * &j;
+            assert!((&left - &eye).amax() <= tol, "{set} at {pose}: {left}");
+            let proj = &j * &pinv;
+            assert!((&proj - proj.transpose()).amax() <= tol, "{set} at {pose}");
         }
     }
 
