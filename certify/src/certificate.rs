@@ -5,7 +5,7 @@
 //! 1. Up to [`CertifyOptions::newton_steps`] floating-point Newton steps refine the
 //!    approximation to `y` (a step is kept only if it is finite).
 //! 2. `C ≈ f'(y)⁻¹` by Gauss–Jordan elimination (the inverse of the last Newton step is reused:
-//!    the test is valid for any `C`); failure gives [`NotProvedReason::Singular`]. `c ⊇ C f(y)` is enclosed from the rigorous `f([y, y])`.
+//!    the test is valid for any `C`); failure gives [`NotProvedReason::Singular`]. `c ⊇ C f(y)` is enclosed from the rigorous point evaluation `enclose_at(y)`.
 //! 3. *ε-inflation*: the first box is `X₀ = y + [−r, r]ᴺ` with
 //!    `r = radius_factor · ‖c‖∞ + abs_floor + rel_floor · ‖y‖∞` (the Newton step size times a
 //!    factor plus a tiny floor). While `K(Xₖ) ⊄ interior(Xₖ)`, the next box is

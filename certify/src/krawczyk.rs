@@ -30,16 +30,15 @@ use crate::complex::ComplexInterval;
 use crate::error::KrawczykError;
 use crate::interval::Interval;
 use crate::linalg::{
-    CIVector, IVector, cimat_civec, civec_mid, civec_point, cpmat_civec,
-    identity_minus_cpmat_cimat, identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex,
-    ivec_mid, ivec_point, pmat_ivec,
+    CIVector, IVector, cimat_civec, civec_mid, cpmat_civec, identity_minus_cpmat_cimat,
+    identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid, pmat_ivec,
 };
 use crate::system::{ComplexIntervalSystem, IntervalSystem};
 
-/// Enclosure of `C f(y)` from the rigorous evaluation `f([y, y])`.
+/// Enclosure of `C f(y)` from the rigorous point evaluation [`IntervalSystem::enclose_at`].
 ///
 /// # Errors
-/// [`KrawczykError::NonFinite`] if `y` or `f([y, y])` is not finite.
+/// [`KrawczykError::NonFinite`] if `y` or its enclosure `f(y)` is not finite.
 pub fn newton_term<S: IntervalSystem<N>, const N: usize>(
     sys: &S,
     y: &[f64; N],
@@ -48,7 +47,7 @@ pub fn newton_term<S: IntervalSystem<N>, const N: usize>(
     if !y.iter().all(|v| v.is_finite()) {
         return Err(KrawczykError::NonFinite);
     }
-    let fy = sys.eval(&ivec_point(y));
+    let fy = sys.enclose_at(y);
     let cf = pmat_ivec(c, &fy);
     if cf.iter().all(|v| v.is_bounded()) {
         Ok(cf)
@@ -139,7 +138,7 @@ pub fn contracts<const N: usize>(k: &IVector<N>, x: &IVector<N>) -> bool {
     (0..N).all(|i| k[i].is_bounded() && x[i].is_bounded() && k[i].interior_subset(x[i]))
 }
 
-/// Enclosure of `C f(y)` for a complex system, from `f({y})`.
+/// Enclosure of `C f(y)` for a complex system, from [`ComplexIntervalSystem::enclose_at`].
 ///
 /// # Errors
 /// [`KrawczykError::NonFinite`] if `y` or `f({y})` is not finite.
@@ -151,7 +150,7 @@ pub fn newton_term_complex<S: ComplexIntervalSystem<N>, const N: usize>(
     if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
         return Err(KrawczykError::NonFinite);
     }
-    let fy = sys.eval(&civec_point(y));
+    let fy = sys.enclose_at(y);
     let cf = cpmat_civec(c, &fy);
     if cf.iter().all(|v| v.is_bounded()) {
         Ok(cf)

@@ -146,26 +146,16 @@ pub(crate) fn cmr_parts(z: ComplexInterval) -> (f64, f64, f64, f64) {
     (a, b, c, d)
 }
 
-/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation:
-/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ|m_y| + rₓr_y>`; the rounding analysis of
-/// [`mr_dot`] applies with `g = 4(n + 4)u` (each radius term takes at most five roundings).
+/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation
+/// (see [`mr_core_ii`]); falls back to plain interval arithmetic on non-finite data.
 #[inline(always)]
 fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> Interval {
-    let mut mu = a;
-    let mut t = a.abs();
-    let mut rho = 0.0;
-    for j in 0..n {
+    let fast = mr_core_ii(a, n, |j| {
         let (x, y) = term(j);
-        let (mx, rx) = x.mid_rad_parts();
-        let (my, ry) = y.mid_rad_parts();
-        mu += mx * my;
-        t += (mx * my).abs();
-        rho += mx.abs() * ry + rx * (my.abs() + ry);
-    }
-    let g = 4.0 * (n as f64 + 4.0) * U;
-    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
-    if mu.is_finite() && rad.is_finite() {
-        Interval::from_mid_rad_rounded(mu, rad)
+        (MidRad::of(x), MidRad::of(y))
+    });
+    if let Some(v) = fast {
+        v.to_interval()
     } else {
         let mut s = Interval::point(a);
         for j in 0..n {
@@ -174,6 +164,126 @@ fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> 
         }
         s
     }
+}
+
+/// The arithmetic of the interval-times-interval mid-rad dot product `a + Σ_{j<n} xⱼ·yⱼ` on
+/// pre-split factors `xⱼ ∈ <mₓ, rₓ>`, `yⱼ ∈ <m_y, r_y>` ([`MidRad`]), with a running error
+/// bound for the rounding of the midpoint.
+///
+/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ(|m_y| + r_y)>`, so the exact sum lies in `μ ± ρ`
+/// with `μ = a + Σ mₓm_y`, `ρ = Σ (|mₓ|r_y + rₓ(|m_y| + r_y))`. Rounding (round to nearest,
+/// `u = 2⁻⁵³`, `γₖ = ku/(1 − ku)`, `η = 2⁻¹⁰⁷⁴` the underflow unit):
+///
+/// - Midpoint, running error analysis (Higham, *Accuracy and Stability*, §3.3): the computed
+///   products `p̃ⱼ = fl(mₓm_y)` and partial sums `s̃ⱼ = fl(s̃ⱼ₋₁ + p̃ⱼ)` (`s̃₀ = a`, `μ̃ = s̃ₙ`)
+///   each differ from the exact operation on their computed operands by at most `u·|result|`
+///   (round to nearest: `|x − fl(x)| ≤ u|fl(x)|`; additions are exact on underflow, products
+///   may lose `η` more). Summing the local errors, `|μ̃ − μ| ≤ u·t + nη` with
+///   `t = Σⱼ (|p̃ⱼ| + |s̃ⱼ|)`.
+/// - `t` and `ρ` are sums of non-negative terms computed in floating point: a term of `t` meets
+///   at most `n + 1` additions, one of `ρ` at most `n + 4` roundings (`|mₓ|r_y`, `|m_y| + r_y`,
+///   the product with `rₓ`, their sum, then at most `n` accumulations), so
+///   `t ≤ (1 + γₙ₊₁)t̃` and `ρ ≤ (1 + γₙ₊₄)ρ̃ + 3nη`.
+/// - With `g = 2(n + 8)u` (exact, and `1 + g = 1 + (n + 8)·2⁻⁵²` is a float), the radius
+///   `R = fl(fl(fl(ρ̃ + t̃·u)·(1 + g)) + (n + 4)·2⁻¹⁰²²)` (`t̃·u` is exact up to underflow) costs
+///   three roundings, a factor `(1 − u)³`, so `R ≥ (1 + g)(1 − u)³(ρ̃ + t̃u) + (n + 3)·2⁻¹⁰²²`;
+///   `(1 + g)(1 − u)³ ≥ 1 + (2n + 13)u − 6(n + 8)u² ≥ 1 + γₙ₊₄` for `n < 10⁶`, and
+///   `2⁻¹⁰²² = 2⁵²η` dwarfs the `(4n + 4)η` of underflow, hence `R ≥ ρ + |μ̃ − μ|`.
+///
+/// So the exact sum lies in `[μ̃ − R, μ̃ + R]` (real arithmetic), i.e. `<μ̃, R>` is a valid
+/// [`MidRad`]. `None` if `μ̃` or `R` is not finite (then no claim is made).
+#[inline(always)]
+fn mr_core_ii(a: f64, n: usize, term: impl Fn(usize) -> (MidRad, MidRad)) -> Option<MidRad> {
+    let mut mu = a;
+    let mut t = 0.0;
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (x, y) = term(j);
+        let p = x.m * y.m;
+        mu += p;
+        t += p.abs() + mu.abs();
+        rho += x.m.abs() * y.r + x.r * (y.m.abs() + y.r);
+    }
+    let g = 2.0 * (n as f64 + 8.0) * U;
+    let rad = (rho + t * U) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
+    (mu.is_finite() && rad.is_finite()).then_some(MidRad { m: mu, r: rad })
+}
+
+/// A real number in midpoint–radius form: the value `x` it stands for satisfies
+/// `|x − m| ≤ r` in exact real arithmetic (`r ≥ 0`). This is the currency of the mid-rad dot
+/// products ([`mr_dot_pairs`]): their result is again a valid `MidRad`, so chains of dot
+/// products need no conversion to endpoints in between.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MidRad {
+    /// Midpoint.
+    pub m: f64,
+    /// Radius (an upper bound of `|x − m|`).
+    pub r: f64,
+}
+
+impl MidRad {
+    /// The exact point `x` (radius 0).
+    #[inline(always)]
+    pub const fn point(x: f64) -> MidRad {
+        MidRad { m: x, r: 0.0 }
+    }
+
+    /// A mid-rad form of a bounded interval ([`Interval::mid_rad_parts`]); `m` is not finite for
+    /// unbounded or empty input.
+    #[inline(always)]
+    pub fn of(x: Interval) -> MidRad {
+        let (m, r) = x.mid_rad_parts();
+        MidRad { m, r }
+    }
+
+    /// `2x`, exactly: both parts are doubled exactly unless they overflow, which the dot
+    /// products detect as a non-finite value.
+    #[inline(always)]
+    pub fn double(self) -> MidRad {
+        MidRad {
+            m: 2.0 * self.m,
+            r: 2.0 * self.r,
+        }
+    }
+
+    /// `[m − r ↓, m + r ↑]`, an interval holding the value; empty unless `m` and `r ≥ 0` are
+    /// finite.
+    #[inline(always)]
+    pub fn to_interval(self) -> Interval {
+        if self.m.is_finite() && self.r.is_finite() && self.r >= 0.0 {
+            Interval::from_mid_rad_rounded(self.m, self.r)
+        } else {
+            Interval::EMPTY
+        }
+    }
+}
+
+impl core::ops::Neg for MidRad {
+    type Output = MidRad;
+    /// `−x`, exactly.
+    #[inline(always)]
+    fn neg(self) -> MidRad {
+        MidRad {
+            m: -self.m,
+            r: self.r,
+        }
+    }
+}
+
+/// Rigorous mid-rad enclosure of `Σ_{j<K} xⱼ·yⱼ` for mid-rad factors (the analysis of
+/// [`mr_core_ii`] with `a = 0`); `None` if an intermediate value is not finite.
+///
+/// ```
+/// use legsight_certify::linalg::{MidRad, mr_dot_pairs};
+/// let x = MidRad { m: 0.1, r: 1e-17 }; // holds the real number 1/10
+/// let s = mr_dot_pairs([(x, MidRad::point(3.0)), (MidRad::point(-0.3), MidRad::point(1.0))]).unwrap();
+/// // 3/10 − fl(0.3) ≈ 1.1e-17 lies in the result, whose radius is at rounding level.
+/// assert!(s.to_interval().contains(0.0) && s.to_interval().contains(1.1e-17));
+/// assert!(s.r < 1e-14);
+/// ```
+#[inline(always)]
+pub fn mr_dot_pairs<const K: usize>(terms: [(MidRad, MidRad); K]) -> Option<MidRad> {
+    mr_core_ii(0.0, K, |j| terms[j])
 }
 
 /// Rigorous enclosure of `a + Σ_{j<n} zⱼ·wⱼ` for rectangles (rectangular products, mid-rad

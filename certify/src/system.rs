@@ -7,7 +7,8 @@
 //! (Newton refinement, preconditioner); they never enter a proof.
 //!
 //! The value at the expansion point, `f(y)`, must be enclosed rigorously too: the Krawczyk
-//! code obtains it as `eval([y, y])` on the degenerate box, never from `eval_point`.
+//! code obtains it from `enclose_at` (by default `eval([y, y])` on the degenerate box; a system
+//! may supply a cheaper evaluation with the same guarantee), never from `eval_point`.
 
 use num_complex::Complex64;
 
@@ -49,6 +50,13 @@ pub trait IntervalSystem<const N: usize> {
         let j = self.jacobian(&ivec_point(x));
         core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
     }
+
+    /// Rigorous enclosure of `f(x)` at a point: must contain the exact value (it enters the
+    /// proofs as the Newton term). Default: `eval([x, x])`; override only with an evaluation
+    /// that is at least as rigorous (e.g. mid-rad dot products).
+    fn enclose_at(&self, x: &[f64; N]) -> IVector<N> {
+        self.eval(&ivec_point(x))
+    }
 }
 
 /// A square complex-analytic system `f : ℂᴺ → ℂᴺ` (e.g. polynomial) with rectangular complex
@@ -73,6 +81,13 @@ pub trait ComplexIntervalSystem<const N: usize> {
     fn jacobian_point(&self, z: &[Complex64; N]) -> [[Complex64; N]; N] {
         let j = self.jacobian(&civec_point(z));
         core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
+    }
+
+    /// Rigorous enclosure of `f(z)` at a point: must contain the exact value (it enters the
+    /// proofs as the Newton term). Default: `eval({z})`; override only with an evaluation that
+    /// is at least as rigorous (e.g. mid-rad dot products).
+    fn enclose_at(&self, z: &[Complex64; N]) -> CIVector<N> {
+        self.eval(&civec_point(z))
     }
 
     /// `true` only if `f(z̄) = conj(f(z))` for all `z` (e.g. a polynomial system with real
@@ -151,6 +166,13 @@ impl<S: ComplexIntervalSystem<N>, const N: usize, const M: usize> IntervalSystem
                 }
             })
         })
+    }
+
+    fn enclose_at(&self, x: &[f64; M]) -> IVector<M> {
+        const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
+        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let f = self.sys.enclose_at(&z);
+        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
     }
 
     fn eval_point(&self, x: &[f64; M]) -> [f64; M] {

@@ -63,7 +63,7 @@
 
 use super::system::{HiddenSystem, PAIRS};
 use super::{BEZOUT_BOUND, HiddenFk};
-use legsight_certify::linalg::{CIMatrix, CIVector};
+use legsight_certify::linalg::{CIMatrix, CIVector, MidRad, mr_dot_pairs};
 use legsight_certify::{
     CertStatus, CertifyOptions, ComplexCertificate, ComplexInterval, ComplexIntervalSystem,
     Interval, NotProvedReason, Realness, SolutionSetReport, certify_complex, check_solution_set,
@@ -90,34 +90,65 @@ pub struct IntervalQuadric {
 /// The three quadrics of a hidden problem with rigorous interval coefficients: a
 /// [`ComplexIntervalSystem<3>`] whose interval extensions hold for every coefficient value in
 /// the intervals, hence for the exact system built from the f64 inputs.
+///
+/// The point enclosure [`enclose_at`](ComplexIntervalSystem::enclose_at) (the Newton term) and
+/// the interval Jacobian are evaluated as chains of rigorous mid-rad dot products
+/// ([`mr_dot_pairs`]): a coefficient interval `[lo, hi]` is used as `<m, r>` with
+/// `[lo, hi] ⊆ [m − r, m + r]`, products of mid-rad factors are bounded as in
+/// [`mr_dot_pairs`], and the rounding errors of each dot product are bounded once at its end.
+/// This is as rigorous as operation-wise outward rounding and several times cheaper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CertifiedSystem {
     /// The quadrics for the variable pairs [`PAIRS`].
     pub quadrics: [IntervalQuadric; 3],
     /// Midpoints `(c, g_m, g_n, k)` for the (non-rigorous) point evaluations.
     mid: [[f64; 4]; 3],
+    /// Mid-rad forms of `(c, g_m, g_n, k)`, each enclosing its coefficient interval.
+    mr: [[MidRad; 4]; 3],
     /// Robot scale `L` (m): `t = L τ`.
     pub scale: f64,
 }
 
-fn ivec(v: &Vector3<f64>) -> [Interval; 3] {
-    [
-        Interval::point(v.x),
-        Interval::point(v.y),
-        Interval::point(v.z),
-    ]
+fn fvec(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
 }
 
-fn isub(a: &[Interval; 3], b: &[Interval; 3]) -> [Interval; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+/// `a − b` for points, outward rounded.
+fn isub(a: &[f64; 3], b: &[f64; 3]) -> [Interval; 3] {
+    core::array::from_fn(|i| Interval::point(a[i]) - Interval::point(b[i]))
 }
 
-fn idot(a: &[Interval; 3], b: &[Interval; 3]) -> Interval {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+/// `x · y` for a mid-rad interval vector and a point vector (rigorous mid-rad dot product).
+fn idot_ip(x: &[Interval; 3], y: &[f64; 3]) -> Interval {
+    mr_iv(mr_dot_pairs::<3>(core::array::from_fn(|i| {
+        (MidRad::of(x[i]), MidRad::point(y[i]))
+    })))
 }
 
-fn inorm2(a: &[Interval; 3]) -> Interval {
-    a[0].sqr() + a[1].sqr() + a[2].sqr()
+/// `x · y` for point vectors (rigorous mid-rad dot product).
+fn idot_pp(x: &[f64; 3], y: &[f64; 3]) -> Interval {
+    mr_iv(mr_dot_pairs::<3>(core::array::from_fn(|i| {
+        (MidRad::point(x[i]), MidRad::point(y[i]))
+    })))
+}
+
+/// `|w|² − |d|²` for interval vectors (rigorous mid-rad dot product of six terms).
+fn inorm2_diff(w: &[Interval; 3], d: &[Interval; 3]) -> Interval {
+    mr_iv(mr_dot_pairs::<6>(core::array::from_fn(|i| {
+        if i < 3 {
+            let x = MidRad::of(w[i]);
+            (x, x)
+        } else {
+            let x = MidRad::of(d[i - 3]);
+            (-x, x)
+        }
+    })))
+}
+
+/// The interval of a mid-rad result; [`Interval::ENTIRE`] when a value was not finite (a valid
+/// enclosure that makes [`CertifiedSystem::is_bounded`] fail).
+fn mr_iv(v: Option<MidRad>) -> Interval {
+    v.map_or(Interval::ENTIRE, MidRad::to_interval)
 }
 
 /// `z · a` for a complex rectangle and a real interval.
@@ -133,24 +164,26 @@ impl CertifiedSystem {
         let inp = &sys.input;
         let l = Interval::point(sys.scale);
         let l2 = l.sqr();
-        let a = inp.base.each_ref().map(ivec);
-        let p = inp.platform.each_ref().map(ivec);
-        let u = inp.directions.each_ref().map(ivec);
-        let n2 = u.each_ref().map(inorm2);
-        let quadrics = PAIRS.map(|(m, n)| {
-            let w = isub(&a[m], &a[n]);
-            let d = isub(&p[m], &p[n]);
+        let a = inp.base.each_ref().map(fvec);
+        let p = inp.platform.each_ref().map(fvec);
+        let u = inp.directions.each_ref().map(fvec);
+        let n = u.each_ref().map(|v| idot_pp(v, v).sqrt());
+        let quadrics = PAIRS.map(|(m, k)| {
+            let w = isub(&a[m], &a[k]);
+            let d = isub(&p[m], &p[k]);
             IntervalQuadric {
-                c: idot(&u[m], &u[n]) / (n2[m] * n2[n]).sqrt(),
-                gm: idot(&w, &u[m]) / (n2[m].sqrt() * l),
-                gn: idot(&w, &u[n]) / (n2[n].sqrt() * l),
-                k: (inorm2(&w) - inorm2(&d)) / l2,
+                c: idot_pp(&u[m], &u[k]) / (n[m] * n[k]),
+                gm: idot_ip(&w, &u[m]) / (n[m] * l),
+                gn: idot_ip(&w, &u[k]) / (n[k] * l),
+                k: inorm2_diff(&w, &d) / l2,
             }
         });
         let mid = quadrics.map(|q| [q.c.mid(), q.gm.mid(), q.gn.mid(), q.k.mid()]);
+        let mr = quadrics.map(|q| [q.c, q.gm, q.gn, q.k].map(MidRad::of));
         Self {
             quadrics,
             mid,
+            mr,
             scale: sys.scale,
         }
     }
@@ -160,6 +193,68 @@ impl CertifiedSystem {
         self.quadrics
             .iter()
             .all(|q| [q.c, q.gm, q.gn, q.k].iter().all(|v| v.is_bounded()))
+    }
+
+    /// Mid-rad `f_i(z)` at a point, `z_m = a_m + i b_m`, `z_n = a_n + i b_n`:
+    ///
+    /// `Re f = a_m² − b_m² + a_n² − b_n² + k + 2g_m a_m − 2g_n a_n − 2c P`, `P = a_m a_n − b_m b_n`,
+    /// `Im f = 2a_m b_m + 2a_n b_n + 2g_m b_m − 2g_n b_n − 2c Q`, `Q = a_m b_n + b_m a_n`
+    ///
+    /// (the expansion of `z_m² + z_n² − 2c z_m z_n + 2g_m z_m − 2g_n z_n + k`), with `P`, `Q` and
+    /// then `Re f`, `Im f` as rigorous mid-rad dot products (the point parts are exact, the
+    /// coefficients are their mid-rad enclosures). `None` if a value is not finite.
+    #[inline(always)]
+    fn enclose_quadric(&self, i: usize, z: &[Complex64; 3]) -> Option<ComplexInterval> {
+        let (m, n) = PAIRS[i];
+        let [c, gm, gn, k] = self.mr[i];
+        let pt = MidRad::point;
+        let (am, bm, an, bn) = (pt(z[m].re), pt(z[m].im), pt(z[n].re), pt(z[n].im));
+        let one = pt(1.0);
+        let (c2, gm2, gn2) = (-c.double(), gm.double(), -gn.double());
+        let p = mr_dot_pairs([(am, an), (-bm, bn)])?;
+        let q = mr_dot_pairs([(am, bn), (bm, an)])?;
+        let f_re = mr_dot_pairs([
+            (am, am),
+            (-bm, bm),
+            (an, an),
+            (-bn, bn),
+            (k, one),
+            (gm2, am),
+            (gn2, an),
+            (c2, p),
+        ])?;
+        let f_im = mr_dot_pairs([
+            (am.double(), bm),
+            (an.double(), bn),
+            (gm2, bm),
+            (gn2, bn),
+            (c2, q),
+        ])?;
+        Some(ComplexInterval::new(f_re.to_interval(), f_im.to_interval()))
+    }
+
+    /// Mid-rad interval Jacobian: row `i` has `∂f_i/∂z_m = 2(z_m − c z_n + g_m)` and
+    /// `∂f_i/∂z_n = 2(z_n − c z_m − g_n)` (zero in the third column), each part one rigorous
+    /// mid-rad dot product over the box's mid-rad parts. `None` if a value is not finite.
+    #[inline(always)]
+    fn jacobian_mr(&self, z: &CIVector<3>) -> Option<CIMatrix<3>> {
+        let mut j = [[ComplexInterval::ZERO; 3]; 3];
+        let parts = z.map(|v| (MidRad::of(v.re), MidRad::of(v.im)));
+        let (one, two) = (MidRad::point(1.0), MidRad::point(2.0));
+        for (i, &(m, n)) in PAIRS.iter().enumerate() {
+            let [c, gm, gn, _] = self.mr[i];
+            let c2 = -c.double();
+            let ((xm, ym), (xn, yn)) = (parts[m], parts[n]);
+            j[i][m] = ComplexInterval::new(
+                mr_dot_pairs([(xm, two), (c2, xn), (gm.double(), one)])?.to_interval(),
+                mr_dot_pairs([(ym, two), (c2, yn)])?.to_interval(),
+            );
+            j[i][n] = ComplexInterval::new(
+                mr_dot_pairs([(xn, two), (c2, xm), (-gn.double(), one)])?.to_interval(),
+                mr_dot_pairs([(yn, two), (c2, ym)])?.to_interval(),
+            );
+        }
+        Some(j)
     }
 }
 
@@ -176,7 +271,25 @@ impl ComplexIntervalSystem<3> for CertifiedSystem {
         })
     }
 
+    /// Mid-rad evaluation at the point (see [`CertifiedSystem`]); plain interval arithmetic
+    /// ([`eval`](ComplexIntervalSystem::eval) on the degenerate box) if a value is not finite.
+    fn enclose_at(&self, z: &[Complex64; 3]) -> CIVector<3> {
+        match (
+            self.enclose_quadric(0, z),
+            self.enclose_quadric(1, z),
+            self.enclose_quadric(2, z),
+        ) {
+            (Some(a), Some(b), Some(c)) => [a, b, c],
+            _ => self.eval(&z.map(ComplexInterval::point)),
+        }
+    }
+
+    /// Mid-rad dot products (see [`CertifiedSystem`]); plain interval arithmetic if a value is
+    /// not finite.
     fn jacobian(&self, z: &CIVector<3>) -> CIMatrix<3> {
+        if let Some(j) = self.jacobian_mr(z) {
+            return j;
+        }
         let mut j = [[ComplexInterval::ZERO; 3]; 3];
         for (i, &(m, n)) in PAIRS.iter().enumerate() {
             let q = &self.quadrics[i];
