@@ -31,7 +31,8 @@ use crate::error::KrawczykError;
 use crate::interval::Interval;
 use crate::linalg::{
     CIVector, IVector, cimat_civec, civec_mid, cpmat_civec, identity_minus_cpmat_cimat,
-    identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid, pmat_ivec,
+    identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid,
+    krawczyk_image_complex, pmat_ivec,
 };
 use crate::system::{ComplexIntervalSystem, IntervalSystem};
 
@@ -161,6 +162,10 @@ pub fn newton_term_complex<S: ComplexIntervalSystem<N>, const N: usize>(
 
 /// Complex `K(Z)` given `cf ⊇ C f(y)` from [`newton_term_complex`].
 ///
+/// Evaluated as one fused pass of rigorous mid-rad dot products (`I − C F'(Z)` kept in mid-rad
+/// form, `y − cf` folded into the product with `Z − y`); the interval-by-interval evaluation is
+/// the fallback for non-finite intermediate values. Both enclose the Krawczyk image.
+///
 /// # Errors
 /// As [`krawczyk_with`].
 pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
@@ -176,7 +181,11 @@ pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
     if !(0..N).all(|i| z[i].contains(y[i])) {
         return Err(KrawczykError::PointOutsideBox);
     }
-    let m = identity_minus_cpmat_cimat(c, &sys.jacobian(z));
+    let a = sys.jacobian(z);
+    if let Some(k) = krawczyk_image_complex(c, &a, z, y, cf) {
+        return Ok(k);
+    }
+    let m = identity_minus_cpmat_cimat(c, &a);
     let mut d = [ComplexInterval::ZERO; N];
     for i in 0..N {
         d[i] = z[i] - y[i];

@@ -62,6 +62,14 @@ fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval
 /// `None` if an intermediate value is not finite.
 #[inline(always)]
 fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<Interval> {
+    mr_core_mid(a, n, term).map(|v| Interval::from_mid_rad_rounded(v.m, v.r))
+}
+
+/// [`mr_core`] before the final outward rounding: `<μ̃, R>` with the exact sum in
+/// `[μ̃ − R, μ̃ + R]` (the analysis of [`mr_dot`] bounds `|exact − μ̃|` by `R` in real
+/// arithmetic), a valid [`MidRad`].
+#[inline(always)]
+fn mr_core_mid(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<MidRad> {
     let mut mu = a;
     let mut t = a.abs();
     let mut rho = 0.0;
@@ -73,7 +81,7 @@ fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<
     }
     let g = 4.0 * (n as f64 + 2.0) * U;
     let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
-    (mu.is_finite() && rad.is_finite()).then(|| Interval::from_mid_rad_rounded(mu, rad))
+    (mu.is_finite() && rad.is_finite()).then_some(MidRad { m: mu, r: rad })
 }
 
 /// Incremental form of the complex mid-rad dot product `a + Σ cⱼ·zⱼ` (points `cⱼ`, rectangles
@@ -471,6 +479,78 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
         }
     }
     out
+}
+
+/// The complex Krawczyk image `K = y − cf + (I − C A)(Z − y)` (`A` the interval Jacobian on `Z`,
+/// `cf ⊇ C f(y)`) as one fused computation in mid-rad form: `I − C A` by [`mr_core_mid`] (kept
+/// as [`MidRad`] parts, not rounded to endpoints), `Z − y` split once, and each part of `Kᵢ` one
+/// mid-rad dot product ([`mr_core_ii`]) starting at the exact `yᵢ` with the terms `(−1)·cfᵢ` and
+/// `Mᵢⱼ·Dⱼ`; every step is a rigorous enclosure, so `K` encloses the same set as the
+/// interval-by-interval evaluation. `None` if a value is not finite (the caller then falls back
+/// to the plain evaluation).
+#[inline]
+pub(crate) fn krawczyk_image_complex<const N: usize>(
+    c: &[[Complex64; N]; N],
+    a: &CIMatrix<N>,
+    z: &CIVector<N>,
+    y: &[Complex64; N],
+    cf: &CIVector<N>,
+) -> Option<CIVector<N>> {
+    let mut ar = [[MidRad::point(0.0); N]; N];
+    let mut ai = [[MidRad::point(0.0); N]; N];
+    for j in 0..N {
+        for k in 0..N {
+            ar[j][k] = MidRad::of(a[j][k].re);
+            ai[j][k] = MidRad::of(a[j][k].im);
+        }
+    }
+    // M = I − C A: Re(−c·a) = −Re c·Re a + Im c·Im a;  Im(−c·a) = −Re c·Im a − Im c·Re a.
+    let mut mr = [[MidRad::point(0.0); N]; N];
+    let mut mi = [[MidRad::point(0.0); N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = if i == k { 1.0 } else { 0.0 };
+            mr[i][k] = mr_core_mid(d, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                let v = if t % 2 == 0 { ar[j][k] } else { ai[j][k] };
+                (if t % 2 == 0 { -cc.re } else { cc.im }, v.m, v.r)
+            })?;
+            mi[i][k] = mr_core_mid(0.0, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                let v = if t % 2 == 0 { ai[j][k] } else { ar[j][k] };
+                (if t % 2 == 0 { -cc.re } else { -cc.im }, v.m, v.r)
+            })?;
+        }
+    }
+    // D = Z − y (outward rounded), split once.
+    let dr: [MidRad; N] = core::array::from_fn(|j| MidRad::of(z[j].re - y[j].re));
+    let di: [MidRad; N] = core::array::from_fn(|j| MidRad::of(z[j].im - y[j].im));
+    let minus_one = MidRad::point(-1.0);
+    let mut k = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        // Re Kᵢ = Re yᵢ − Re cfᵢ + Σⱼ (Re Mᵢⱼ·Re Dⱼ − Im Mᵢⱼ·Im Dⱼ)
+        let re = mr_core_ii(y[i].re, 2 * N + 1, |t| {
+            if t == 2 * N {
+                (minus_one, MidRad::of(cf[i].re))
+            } else if t % 2 == 0 {
+                (mr[i][t / 2], dr[t / 2])
+            } else {
+                (-mi[i][t / 2], di[t / 2])
+            }
+        })?;
+        // Im Kᵢ = Im yᵢ − Im cfᵢ + Σⱼ (Re Mᵢⱼ·Im Dⱼ + Im Mᵢⱼ·Re Dⱼ)
+        let im = mr_core_ii(y[i].im, 2 * N + 1, |t| {
+            if t == 2 * N {
+                (minus_one, MidRad::of(cf[i].im))
+            } else if t % 2 == 0 {
+                (mr[i][t / 2], di[t / 2])
+            } else {
+                (mi[i][t / 2], dr[t / 2])
+            }
+        })?;
+        k[i] = ComplexInterval::new(re.to_interval(), im.to_interval());
+    }
+    Some(k)
 }
 
 /// `A v` for a complex interval matrix and vector (rectangular products).
