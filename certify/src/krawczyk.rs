@@ -32,7 +32,7 @@ use crate::interval::Interval;
 use crate::linalg::{
     CIVector, IVector, cimat_civec, civec_mid, cpmat_civec, identity_minus_cpmat_cimat,
     identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid,
-    krawczyk_image_complex, pmat_ivec,
+    krawczyk_image_complex, krawczyk_image_complex_mr, pmat_ivec,
 };
 use crate::system::{ComplexIntervalSystem, IntervalSystem};
 
@@ -180,6 +180,12 @@ pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
     }
     if !(0..N).all(|i| z[i].contains(y[i])) {
         return Err(KrawczykError::PointOutsideBox);
+    }
+    if let Some(k) = sys
+        .jacobian_mid_rad(z)
+        .and_then(|a| krawczyk_image_complex_mr(c, &a, z, y, cf))
+    {
+        return Ok(k);
     }
     let a = sys.jacobian(z);
     if let Some(k) = krawczyk_image_complex(c, &a, z, y, cf) {

@@ -19,6 +19,8 @@ use crate::interval::Interval;
 pub type IVector<const N: usize> = [Interval; N];
 /// `N × N` interval matrix (row-major).
 pub type IMatrix<const N: usize> = [[Interval; N]; N];
+/// `N × N` complex matrix in mid-rad form: entry `[i][j]` is `[re, im]`, each a [`MidRad`].
+pub type CMidRadMatrix<const N: usize> = [[[MidRad; 2]; N]; N];
 /// Complex interval vector of length `N`.
 pub type CIVector<const N: usize> = [ComplexInterval; N];
 /// `N × N` complex interval matrix (row-major).
@@ -496,14 +498,22 @@ pub(crate) fn krawczyk_image_complex<const N: usize>(
     y: &[Complex64; N],
     cf: &CIVector<N>,
 ) -> Option<CIVector<N>> {
-    let mut ar = [[MidRad::point(0.0); N]; N];
-    let mut ai = [[MidRad::point(0.0); N]; N];
-    for j in 0..N {
-        for k in 0..N {
-            ar[j][k] = MidRad::of(a[j][k].re);
-            ai[j][k] = MidRad::of(a[j][k].im);
-        }
-    }
+    let a: CMidRadMatrix<N> = a.map(|row| row.map(|v| [MidRad::of(v.re), MidRad::of(v.im)]));
+    krawczyk_image_complex_mr(c, &a, z, y, cf)
+}
+
+/// [`krawczyk_image_complex`] for a Jacobian already in mid-rad form (e.g. from
+/// [`ComplexIntervalSystem::jacobian_mid_rad`](crate::ComplexIntervalSystem::jacobian_mid_rad)).
+#[inline]
+pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
+    c: &[[Complex64; N]; N],
+    a: &CMidRadMatrix<N>,
+    z: &CIVector<N>,
+    y: &[Complex64; N],
+    cf: &CIVector<N>,
+) -> Option<CIVector<N>> {
+    let ar: [[MidRad; N]; N] = a.map(|row| row.map(|v| v[0]));
+    let ai: [[MidRad; N]; N] = a.map(|row| row.map(|v| v[1]));
     // M = I − C A: Re(−c·a) = −Re c·Re a + Im c·Im a;  Im(−c·a) = −Re c·Im a − Im c·Re a.
     let mut mr = [[MidRad::point(0.0); N]; N];
     let mut mi = [[MidRad::point(0.0); N]; N];

@@ -13,7 +13,7 @@
 use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
-use crate::linalg::{CIMatrix, CIVector, IMatrix, IVector, civec_point, ivec_point};
+use crate::linalg::{CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, civec_point, ivec_point};
 
 /// A square real system `f : ℝᴺ → ℝᴺ` with interval extensions of `f` and of its Jacobian.
 ///
@@ -88,6 +88,16 @@ pub trait ComplexIntervalSystem<const N: usize> {
     /// is at least as rigorous (e.g. mid-rad dot products).
     fn enclose_at(&self, z: &[Complex64; N]) -> CIVector<N> {
         self.eval(&civec_point(z))
+    }
+
+    /// Optional mid-rad form of the interval Jacobian on `Z`: entry `[i][j] = [re, im]` with
+    /// `∂fᵢ/∂zⱼ(z) ∈ <re> + i<im>` for every `z ∈ Z` (the same inclusion as
+    /// [`jacobian`](Self::jacobian), without rounding to endpoints). Default `None`: the
+    /// Krawczyk code then splits `jacobian(Z)` itself. Return `None` rather than a non-finite
+    /// value.
+    fn jacobian_mid_rad(&self, z: &CIVector<N>) -> Option<CMidRadMatrix<N>> {
+        let _ = z;
+        None
     }
 
     /// `true` only if `f(z̄) = conj(f(z))` for all `z` (e.g. a polynomial system with real

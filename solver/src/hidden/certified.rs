@@ -63,7 +63,7 @@
 
 use super::system::{HiddenSystem, PAIRS};
 use super::{BEZOUT_BOUND, HiddenFk};
-use legsight_certify::linalg::{CIMatrix, CIVector, MidRad, mr_dot_pairs};
+use legsight_certify::linalg::{CIMatrix, CIVector, CMidRadMatrix, MidRad, mr_dot_pairs};
 use legsight_certify::{
     CertStatus, CertifyOptions, ComplexCertificate, ComplexInterval, ComplexIntervalSystem,
     Interval, NotProvedReason, Realness, SolutionSetReport, certify_complex, check_solution_set,
@@ -237,22 +237,23 @@ impl CertifiedSystem {
     /// `∂f_i/∂z_n = 2(z_n − c z_m − g_n)` (zero in the third column), each part one rigorous
     /// mid-rad dot product over the box's mid-rad parts. `None` if a value is not finite.
     #[inline(always)]
-    fn jacobian_mr(&self, z: &CIVector<3>) -> Option<CIMatrix<3>> {
-        let mut j = [[ComplexInterval::ZERO; 3]; 3];
+    fn jacobian_mr(&self, z: &CIVector<3>) -> Option<CMidRadMatrix<3>> {
+        let zero = MidRad::point(0.0);
+        let mut j = [[[zero; 2]; 3]; 3];
         let parts = z.map(|v| (MidRad::of(v.re), MidRad::of(v.im)));
         let (one, two) = (MidRad::point(1.0), MidRad::point(2.0));
         for (i, &(m, n)) in PAIRS.iter().enumerate() {
             let [c, gm, gn, _] = self.mr[i];
             let c2 = -c.double();
             let ((xm, ym), (xn, yn)) = (parts[m], parts[n]);
-            j[i][m] = ComplexInterval::new(
-                mr_dot_pairs([(xm, two), (c2, xn), (gm.double(), one)])?.to_interval(),
-                mr_dot_pairs([(ym, two), (c2, yn)])?.to_interval(),
-            );
-            j[i][n] = ComplexInterval::new(
-                mr_dot_pairs([(xn, two), (c2, xm), (-gn.double(), one)])?.to_interval(),
-                mr_dot_pairs([(yn, two), (c2, ym)])?.to_interval(),
-            );
+            j[i][m] = [
+                mr_dot_pairs([(xm, two), (c2, xn), (gm.double(), one)])?,
+                mr_dot_pairs([(ym, two), (c2, yn)])?,
+            ];
+            j[i][n] = [
+                mr_dot_pairs([(xn, two), (c2, xm), (-gn.double(), one)])?,
+                mr_dot_pairs([(yn, two), (c2, ym)])?,
+            ];
         }
         Some(j)
     }
@@ -288,7 +289,9 @@ impl ComplexIntervalSystem<3> for CertifiedSystem {
     /// not finite.
     fn jacobian(&self, z: &CIVector<3>) -> CIMatrix<3> {
         if let Some(j) = self.jacobian_mr(z) {
-            return j;
+            return j.map(|row| {
+                row.map(|[re, im]| ComplexInterval::new(re.to_interval(), im.to_interval()))
+            });
         }
         let mut j = [[ComplexInterval::ZERO; 3]; 3];
         for (i, &(m, n)) in PAIRS.iter().enumerate() {
@@ -297,6 +300,11 @@ impl ComplexIntervalSystem<3> for CertifiedSystem {
             j[i][n] = (z[n] - mulr(z[m], q.c) - ComplexInterval::from(q.gn)).scale(2.0);
         }
         j
+    }
+
+    /// The mid-rad Jacobian itself (see [`CertifiedSystem`]), for the Krawczyk operator.
+    fn jacobian_mid_rad(&self, z: &CIVector<3>) -> Option<CMidRadMatrix<3>> {
+        self.jacobian_mr(z)
     }
 
     fn eval_point(&self, z: &[Complex64; 3]) -> [Complex64; 3] {
