@@ -176,32 +176,9 @@ fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> 
     }
 }
 
-/// The arithmetic of the interval-times-interval mid-rad dot product `a + Σ_{j<n} xⱼ·yⱼ` on
-/// pre-split factors `xⱼ ∈ <mₓ, rₓ>`, `yⱼ ∈ <m_y, r_y>` ([`MidRad`]), with a running error
-/// bound for the rounding of the midpoint.
-///
-/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ(|m_y| + r_y)>`, so the exact sum lies in `μ ± ρ`
-/// with `μ = a + Σ mₓm_y`, `ρ = Σ (|mₓ|r_y + rₓ(|m_y| + r_y))`. Rounding (round to nearest,
-/// `u = 2⁻⁵³`, `γₖ = ku/(1 − ku)`, `η = 2⁻¹⁰⁷⁴` the underflow unit):
-///
-/// - Midpoint, running error analysis (Higham, *Accuracy and Stability*, §3.3): the computed
-///   products `p̃ⱼ = fl(mₓm_y)` and partial sums `s̃ⱼ = fl(s̃ⱼ₋₁ + p̃ⱼ)` (`s̃₀ = a`, `μ̃ = s̃ₙ`)
-///   each differ from the exact operation on their computed operands by at most `u·|result|`
-///   (round to nearest: `|x − fl(x)| ≤ u|fl(x)|`; additions are exact on underflow, products
-///   may lose `η` more). Summing the local errors, `|μ̃ − μ| ≤ u·t + nη` with
-///   `t = Σⱼ (|p̃ⱼ| + |s̃ⱼ|)`.
-/// - `t` and `ρ` are sums of non-negative terms computed in floating point: a term of `t` meets
-///   at most `n + 1` additions, one of `ρ` at most `n + 4` roundings (`|mₓ|r_y`, `|m_y| + r_y`,
-///   the product with `rₓ`, their sum, then at most `n` accumulations), so
-///   `t ≤ (1 + γₙ₊₁)t̃` and `ρ ≤ (1 + γₙ₊₄)ρ̃ + 3nη`.
-/// - With `g = 2(n + 8)u` (exact, and `1 + g = 1 + (n + 8)·2⁻⁵²` is a float), the radius
-///   `R = fl(fl(fl(ρ̃ + t̃·u)·(1 + g)) + (n + 4)·2⁻¹⁰²²)` (`t̃·u` is exact up to underflow) costs
-///   three roundings, a factor `(1 − u)³`, so `R ≥ (1 + g)(1 − u)³(ρ̃ + t̃u) + (n + 3)·2⁻¹⁰²²`;
-///   `(1 + g)(1 − u)³ ≥ 1 + (2n + 13)u − 6(n + 8)u² ≥ 1 + γₙ₊₄` for `n < 10⁶`, and
-///   `2⁻¹⁰²² = 2⁵²η` dwarfs the `(4n + 4)η` of underflow, hence `R ≥ ρ + |μ̃ − μ|`.
-///
-/// So the exact sum lies in `[μ̃ − R, μ̃ + R]` (real arithmetic), i.e. `<μ̃, R>` is a valid
-/// [`MidRad`]. `None` if `μ̃` or `R` is not finite (then no claim is made).
+/// The arithmetic of [`mr_dot_pairs`], starting from an exact float `a` instead of 0: the
+/// enclosure `<μ̃, R>` of `a + Σ_{j<n} xⱼ·yⱼ` (see [`mr_dot_pairs`] for the error analysis, which
+/// is written for this general form).
 #[inline(always)]
 fn mr_core_ii(a: f64, n: usize, term: impl Fn(usize) -> (MidRad, MidRad)) -> Option<MidRad> {
     let mut mu = a;
@@ -280,8 +257,33 @@ impl core::ops::Neg for MidRad {
     }
 }
 
-/// Rigorous mid-rad enclosure of `Σ_{j<K} xⱼ·yⱼ` for mid-rad factors (the analysis of
-/// [`mr_core_ii`] with `a = 0`); `None` if an intermediate value is not finite.
+/// Rigorous mid-rad enclosure of `Σ_{j<K} xⱼ·yⱼ` for mid-rad factors `xⱼ ∈ <mₓ, rₓ>`,
+/// `yⱼ ∈ <m_y, r_y>`, with a running error bound for the rounding of the midpoint; `None` if an
+/// intermediate value is not finite. The analysis below is for `a + Σ_{j<n} xⱼ·yⱼ` with an
+/// exact float `a` (here `a = 0`, `n = K`; the crate's Krawczyk code starts at `a = yᵢ`).
+///
+/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ(|m_y| + r_y)>`, so the exact sum lies in `μ ± ρ`
+/// with `μ = a + Σ mₓm_y`, `ρ = Σ (|mₓ|r_y + rₓ(|m_y| + r_y))`. Rounding (round to nearest,
+/// `u = 2⁻⁵³`, `γₖ = ku/(1 − ku)`, `η = 2⁻¹⁰⁷⁴` the underflow unit):
+///
+/// - Midpoint, running error analysis (Higham, *Accuracy and Stability*, §3.3): the computed
+///   products `p̃ⱼ = fl(mₓm_y)` and partial sums `s̃ⱼ = fl(s̃ⱼ₋₁ + p̃ⱼ)` (`s̃₀ = a`, `μ̃ = s̃ₙ`)
+///   each differ from the exact operation on their computed operands by at most `u·|result|`
+///   (round to nearest: `|x − fl(x)| ≤ u|fl(x)|`; additions are exact on underflow, products
+///   may lose `η` more). Summing the local errors, `|μ̃ − μ| ≤ u·t + nη` with
+///   `t = Σⱼ (|p̃ⱼ| + |s̃ⱼ|)`.
+/// - `t` and `ρ` are sums of non-negative terms computed in floating point: a term of `t` meets
+///   at most `n + 1` additions, one of `ρ` at most `n + 4` roundings (`|mₓ|r_y`, `|m_y| + r_y`,
+///   the product with `rₓ`, their sum, then at most `n` accumulations), so
+///   `t ≤ (1 + γₙ₊₁)t̃` and `ρ ≤ (1 + γₙ₊₄)ρ̃ + 3nη`.
+/// - With `g = 2(n + 8)u` (exact, and `1 + g = 1 + (n + 8)·2⁻⁵²` is a float), the radius
+///   `R = fl(fl(fl(ρ̃ + t̃·u)·(1 + g)) + (n + 4)·2⁻¹⁰²²)` (`t̃·u` is exact up to underflow) costs
+///   three roundings, a factor `(1 − u)³`, so `R ≥ (1 + g)(1 − u)³(ρ̃ + t̃u) + (n + 3)·2⁻¹⁰²²`;
+///   `(1 + g)(1 − u)³ ≥ 1 + (2n + 13)u − 6(n + 8)u² ≥ 1 + γₙ₊₄` for `n < 10⁶`, and
+///   `2⁻¹⁰²² = 2⁵²η` dwarfs the `(4n + 4)η` of underflow, hence `R ≥ ρ + |μ̃ − μ|`.
+///
+/// So the exact sum lies in `[μ̃ − R, μ̃ + R]` (real arithmetic), i.e. `<μ̃, R>` is a valid
+/// [`MidRad`]. `None` if `μ̃` or `R` is not finite (then no claim is made).
 ///
 /// ```
 /// use legsight_certify::linalg::{MidRad, mr_dot_pairs};
