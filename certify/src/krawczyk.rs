@@ -30,16 +30,16 @@ use crate::complex::ComplexInterval;
 use crate::error::KrawczykError;
 use crate::interval::Interval;
 use crate::linalg::{
-    CIVector, IVector, cimat_civec, civec_mid, civec_point, cpmat_civec,
-    identity_minus_cpmat_cimat, identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex,
-    ivec_mid, ivec_point, pmat_ivec,
+    CIVector, IVector, cimat_civec, civec_mid, cpmat_civec, identity_minus_cpmat_cimat,
+    identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid,
+    krawczyk_image_complex, krawczyk_image_complex_mr, pmat_ivec,
 };
 use crate::system::{ComplexIntervalSystem, IntervalSystem};
 
-/// Enclosure of `C f(y)` from the rigorous evaluation `f([y, y])`.
+/// Enclosure of `C f(y)` from the rigorous point evaluation [`IntervalSystem::enclose_at`].
 ///
 /// # Errors
-/// [`KrawczykError::NonFinite`] if `y` or `f([y, y])` is not finite.
+/// [`KrawczykError::NonFinite`] if `y` or its enclosure `f(y)` is not finite.
 pub fn newton_term<S: IntervalSystem<N>, const N: usize>(
     sys: &S,
     y: &[f64; N],
@@ -48,7 +48,7 @@ pub fn newton_term<S: IntervalSystem<N>, const N: usize>(
     if !y.iter().all(|v| v.is_finite()) {
         return Err(KrawczykError::NonFinite);
     }
-    let fy = sys.eval(&ivec_point(y));
+    let fy = sys.enclose_at(y);
     let cf = pmat_ivec(c, &fy);
     if cf.iter().all(|v| v.is_bounded()) {
         Ok(cf)
@@ -139,7 +139,7 @@ pub fn contracts<const N: usize>(k: &IVector<N>, x: &IVector<N>) -> bool {
     (0..N).all(|i| k[i].is_bounded() && x[i].is_bounded() && k[i].interior_subset(x[i]))
 }
 
-/// Enclosure of `C f(y)` for a complex system, from `f({y})`.
+/// Enclosure of `C f(y)` for a complex system, from [`ComplexIntervalSystem::enclose_at`].
 ///
 /// # Errors
 /// [`KrawczykError::NonFinite`] if `y` or `f({y})` is not finite.
@@ -151,7 +151,7 @@ pub fn newton_term_complex<S: ComplexIntervalSystem<N>, const N: usize>(
     if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
         return Err(KrawczykError::NonFinite);
     }
-    let fy = sys.eval(&civec_point(y));
+    let fy = sys.enclose_at(y);
     let cf = cpmat_civec(c, &fy);
     if cf.iter().all(|v| v.is_bounded()) {
         Ok(cf)
@@ -161,6 +161,10 @@ pub fn newton_term_complex<S: ComplexIntervalSystem<N>, const N: usize>(
 }
 
 /// Complex `K(Z)` given `cf ⊇ C f(y)` from [`newton_term_complex`].
+///
+/// Evaluated as one fused pass of rigorous mid-rad dot products (`I − C F'(Z)` kept in mid-rad
+/// form, `y − cf` folded into the product with `Z − y`); the interval-by-interval evaluation is
+/// the fallback for non-finite intermediate values. Both enclose the Krawczyk image.
 ///
 /// # Errors
 /// As [`krawczyk_with`].
@@ -177,7 +181,17 @@ pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
     if !(0..N).all(|i| z[i].contains(y[i])) {
         return Err(KrawczykError::PointOutsideBox);
     }
-    let m = identity_minus_cpmat_cimat(c, &sys.jacobian(z));
+    if let Some(k) = sys
+        .jacobian_mid_rad(z)
+        .and_then(|a| krawczyk_image_complex_mr(c, &a, z, y, cf))
+    {
+        return Ok(k);
+    }
+    let a = sys.jacobian(z);
+    if let Some(k) = krawczyk_image_complex(c, &a, z, y, cf) {
+        return Ok(k);
+    }
+    let m = identity_minus_cpmat_cimat(c, &a);
     let mut d = [ComplexInterval::ZERO; N];
     for i in 0..N {
         d[i] = z[i] - y[i];

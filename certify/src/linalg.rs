@@ -19,6 +19,8 @@ use crate::interval::Interval;
 pub type IVector<const N: usize> = [Interval; N];
 /// `N × N` interval matrix (row-major).
 pub type IMatrix<const N: usize> = [[Interval; N]; N];
+/// `N × N` complex matrix in mid-rad form: entry `[i][j]` is `[re, im]`, each a [`MidRad`].
+pub type CMidRadMatrix<const N: usize> = [[[MidRad; 2]; N]; N];
 /// Complex interval vector of length `N`.
 pub type CIVector<const N: usize> = [ComplexInterval; N];
 /// `N × N` complex interval matrix (row-major).
@@ -62,6 +64,14 @@ fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval
 /// `None` if an intermediate value is not finite.
 #[inline(always)]
 fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<Interval> {
+    mr_core_mid(a, n, term).map(|v| Interval::from_mid_rad_rounded(v.m, v.r))
+}
+
+/// [`mr_core`] before the final outward rounding: `<μ̃, R>` with the exact sum in
+/// `[μ̃ − R, μ̃ + R]` (the analysis of [`mr_dot`] bounds `|exact − μ̃|` by `R` in real
+/// arithmetic), a valid [`MidRad`].
+#[inline(always)]
+fn mr_core_mid(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<MidRad> {
     let mut mu = a;
     let mut t = a.abs();
     let mut rho = 0.0;
@@ -73,7 +83,7 @@ fn mr_core(a: f64, n: usize, term: impl Fn(usize) -> (f64, f64, f64)) -> Option<
     }
     let g = 4.0 * (n as f64 + 2.0) * U;
     let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 2.0) * f64::MIN_POSITIVE;
-    (mu.is_finite() && rad.is_finite()).then(|| Interval::from_mid_rad_rounded(mu, rad))
+    (mu.is_finite() && rad.is_finite()).then_some(MidRad { m: mu, r: rad })
 }
 
 /// Incremental form of the complex mid-rad dot product `a + Σ cⱼ·zⱼ` (points `cⱼ`, rectangles
@@ -146,26 +156,16 @@ pub(crate) fn cmr_parts(z: ComplexInterval) -> (f64, f64, f64, f64) {
     (a, b, c, d)
 }
 
-/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation:
-/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ|m_y| + rₓr_y>`; the rounding analysis of
-/// [`mr_dot`] applies with `g = 4(n + 4)u` (each radius term takes at most five roundings).
+/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation
+/// (see [`mr_core_ii`]); falls back to plain interval arithmetic on non-finite data.
 #[inline(always)]
 fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> Interval {
-    let mut mu = a;
-    let mut t = a.abs();
-    let mut rho = 0.0;
-    for j in 0..n {
+    let fast = mr_core_ii(a, n, |j| {
         let (x, y) = term(j);
-        let (mx, rx) = x.mid_rad_parts();
-        let (my, ry) = y.mid_rad_parts();
-        mu += mx * my;
-        t += (mx * my).abs();
-        rho += mx.abs() * ry + rx * (my.abs() + ry);
-    }
-    let g = 4.0 * (n as f64 + 4.0) * U;
-    let rad = (rho + t * g) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
-    if mu.is_finite() && rad.is_finite() {
-        Interval::from_mid_rad_rounded(mu, rad)
+        (MidRad::of(x), MidRad::of(y))
+    });
+    if let Some(v) = fast {
+        v.to_interval()
     } else {
         let mut s = Interval::point(a);
         for j in 0..n {
@@ -174,6 +174,128 @@ fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> 
         }
         s
     }
+}
+
+/// The arithmetic of [`mr_dot_pairs`], starting from an exact float `a` instead of 0: the
+/// enclosure `<μ̃, R>` of `a + Σ_{j<n} xⱼ·yⱼ` (see [`mr_dot_pairs`] for the error analysis, which
+/// is written for this general form).
+#[inline(always)]
+fn mr_core_ii(a: f64, n: usize, term: impl Fn(usize) -> (MidRad, MidRad)) -> Option<MidRad> {
+    let mut mu = a;
+    let mut t = 0.0;
+    let mut rho = 0.0;
+    for j in 0..n {
+        let (x, y) = term(j);
+        let p = x.m * y.m;
+        mu += p;
+        t += p.abs() + mu.abs();
+        rho += x.m.abs() * y.r + x.r * (y.m.abs() + y.r);
+    }
+    let g = 2.0 * (n as f64 + 8.0) * U;
+    let rad = (rho + t * U) * (1.0 + g) + (n as f64 + 4.0) * f64::MIN_POSITIVE;
+    (mu.is_finite() && rad.is_finite()).then_some(MidRad { m: mu, r: rad })
+}
+
+/// A real number in midpoint–radius form: the value `x` it stands for satisfies
+/// `|x − m| ≤ r` in exact real arithmetic (`r ≥ 0`). This is the currency of the mid-rad dot
+/// products ([`mr_dot_pairs`]): their result is again a valid `MidRad`, so chains of dot
+/// products need no conversion to endpoints in between.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MidRad {
+    /// Midpoint.
+    pub m: f64,
+    /// Radius (an upper bound of `|x − m|`).
+    pub r: f64,
+}
+
+impl MidRad {
+    /// The exact point `x` (radius 0).
+    #[inline(always)]
+    pub const fn point(x: f64) -> MidRad {
+        MidRad { m: x, r: 0.0 }
+    }
+
+    /// A mid-rad form of a bounded interval ([`Interval::mid_rad_parts`]); `m` is not finite for
+    /// unbounded or empty input.
+    #[inline(always)]
+    pub fn of(x: Interval) -> MidRad {
+        let (m, r) = x.mid_rad_parts();
+        MidRad { m, r }
+    }
+
+    /// `2x`, exactly: both parts are doubled exactly unless they overflow, which the dot
+    /// products detect as a non-finite value.
+    #[inline(always)]
+    pub fn double(self) -> MidRad {
+        MidRad {
+            m: 2.0 * self.m,
+            r: 2.0 * self.r,
+        }
+    }
+
+    /// `[m − r ↓, m + r ↑]`, an interval holding the value; empty unless `m` and `r ≥ 0` are
+    /// finite.
+    #[inline(always)]
+    pub fn to_interval(self) -> Interval {
+        if self.m.is_finite() && self.r.is_finite() && self.r >= 0.0 {
+            Interval::from_mid_rad_rounded(self.m, self.r)
+        } else {
+            Interval::EMPTY
+        }
+    }
+}
+
+impl core::ops::Neg for MidRad {
+    type Output = MidRad;
+    /// `−x`, exactly.
+    #[inline(always)]
+    fn neg(self) -> MidRad {
+        MidRad {
+            m: -self.m,
+            r: self.r,
+        }
+    }
+}
+
+/// Rigorous mid-rad enclosure of `Σ_{j<K} xⱼ·yⱼ` for mid-rad factors `xⱼ ∈ <mₓ, rₓ>`,
+/// `yⱼ ∈ <m_y, r_y>`, with a running error bound for the rounding of the midpoint; `None` if an
+/// intermediate value is not finite. The analysis below is for `a + Σ_{j<n} xⱼ·yⱼ` with an
+/// exact float `a` (here `a = 0`, `n = K`; the crate's Krawczyk code starts at `a = yᵢ`).
+///
+/// `<mₓ, rₓ>·<m_y, r_y> ⊆ <mₓm_y, |mₓ|r_y + rₓ(|m_y| + r_y)>`, so the exact sum lies in `μ ± ρ`
+/// with `μ = a + Σ mₓm_y`, `ρ = Σ (|mₓ|r_y + rₓ(|m_y| + r_y))`. Rounding (round to nearest,
+/// `u = 2⁻⁵³`, `γₖ = ku/(1 − ku)`, `η = 2⁻¹⁰⁷⁴` the underflow unit):
+///
+/// - Midpoint, running error analysis (Higham, *Accuracy and Stability*, §3.3): the computed
+///   products `p̃ⱼ = fl(mₓm_y)` and partial sums `s̃ⱼ = fl(s̃ⱼ₋₁ + p̃ⱼ)` (`s̃₀ = a`, `μ̃ = s̃ₙ`)
+///   each differ from the exact operation on their computed operands by at most `u·|result|`
+///   (round to nearest: `|x − fl(x)| ≤ u|fl(x)|`; additions are exact on underflow, products
+///   may lose `η` more). Summing the local errors, `|μ̃ − μ| ≤ u·t + nη` with
+///   `t = Σⱼ (|p̃ⱼ| + |s̃ⱼ|)`.
+/// - `t` and `ρ` are sums of non-negative terms computed in floating point: a term of `t` meets
+///   at most `n + 1` additions, one of `ρ` at most `n + 4` roundings (`|mₓ|r_y`, `|m_y| + r_y`,
+///   the product with `rₓ`, their sum, then at most `n` accumulations), so
+///   `t ≤ (1 + γₙ₊₁)t̃` and `ρ ≤ (1 + γₙ₊₄)ρ̃ + 3nη`.
+/// - With `g = 2(n + 8)u` (exact, and `1 + g = 1 + (n + 8)·2⁻⁵²` is a float), the radius
+///   `R = fl(fl(fl(ρ̃ + t̃·u)·(1 + g)) + (n + 4)·2⁻¹⁰²²)` (`t̃·u` is exact up to underflow) costs
+///   three roundings, a factor `(1 − u)³`, so `R ≥ (1 + g)(1 − u)³(ρ̃ + t̃u) + (n + 3)·2⁻¹⁰²²`;
+///   `(1 + g)(1 − u)³ ≥ 1 + (2n + 13)u − 6(n + 8)u² ≥ 1 + γₙ₊₄` for `n < 10⁶`, and
+///   `2⁻¹⁰²² = 2⁵²η` dwarfs the `(4n + 4)η` of underflow, hence `R ≥ ρ + |μ̃ − μ|`.
+///
+/// So the exact sum lies in `[μ̃ − R, μ̃ + R]` (real arithmetic), i.e. `<μ̃, R>` is a valid
+/// [`MidRad`]. `None` if `μ̃` or `R` is not finite (then no claim is made).
+///
+/// ```
+/// use legsight_certify::linalg::{MidRad, mr_dot_pairs};
+/// let x = MidRad { m: 0.1, r: 1e-17 }; // holds the real number 1/10
+/// let s = mr_dot_pairs([(x, MidRad::point(3.0)), (MidRad::point(-0.3), MidRad::point(1.0))]).unwrap();
+/// // 3/10 − fl(0.3) ≈ 1.1e-17 lies in the result, whose radius is at rounding level.
+/// assert!(s.to_interval().contains(0.0) && s.to_interval().contains(1.1e-17));
+/// assert!(s.r < 1e-14);
+/// ```
+#[inline(always)]
+pub fn mr_dot_pairs<const K: usize>(terms: [(MidRad, MidRad); K]) -> Option<MidRad> {
+    mr_core_ii(0.0, K, |j| terms[j])
 }
 
 /// Rigorous enclosure of `a + Σ_{j<n} zⱼ·wⱼ` for rectangles (rectangular products, mid-rad
@@ -361,6 +483,86 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
         }
     }
     out
+}
+
+/// The complex Krawczyk image `K = y − cf + (I − C A)(Z − y)` (`A` the interval Jacobian on `Z`,
+/// `cf ⊇ C f(y)`) as one fused computation in mid-rad form: `I − C A` by [`mr_core_mid`] (kept
+/// as [`MidRad`] parts, not rounded to endpoints), `Z − y` split once, and each part of `Kᵢ` one
+/// mid-rad dot product ([`mr_core_ii`]) starting at the exact `yᵢ` with the terms `(−1)·cfᵢ` and
+/// `Mᵢⱼ·Dⱼ`; every step is a rigorous enclosure, so `K` encloses the same set as the
+/// interval-by-interval evaluation. `None` if a value is not finite (the caller then falls back
+/// to the plain evaluation).
+#[inline]
+pub(crate) fn krawczyk_image_complex<const N: usize>(
+    c: &[[Complex64; N]; N],
+    a: &CIMatrix<N>,
+    z: &CIVector<N>,
+    y: &[Complex64; N],
+    cf: &CIVector<N>,
+) -> Option<CIVector<N>> {
+    let a: CMidRadMatrix<N> = a.map(|row| row.map(|v| [MidRad::of(v.re), MidRad::of(v.im)]));
+    krawczyk_image_complex_mr(c, &a, z, y, cf)
+}
+
+/// [`krawczyk_image_complex`] for a Jacobian already in mid-rad form (e.g. from
+/// [`ComplexIntervalSystem::jacobian_mid_rad`](crate::ComplexIntervalSystem::jacobian_mid_rad)).
+#[inline]
+pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
+    c: &[[Complex64; N]; N],
+    a: &CMidRadMatrix<N>,
+    z: &CIVector<N>,
+    y: &[Complex64; N],
+    cf: &CIVector<N>,
+) -> Option<CIVector<N>> {
+    let ar: [[MidRad; N]; N] = a.map(|row| row.map(|v| v[0]));
+    let ai: [[MidRad; N]; N] = a.map(|row| row.map(|v| v[1]));
+    // M = I − C A: Re(−c·a) = −Re c·Re a + Im c·Im a;  Im(−c·a) = −Re c·Im a − Im c·Re a.
+    let mut mr = [[MidRad::point(0.0); N]; N];
+    let mut mi = [[MidRad::point(0.0); N]; N];
+    for i in 0..N {
+        for k in 0..N {
+            let d = if i == k { 1.0 } else { 0.0 };
+            mr[i][k] = mr_core_mid(d, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                let v = if t % 2 == 0 { ar[j][k] } else { ai[j][k] };
+                (if t % 2 == 0 { -cc.re } else { cc.im }, v.m, v.r)
+            })?;
+            mi[i][k] = mr_core_mid(0.0, 2 * N, |t| {
+                let (j, cc) = (t / 2, c[i][t / 2]);
+                let v = if t % 2 == 0 { ai[j][k] } else { ar[j][k] };
+                (if t % 2 == 0 { -cc.re } else { -cc.im }, v.m, v.r)
+            })?;
+        }
+    }
+    // D = Z − y (outward rounded), split once.
+    let dr: [MidRad; N] = core::array::from_fn(|j| MidRad::of(z[j].re - y[j].re));
+    let di: [MidRad; N] = core::array::from_fn(|j| MidRad::of(z[j].im - y[j].im));
+    let minus_one = MidRad::point(-1.0);
+    let mut k = [ComplexInterval::ZERO; N];
+    for i in 0..N {
+        // Re Kᵢ = Re yᵢ − Re cfᵢ + Σⱼ (Re Mᵢⱼ·Re Dⱼ − Im Mᵢⱼ·Im Dⱼ)
+        let re = mr_core_ii(y[i].re, 2 * N + 1, |t| {
+            if t == 2 * N {
+                (minus_one, MidRad::of(cf[i].re))
+            } else if t % 2 == 0 {
+                (mr[i][t / 2], dr[t / 2])
+            } else {
+                (-mi[i][t / 2], di[t / 2])
+            }
+        })?;
+        // Im Kᵢ = Im yᵢ − Im cfᵢ + Σⱼ (Re Mᵢⱼ·Im Dⱼ + Im Mᵢⱼ·Re Dⱼ)
+        let im = mr_core_ii(y[i].im, 2 * N + 1, |t| {
+            if t == 2 * N {
+                (minus_one, MidRad::of(cf[i].im))
+            } else if t % 2 == 0 {
+                (mr[i][t / 2], di[t / 2])
+            } else {
+                (mi[i][t / 2], dr[t / 2])
+            }
+        })?;
+        k[i] = ComplexInterval::new(re.to_interval(), im.to_interval());
+    }
+    Some(k)
 }
 
 /// `A v` for a complex interval matrix and vector (rectangular products).
