@@ -19,7 +19,7 @@ case "$limit" in
   *[!0-9]* | "") echo "usage: $0 [SECONDS_PER_TARGET|-runs=N]" >&2; exit 2 ;;
   *) bound="-max_total_time=$limit" ;;
 esac
-targets="${TARGETS:-robot_file batch_line parse_args hidden_fk certify_boxes}"
+targets="${TARGETS:-robot_file batch_line parse_args hidden_fk certify_boxes poly_roots}"
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
   echo "cargo-fuzz is not installed: cargo install --locked cargo-fuzz" >&2

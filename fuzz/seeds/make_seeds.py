@@ -215,4 +215,27 @@ write("certify_boxes", "four_nonreal", four)
 # A double root (z1^2 = 0) with custom options and a NaN coefficient elsewhere.
 double = c(1) + bytes(40) + bytes([240]) + bytes(30) + bytes([1, 1, 3, 200, 5, 5, 5, 20, 2, 2])
 write("certify_boxes", "double_root_nan", double)
+
+# --- poly_roots: degree byte, then degree + 1 numbers (ascending) ---
+def poly(coeffs):
+    out = bytes([len(coeffs) - 1])
+    for x in coeffs:
+        out += bytes([192]) + struct.pack("<d", x)  # raw bits: exact
+    return out
+
+
+# The five octics on which nalgebra's eigensolver hangs (SPEC 2.2).
+write("poly_roots", "x8_minus_1", poly([-1, 0, 0, 0, 0, 0, 0, 0, 1]))
+write("poly_roots", "x8_plus_1", poly([1, 0, 0, 0, 0, 0, 0, 0, 1]))
+write("poly_roots", "x2_plus_1_to_4", poly([1, 0, 4, 0, 6, 0, 4, 0, 1]))
+write("poly_roots", "x8_minus_x4", poly([0, 0, 0, 0, -1, 0, 0, 0, 1]))
+write("poly_roots", "x8_minus_1_7748", poly([-1.7748, 0, 0, 0, 0, 0, 0, 0, 1]))
+# A DeltaLab octic whose real root is reached through the complex plane (laguerre tests).
+write("poly_roots", "deltalab_octic", poly([30.241347889176506, -131.16430487465294,
+                                             269.7575408486761, -338.7204076878438,
+                                             279.95523147321626, -154.54618209667225,
+                                             55.38425785972551, -11.749629521755391,
+                                             1.1284632767604483]))
+# A degree-one polynomial whose root overflows (found by fuzzing: both finders now refuse it).
+write("poly_roots", "overflow_degree_one", poly([1e300, 1e-300]))
 print("seeds written under", HERE)

@@ -14,7 +14,7 @@ use legsight_certify::{
 };
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::legs::parse_directions;
-use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, kinematics};
+use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, companion, kinematics, laguerre};
 use nalgebra::{UnitQuaternion, Vector3};
 use num_complex::Complex64;
 
@@ -467,6 +467,56 @@ pub fn certify_boxes(data: &[u8]) {
     let _ = b.rest();
 }
 
+/// Checks the output convention of both root finders: real roots have an imaginary part of
+/// exactly zero, complex ones come in adjacent exact conjugate pairs, positive imaginary part
+/// first; every root is finite.
+fn check_root_convention(roots: &[Complex64]) {
+    let mut i = 0;
+    while i < roots.len() {
+        let z = roots[i];
+        assert!(
+            z.re.is_finite() && z.im.is_finite(),
+            "PROPERTY: finite roots {roots:?}"
+        );
+        if z.im == 0.0 {
+            i += 1;
+        } else {
+            assert!(
+                z.im > 0.0,
+                "PROPERTY: positive imaginary part first {roots:?}"
+            );
+            assert!(
+                i + 1 < roots.len() && roots[i + 1] == z.conj(),
+                "PROPERTY: exact conjugate pairs {roots:?}"
+            );
+            i += 2;
+        }
+    }
+}
+
+/// `poly_roots`: the two polynomial root finders on arbitrary real coefficients.
+///
+/// Layout: `degree` (`% 17`), then `degree + 1` numbers ([`Bytes::num`]), ascending. Runs
+/// `laguerre::roots_into` unpolished and polished and `companion::roots_into`; both must return
+/// (no panic, no hang: both have iteration caps) and, when they succeed, give `degree` roots in
+/// the documented convention.
+pub fn poly_roots(data: &[u8]) {
+    let mut b = Bytes::new(data);
+    let degree = usize::from(b.u8() % 17);
+    let coeffs: Vec<f64> = (0..=degree).map(|_| b.num()).collect();
+    let mut out = [Complex64::new(0.0, 0.0); companion::MAX_DEGREE];
+    for polish in [false, true] {
+        if let Ok(n) = laguerre::roots_into(&coeffs, &mut out, polish) {
+            assert_eq!(n, degree, "PROPERTY: one root per degree");
+            check_root_convention(&out[..n]);
+        }
+    }
+    if let Ok(n) = companion::roots_into(&coeffs, &mut out) {
+        assert_eq!(n, degree, "PROPERTY: one root per degree");
+        check_root_convention(&out[..n]);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -492,12 +542,13 @@ mod tests {
     #[test]
     fn seeds_pass() {
         type Target = fn(&[u8]);
-        let targets: [(&str, Target); 5] = [
+        let targets: [(&str, Target); 6] = [
             ("robot_file", robot_file),
             ("batch_line", batch_line),
             ("parse_args", parse_args),
             ("hidden_fk", hidden_fk),
             ("certify_boxes", certify_boxes),
+            ("poly_roots", poly_roots),
         ];
         for (t, f) in targets {
             let s = seeds(t);

@@ -169,7 +169,11 @@ fn roots_impl(
     match d {
         0 => return Ok(n),
         1 => {
-            out[0] = Complex64::new(-b[0] / b[1], 0.0);
+            let root = -b[0] / b[1];
+            if !root.is_finite() {
+                return Err(CompanionError::Overflow);
+            }
+            out[0] = Complex64::new(root, 0.0);
             return Ok(n);
         }
         _ => {}
@@ -917,6 +921,8 @@ mod tests {
             Err(CompanionError::BufferTooSmall { needed: 3, got: 2 })
         );
         assert_eq!(roots(&[1e300, 1.0, 1e-300]), Err(CompanionError::Overflow));
+        // Degree one: the root itself overflows (found by the `poly_roots` fuzz target).
+        assert_eq!(roots(&[1e300, 1e-300]), Err(CompanionError::Overflow));
     }
 
     #[test]

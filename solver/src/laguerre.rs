@@ -149,7 +149,8 @@ pub fn roots_into(
         _ => {}
     }
     if out[..d].iter().any(|z| !z.is_finite()) {
-        return Err(LaguerreError::NoConvergence { degree: d });
+        // A root beyond the range of f64 (e.g. a tiny leading coefficient).
+        return Err(LaguerreError::Input(CompanionError::Overflow));
     }
     if polish {
         companion::polish_roots(b, &mut out[..d]);
@@ -497,6 +498,10 @@ mod tests {
         assert!(roots_into(&[], &mut out, true).is_err());
         assert!(roots_into(&[1.0, f64::NAN], &mut out, true).is_err());
         assert!(roots_into(&[1.0, 0.0], &mut out, true).is_err());
+        assert_eq!(
+            roots_into(&[1e300, 1e-300], &mut out, false),
+            Err(LaguerreError::Input(CompanionError::Overflow))
+        );
     }
 
     /// The octics on which nalgebra's eigensolver hangs (SPEC 2.2): Laguerre either finds every
