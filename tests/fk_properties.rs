@@ -73,20 +73,38 @@ fn check(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<(), TestCaseErro
     }
 
     // (a) The original pose is among the real solutions.
+    let t_true = legs.0.map(|i| state.lengths[i]);
     let best = fk
         .real_solutions()
-        .filter_map(|s| s.pose)
-        .map(|p| (p.distance_to(pose), p.angle_to(pose)))
+        .filter_map(|s| {
+            let dt = (0..3).fold(0.0f64, |m, k| m.max((s.t[k].re - t_true[k]).abs()));
+            s.pose
+                .map(|p| (p.distance_to(pose), p.angle_to(pose), dt, s.rcond))
+        })
         .min_by(|a, b| a.0.total_cmp(&b.0));
-    let Some((d, a)) = best else {
+    let Some((d, a, dt, rcond)) = best else {
         return Err(TestCaseError::fail(format!(
             "no real solution at all; {}",
             ctx()
         )));
     };
+    // The orientation of a rigid fit through three points that are off by `dt` is off by up to
+    // about `dt / e` (`e` the shortest edge of the platform triangle): a nearly degenerate
+    // triangle amplifies the (otherwise checked) error of the line parameters.
+    let edge = [(0, 1), (0, 2), (1, 2)]
+        .iter()
+        .map(|&(m, n)| (fk.system.platform[m] - fk.system.platform[n]).norm() * fk.system.scale)
+        .fold(f64::INFINITY, f64::min);
+    // Near a double root (a Type 2 singularity, small `rcond`) accuracy degrades as eps / rcond,
+    // as in the solver's unit test `random_deltalab_instances_lose_no_solution`.
+    let pos_tol = POSE_TOL_M.max(1e-14 / rcond);
+    let angle_tol = POSE_TOL_RAD
+        .max(10.0 * dt / edge)
+        .max(1e-14 / (rcond * edge));
     prop_assert!(
-        d <= POSE_TOL_M && a <= POSE_TOL_RAD,
-        "original pose lost: nearest real solution at {d:e} m, {a:e} rad; {}",
+        d <= pos_tol && a <= angle_tol,
+        "original pose lost: nearest real solution at {d:e} m, {a:e} rad (tolerances {pos_tol:e} \
+         m, {angle_tol:e} rad; line parameters off by {dt:e} m, rcond {rcond:e}); {}",
         ctx()
     );
     Ok(())
