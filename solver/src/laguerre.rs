@@ -529,8 +529,16 @@ mod tests {
     }
 
     proptest! {
-        /// Random real octics with well separated roots: Laguerre agrees with the companion
-        /// eigensolver root for root.
+        #![proptest_config(ProptestConfig {
+            max_global_rejects: 100_000,
+            ..ProptestConfig::default()
+        })]
+
+        /// Random real octics with separated roots: Laguerre's roots are about as accurate as
+        /// the companion eigensolver's. Both are compared with the exact roots the octic was
+        /// built from (its rounded coefficients move ill-conditioned roots by up to 3e-7):
+        /// `err <= K err_eig + 1e-10` with `K = 1000` unpolished and `100` polished. Measured
+        /// over 200,000 such octics: the worst factors were 34 and 3.9.
         #[test]
         fn agrees_with_the_companion_eigensolver(
             re in proptest::collection::vec(-3.0f64..3.0, 8),
@@ -552,12 +560,17 @@ mod tests {
             let c = from_roots(&roots);
             let mut eig = [Complex64::new(0.0, 0.0); 8];
             companion::roots_into(&c, &mut eig).unwrap();
-            for polish in [false, true] {
+            let err_eig = match_distance(&eig, &roots);
+            for (polish, k) in [(false, 1000.0), (true, 100.0)] {
                 let mut out = [Complex64::new(0.0, 0.0); 8];
                 let n = roots_into(&c, &mut out, polish).unwrap();
                 prop_assert_eq!(n, 8);
-                let d = match_distance(&out, &eig);
-                prop_assert!(d < 1e-9, "polish {}: {:?} vs {:?}", polish, out, eig);
+                let err = match_distance(&out, &roots);
+                prop_assert!(
+                    err <= k * err_eig + 1e-10,
+                    "polish {}: error {:e} against {:e} for the eigensolver; {:?} vs {:?}",
+                    polish, err, err_eig, out, eig
+                );
             }
         }
     }
