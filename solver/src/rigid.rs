@@ -3,13 +3,22 @@
 use crate::pose::Pose;
 use nalgebra::{Matrix3, Vector3};
 
-/// The pose `(p, R)` with `B_m = p + R P_m` for a rigid triangle: `R = F_B F_P^T` where `F_X` is the
-/// orthonormal frame `(e_1, e_2, e_3)` of triangle `X` (`e_1` along `X_1 - X_0`, `e_3` along the
-/// normal `(X_1 - X_0) x (X_2 - X_0)`), and `p = mean(B) - R mean(P)`. Exact when the two
-/// triangles are congruent; `None` for a collinear triangle.
-#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
-pub fn fit_triangle(platform: &[Vector3<f64>; 3], base: &[Vector3<f64>; 3]) -> Option<Pose> {
-    let frame = |x: &[Vector3<f64>; 3]| -> Option<Matrix3<f64>> {
+/// The orthonormal frame `F_X = (e_1, e_2, e_3)` of a triangle `X` (`e_1` along `X_1 - X_0`,
+/// `e_3` along the normal `(X_1 - X_0) x (X_2 - X_0)`, `e_2 = e_3 x e_1`) and its centroid: the
+/// half of [`fit_triangle`] that depends on one triangle only, computed once when the same
+/// platform triangle is fitted to several base triangles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleFrame {
+    /// `F_X` as the columns `(e_1, e_2, e_3)`.
+    pub frame: Matrix3<f64>,
+    /// `(X_0 + X_1 + X_2) / 3`.
+    pub centroid: Vector3<f64>,
+}
+
+impl TriangleFrame {
+    /// The frame of `x`; `None` for a collinear (or non-finite) triangle.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > 0)` on purpose: NaN must be rejected
+    pub fn of(x: &[Vector3<f64>; 3]) -> Option<Self> {
         let a = x[1] - x[0];
         let n = a.cross(&(x[2] - x[0]));
         let (an, nn) = (a.norm(), n.norm());
@@ -19,14 +28,29 @@ pub fn fit_triangle(platform: &[Vector3<f64>; 3], base: &[Vector3<f64>; 3]) -> O
         let e1 = a / an;
         let e3 = n / nn;
         let e2 = e3.cross(&e1);
-        Some(Matrix3::from_columns(&[e1, e2, e3]))
-    };
-    let fp = frame(platform)?;
-    let fb = frame(base)?;
-    let r = fb * fp.transpose();
-    let cp = (platform[0] + platform[1] + platform[2]) / 3.0;
-    let cb = (base[0] + base[1] + base[2]) / 3.0;
-    Some(Pose::from_rotation_matrix(cb - r * cp, &r))
+        Some(Self {
+            frame: Matrix3::from_columns(&[e1, e2, e3]),
+            centroid: (x[0] + x[1] + x[2]) / 3.0,
+        })
+    }
+
+    /// The pose `(p, R)` taking this (platform) triangle onto `base` ([`fit_triangle`]).
+    pub fn fit_to(&self, base: &[Vector3<f64>; 3]) -> Option<Pose> {
+        let fb = Self::of(base)?;
+        let r = fb.frame * self.frame.transpose();
+        Some(Pose::from_rotation_matrix(
+            fb.centroid - r * self.centroid,
+            &r,
+        ))
+    }
+}
+
+/// The pose `(p, R)` with `B_m = p + R P_m` for a rigid triangle: `R = F_B F_P^T` where `F_X` is the
+/// orthonormal frame `(e_1, e_2, e_3)` of triangle `X` ([`TriangleFrame`]), and
+/// `p = mean(B) - R mean(P)`. Exact when the two triangles are congruent; `None` for a collinear
+/// triangle.
+pub fn fit_triangle(platform: &[Vector3<f64>; 3], base: &[Vector3<f64>; 3]) -> Option<Pose> {
+    TriangleFrame::of(platform)?.fit_to(base)
 }
 
 /// Least-squares rigid fit (Kabsch): minimises `sum |p + R P_m - B_m|^2` over rotations `R` by

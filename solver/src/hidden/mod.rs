@@ -34,7 +34,7 @@ use crate::kinematics::inverse;
 use crate::legs::LegTriple;
 use crate::poly::{Mag, Poly};
 use crate::pose::Pose;
-use crate::rigid::fit_triangle;
+use crate::rigid::TriangleFrame;
 use crate::robot::Robot;
 use crate::{companion, laguerre};
 pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
@@ -166,11 +166,35 @@ pub fn solve_at_pose(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<Hidd
     solve(robot, legs, &legs.0.map(|i| state.directions[i]))
 }
 
-/// Candidate solutions of one elimination.
+/// Candidate solutions of one elimination: at most one per octic root, kept on the stack.
+#[derive(Clone, Copy)]
 struct Attempt {
-    sols: Vec<Polished>,
+    sols: [Polished; BEZOUT_BOUND],
+    n: usize,
     at_infinity: usize,
     ok: bool,
+}
+
+impl Attempt {
+    /// No candidate yet.
+    fn empty(at_infinity: usize) -> Self {
+        let none = Polished {
+            t: [Complex64::new(0.0, 0.0); 3],
+            converged: false,
+            rcond: 0.0,
+        };
+        Self {
+            sols: [none; BEZOUT_BOUND],
+            n: 0,
+            at_infinity,
+            ok: false,
+        }
+    }
+
+    /// The candidates.
+    fn sols(&self) -> &[Polished] {
+        &self.sols[..self.n]
+    }
 }
 
 /// Whether two solutions coincide: `max_m |a_m - b_m|_1 <= tol (1 + max |t|_1)`.
@@ -279,14 +303,8 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
         // Unpolished: the quadric Newton polishing below removes the deflation error.
         match laguerre::roots_into(&coeffs[..=deg], &mut roots, false) {
             Ok(n) => n,
-            Err(_) => {
-                // Not a failure of the problem, only of the fast root finder.
-                return Ok(Attempt {
-                    sols: Vec::new(),
-                    at_infinity: 8 - deg,
-                    ok: false,
-                });
-            }
+            // Not a failure of the problem, only of the fast root finder.
+            Err(_) => return Ok(Attempt::empty(8 - deg)),
         }
     } else {
         companion::roots_into(&coeffs[..=deg], &mut roots)
@@ -306,7 +324,8 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
             roots = refined;
         }
     }
-    let mut sols = Vec::with_capacity(8);
+    let mut out = Attempt::empty(8 - deg);
+    let sols = &mut out.sols;
     let mut ok = true;
     for (i, root) in roots[..n].iter().enumerate() {
         // All coefficients are real and every operation below commutes with conjugation
@@ -315,14 +334,14 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
         if i > 0 && root.im != 0.0 && *root == roots[i - 1].conj() {
             let prev: Polished = sols[i - 1];
             let real = prev.t.iter().all(|v| v.im == 0.0);
-            sols.push(Polished {
+            sols[i] = Polished {
                 t: if real {
                     prev.t
                 } else {
                     prev.t.map(|v| v.conj())
                 },
                 ..prev
-            });
+            };
             continue;
         }
         let t0 = el.back_substitute(*root);
@@ -337,65 +356,89 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
         ok &= p.converged;
         let (p, _) = snap_real(sys, p);
         ok &= p.converged;
-        sols.push(p);
+        sols[i] = p;
     }
-    ok &= !has_coincident(&sols);
-    Ok(Attempt {
-        sols,
-        at_infinity: 8 - deg,
-        ok,
-    })
+    out.n = n;
+    out.ok = ok && !has_coincident(out.sols());
+    Ok(out)
 }
 
 fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
-    let fast = attempt(&system, 0, false, RootFinder::Laguerre)?;
-    let (sols, at_infinity, elimination, recovered, clustered) = if fast.ok {
-        (fast.sols, fast.at_infinity, 0, false, false)
+    // The result is built around the system from the start, so that the (large) system is
+    // not moved again.
+    let mut fk = HiddenFk {
+        legs: system.legs,
+        solutions: Vec::new(),
+        at_infinity: 0,
+        elimination: 0,
+        recovered: false,
+        clustered: false,
+        system,
+    };
+    let system = &fk.system;
+    let fast = attempt(system, 0, false, RootFinder::Laguerre)?;
+    let first;
+    let recovered;
+    let (sols, at_infinity) = if fast.ok {
+        (fast.sols(), fast.at_infinity)
     } else {
-        let first = attempt(&system, 0, false, RootFinder::Companion)?;
+        first = attempt(system, 0, false, RootFinder::Companion)?;
         if first.ok {
-            (first.sols, first.at_infinity, 0, false, false)
+            (first.sols(), first.at_infinity)
         } else {
-            recover(&system, first)?
+            recovered = recover(system, first)?;
+            fk.elimination = recovered.elimination;
+            fk.recovered = true;
+            fk.clustered = recovered.clustered;
+            (&recovered.sols[..], recovered.at_infinity)
         }
     };
-    Ok(finish(
-        robot,
-        system,
-        sols,
-        at_infinity,
-        elimination,
-        recovered,
-        clustered,
-    ))
+    fk.solutions = finish(robot, system, sols);
+    fk.at_infinity = at_infinity;
+    Ok(fk)
+}
+
+/// The solutions found by the recovery path.
+struct Recovered {
+    sols: Vec<Polished>,
+    at_infinity: usize,
+    elimination: usize,
+    clustered: bool,
 }
 
 /// The recovery path: eliminate towards the two other unknowns, then all three again with the
 /// octic in double-double arithmetic, then pool.
-fn recover(
-    system: &HiddenSystem,
-    first: Attempt,
-) -> Result<(Vec<Polished>, usize, usize, bool, bool)> {
+fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
     let mut attempts = vec![first];
     for (e, extended) in [(1, false), (2, false), (0, true), (1, true), (2, true)] {
         let a = attempt(system, e, extended, RootFinder::Companion)?;
         if a.ok {
-            return Ok((a.sols, a.at_infinity, e, true, false));
+            return Ok(Recovered {
+                sols: a.sols().to_vec(),
+                at_infinity: a.at_infinity,
+                elimination: e,
+                clustered: false,
+            });
         }
         attempts.push(a);
     }
     // Pool the converged, distinct solutions of all three eliminations.
     let mut pool: Vec<Polished> = Vec::with_capacity(24);
     for a in &attempts {
-        for s in &a.sols {
+        for s in a.sols() {
             if s.converged && !pool.iter().any(|p| coincide(&p.t, &s.t)) {
                 pool.push(*s);
             }
         }
     }
-    let expected = attempts.iter().map(|a| a.sols.len()).max().unwrap_or(0);
+    let expected = attempts.iter().map(|a| a.n).max().unwrap_or(0);
     if pool.len() == expected {
-        return Ok((pool, 8 - expected, 0, true, false));
+        return Ok(Recovered {
+            sols: pool,
+            at_infinity: 8 - expected,
+            elimination: 0,
+            clustered: false,
+        });
     }
     // No separation: keep the elimination with the most distinct converged solutions, with its
     // coincident members as they are (multiplicity), and flag the cluster.
@@ -404,7 +447,7 @@ fn recover(
         .enumerate()
         .max_by_key(|(_, a)| {
             let mut distinct: Vec<&Polished> = Vec::new();
-            for s in a.sols.iter().filter(|s| s.converged) {
+            for s in a.sols().iter().filter(|s| s.converged) {
                 if !distinct.iter().any(|p| coincide(&p.t, &s.t)) {
                     distinct.push(s);
                 }
@@ -412,26 +455,23 @@ fn recover(
             distinct.len()
         })
         .expect("six attempts");
-    Ok((best.1.sols, best.1.at_infinity, best.0 % 3, true, true))
+    Ok(Recovered {
+        sols: best.1.sols().to_vec(),
+        at_infinity: best.1.at_infinity,
+        elimination: best.0 % 3,
+        clustered: true,
+    })
 }
 
-fn finish(
-    robot: &Robot,
-    system: HiddenSystem,
-    sols: Vec<Polished>,
-    at_infinity: usize,
-    elimination: usize,
-    recovered: bool,
-    clustered: bool,
-) -> HiddenFk {
+/// Orders the polished solutions and builds each [`HiddenSolution`] once, in its final place:
+/// real ones first (physical first), then by `t_0` and imaginary part descending.
+fn finish(robot: &Robot, system: &HiddenSystem, sols: &[Polished]) -> Vec<HiddenSolution> {
     let l = system.scale;
-    // At most 8 solutions (one per octic root); order them first on small keys, then build
-    // each solution once, in its final place. Real ones first (physical first), then by t_0 and
-    // imaginary part descending.
+    // At most 8 solutions (one per octic root); they are ordered on small keys first.
     debug_assert!(sols.len() <= BEZOUT_BOUND);
     let n = sols.len().min(BEZOUT_BOUND);
     let mut key = [(0u8, 0.0f64, 0.0f64); BEZOUT_BOUND];
-    for (k, p) in key.iter_mut().zip(&sols) {
+    for (k, p) in key.iter_mut().zip(sols) {
         let real = p.t.iter().all(|v| v.im == 0.0);
         let physical = real
             && p.t
@@ -446,17 +486,24 @@ fn finish(
         };
         *k = (class, p.t[0].re, -p.t[0].im);
     }
-    let mut order = [0usize; BEZOUT_BOUND];
-    for (i, o) in order.iter_mut().enumerate() {
-        *o = i;
-    }
-    order[..n].sort_unstable_by(|&i, &j| {
+    let before = |i: usize, j: usize| {
         let (a, b) = (key[i], key[j]);
         a.0.cmp(&b.0)
             .then(a.1.total_cmp(&b.1))
             .then(a.2.total_cmp(&b.2))
             .then(i.cmp(&j))
-    });
+            .is_lt()
+    };
+    // Insertion sort of at most 8 indices (the keys are distinct: ties broken by index).
+    let mut order = [0usize; BEZOUT_BOUND];
+    for i in 0..n {
+        let mut k = i;
+        while k > 0 && before(i, order[k - 1]) {
+            order[k] = order[k - 1];
+            k -= 1;
+        }
+        order[k] = i;
+    }
     // A conjugate partner has the same residual (see `attempt`).
     let mut residual = [0.0f64; BEZOUT_BOUND];
     for i in 0..n {
@@ -467,19 +514,22 @@ fn finish(
             system.residual(&sols[i].t)
         };
     }
-    let out: Vec<HiddenSolution> = order[..n]
+    // The platform triangle's frame, shared by the poses of all real solutions.
+    let frame = if key[..n].iter().any(|k| k.0 < 2) {
+        TriangleFrame::of(&std::array::from_fn(|m| system.platform[m] * l))
+    } else {
+        None
+    };
+    order[..n]
         .iter()
         .map(|&i| {
             let p = &sols[i];
             let real = key[i].0 < 2;
-            let pose = if real {
-                let b: [Vector3<f64>; 3] = std::array::from_fn(|m| {
+            let pose = match &frame {
+                Some(f) if real => f.fit_to(&std::array::from_fn(|m| {
                     (system.base[m] + system.directions[m] * p.t[m].re) * l
-                });
-                let pp: [Vector3<f64>; 3] = std::array::from_fn(|m| system.platform[m] * l);
-                fit_triangle(&pp, &b)
-            } else {
-                None
+                })),
+                _ => None,
             };
             HiddenSolution {
                 t: p.t.map(|v| v * l),
@@ -491,16 +541,7 @@ fn finish(
                 converged: p.converged,
             }
         })
-        .collect();
-    HiddenFk {
-        legs: system.legs,
-        solutions: out,
-        at_infinity,
-        elimination,
-        recovered,
-        clustered,
-        system,
-    }
+        .collect()
 }
 
 #[cfg(test)]

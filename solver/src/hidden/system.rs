@@ -206,17 +206,28 @@ impl HiddenSystem {
             }
             dirs[m] = u / n;
         }
-        let base = legs.0.map(|i| robot.base_point(i) / l);
-        let platform = legs.0.map(|i| robot.platform_point(i) / l);
-        let quadrics = PAIRS.map(|(m, n)| {
-            let d2 = (platform[m] - platform[n]).norm_squared();
-            Quadric::between(&base[m], &dirs[m], &base[n], &dirs[n], d2)
-        });
+        let (all_base, all_platform) = (robot.base_points(), robot.platform_points());
         let input = HiddenInput {
-            base: legs.0.map(|i| robot.base_point(i)),
-            platform: legs.0.map(|i| robot.platform_point(i)),
+            base: [
+                all_base[legs.0[0]],
+                all_base[legs.0[1]],
+                all_base[legs.0[2]],
+            ],
+            platform: [
+                all_platform[legs.0[0]],
+                all_platform[legs.0[1]],
+                all_platform[legs.0[2]],
+            ],
             directions: *directions,
         };
+        let (ib, ip) = (&input.base, &input.platform);
+        let base = [ib[0] / l, ib[1] / l, ib[2] / l];
+        let platform = [ip[0] / l, ip[1] / l, ip[2] / l];
+        let quadric = |m: usize, n: usize| {
+            let d2 = (platform[m] - platform[n]).norm_squared();
+            Quadric::between(&base[m], &dirs[m], &base[n], &dirs[n], d2)
+        };
+        let quadrics = [quadric(0, 1), quadric(0, 2), quadric(1, 2)];
         Ok(Self {
             legs,
             base,
