@@ -281,7 +281,15 @@ enum RootFinder {
     Companion,
 }
 
-fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> Result<Attempt> {
+/// One elimination towards `t_e` with the given root finder, written to `out` (in place: the
+/// candidates are not moved again).
+fn attempt(
+    sys: &HiddenSystem,
+    e: usize,
+    extended: bool,
+    finder: RootFinder,
+    out: &mut Attempt,
+) -> Result<()> {
     let mut el = Elimination::new(sys, e);
     let (octic, noise, _extended) = accurate_octic(sys, &mut el, extended);
     let coeffs = octic.coeffs();
@@ -304,7 +312,12 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
         match laguerre::roots_into(&coeffs[..=deg], &mut roots, false) {
             Ok(n) => n,
             // Not a failure of the problem, only of the fast root finder.
-            Err(_) => return Ok(Attempt::empty(8 - deg)),
+            Err(_) => {
+                out.n = 0;
+                out.at_infinity = 8 - deg;
+                out.ok = false;
+                return Ok(());
+            }
         }
     } else {
         companion::roots_into(&coeffs[..=deg], &mut roots)
@@ -324,7 +337,7 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
             roots = refined;
         }
     }
-    let mut out = Attempt::empty(8 - deg);
+    out.at_infinity = 8 - deg;
     let sols = &mut out.sols;
     let mut ok = true;
     for (i, root) in roots[..n].iter().enumerate() {
@@ -360,7 +373,7 @@ fn attempt(sys: &HiddenSystem, e: usize, extended: bool, finder: RootFinder) -> 
     }
     out.n = n;
     out.ok = ok && !has_coincident(out.sols());
-    Ok(out)
+    Ok(())
 }
 
 fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
@@ -376,13 +389,15 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
         system,
     };
     let system = &fk.system;
-    let fast = attempt(system, 0, false, RootFinder::Laguerre)?;
-    let first;
+    let mut fast = Attempt::empty(0);
+    attempt(system, 0, false, RootFinder::Laguerre, &mut fast)?;
+    let mut first;
     let recovered;
     let (sols, at_infinity) = if fast.ok {
         (fast.sols(), fast.at_infinity)
     } else {
-        first = attempt(system, 0, false, RootFinder::Companion)?;
+        first = Attempt::empty(0);
+        attempt(system, 0, false, RootFinder::Companion, &mut first)?;
         if first.ok {
             (first.sols(), first.at_infinity)
         } else {
@@ -411,7 +426,8 @@ struct Recovered {
 fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
     let mut attempts = vec![first];
     for (e, extended) in [(1, false), (2, false), (0, true), (1, true), (2, true)] {
-        let a = attempt(system, e, extended, RootFinder::Companion)?;
+        let mut a = Attempt::empty(0);
+        attempt(system, e, extended, RootFinder::Companion, &mut a)?;
         if a.ok {
             return Ok(Recovered {
                 sols: a.sols().to_vec(),
