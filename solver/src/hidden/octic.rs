@@ -26,16 +26,10 @@ pub struct Elimination {
     pub e: usize,
     /// Indices of the two other unknowns, `j < k`.
     pub jk: (usize, usize),
-    beta_j: Poly,
-    d_j: Poly,
-    beta_k: Poly,
-    d_k: Poly,
-    p: Poly,
-    q: Poly,
-    r: Poly,
+    /// The `f64` pieces of the module docs, in fixed-degree arrays.
+    pieces: Pieces,
+    /// `S = -2 c_jk`.
     s: f64,
-    x: Poly,
-    y: Poly,
     /// The octic `N(t_e)`, ascending coefficients.
     pub octic: Poly,
     /// The same pieces in double-double arithmetic, once [`Elimination::extend`] was called.
@@ -114,6 +108,194 @@ fn parts<T: Scalar>(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> Parts<T> {
     }
 }
 
+/// The `f64` pieces of the elimination in fixed-degree arrays of ascending coefficients
+/// (`[f64; n + 1]` for degree `n`): `beta` of degree 1, `D`, `P` of degree 2, `Q`, `R` of
+/// degree 1, `X` of degree 4 and `Y` of degree 2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pieces {
+    beta_j: [f64; 2],
+    d_j: [f64; 3],
+    beta_k: [f64; 2],
+    d_k: [f64; 3],
+    p: [f64; 3],
+    q: [f64; 2],
+    r: [f64; 2],
+    x: [f64; 5],
+    y: [f64; 3],
+}
+
+/// Coefficient `i` of a fixed-degree polynomial, `0` above its degree (as in [`Poly`], whose
+/// coefficients above the degree are `+0.0`).
+#[inline(always)]
+fn coef<const A: usize>(a: &[f64; A], i: usize) -> f64 {
+    if i < A { a[i] } else { 0.0 }
+}
+
+/// `a + b` coefficient-wise up to the larger degree, `c_i = a_i + b_i`: the operations of
+/// `Poly + Poly` (a missing coefficient is `+0.0` and is added, which matters for `-0.0`).
+#[inline(always)]
+fn add<const A: usize, const B: usize, const C: usize>(a: &[f64; A], b: &[f64; B]) -> [f64; C] {
+    const { assert!(C == if A > B { A } else { B }) };
+    std::array::from_fn(|i| coef(a, i) + coef(b, i))
+}
+
+/// `a - b` coefficient-wise up to the larger degree, `c_i = a_i - b_i`: the operations of
+/// `Poly - Poly`.
+#[inline(always)]
+fn sub<const A: usize, const B: usize, const C: usize>(a: &[f64; A], b: &[f64; B]) -> [f64; C] {
+    const { assert!(C == if A > B { A } else { B }) };
+    std::array::from_fn(|i| coef(a, i) - coef(b, i))
+}
+
+/// `s a`, `c_i = a_i s`: the operations of [`Poly::scale`].
+#[inline(always)]
+fn scale<const A: usize>(a: &[f64; A], s: f64) -> [f64; A] {
+    a.map(|v| v * s)
+}
+
+/// The product `a b` (degrees adding up), accumulated exactly as `Poly * Poly`:
+/// `c_{i+j} <- c_{i+j} + a_i b_j` from `c = 0`, `i` outer and `j` inner, both ascending.
+#[inline(always)]
+fn mul<const A: usize, const B: usize, const C: usize>(a: &[f64; A], b: &[f64; B]) -> [f64; C] {
+    const { assert!(A + B == C + 1) };
+    let mut c = [0.0; C];
+    for i in 0..A {
+        for j in 0..B {
+            c[i + j] += a[i] * b[j];
+        }
+    }
+    c
+}
+
+/// The formulas of [`parts`] in `f64` with the degrees fixed at compile time (the loops have
+/// constant lengths and unroll): the same floating-point operations on every coefficient, in
+/// the same order, as `parts::<f64>`, so every piece and the octic are bit-identical to it
+/// (which the rounding-error bound `OCTIC_GAMMA * Mag` of the octic relies on):
+/// `beta = c t_e + g_n`, `D = beta^2 - gamma`,
+/// `P = beta_j^2 + D_j + beta_k^2 + D_k - 2 c_jk beta_j beta_k + 2 g_j beta_j - 2 g_k beta_k + k`,
+/// `Q = 2 beta_j - 2 c_jk beta_k + 2 g_j`, `R = 2 beta_k - 2 c_jk beta_j - 2 g_k`,
+/// `X = P^2 + S^2 D_j D_k - Q^2 D_j - R^2 D_k`, `Y = 2 S P - 2 Q R`, `N = X^2 - Y^2 D_j D_k`
+/// (`g_j`, `g_k`, `k`, `c_jk` of the quadric `(j, k)`, `S = -2 c_jk`).
+fn parts_f64(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> (Pieces, [f64; 9]) {
+    let line = |q: &Quadric| -> ([f64; 2], [f64; 3]) {
+        let beta = [q.gn, q.c];
+        let gamma = [q.k, 2.0 * q.gm, 1.0];
+        let bb: [f64; 3] = mul(&beta, &beta);
+        (beta, sub(&bb, &gamma))
+    };
+    let (beta_j, d_j) = line(ej);
+    let (beta_k, d_k) = line(ek);
+    let c = jk.c;
+    let bjbj: [f64; 3] = mul(&beta_j, &beta_j);
+    let bkbk: [f64; 3] = mul(&beta_k, &beta_k);
+    let bjbk: [f64; 3] = mul(&beta_j, &beta_k);
+    let p: [f64; 3] = add(&bjbj, &d_j);
+    let p: [f64; 3] = add(&p, &bkbk);
+    let p: [f64; 3] = add(&p, &d_k);
+    let p: [f64; 3] = sub(&p, &scale(&bjbk, 2.0 * c));
+    let p: [f64; 3] = add(&p, &scale(&beta_j, 2.0 * jk.gm));
+    let p: [f64; 3] = sub(&p, &scale(&beta_k, 2.0 * jk.gn));
+    let p: [f64; 3] = add(&p, &[jk.k]);
+    let q: [f64; 2] = sub(&scale(&beta_j, 2.0), &scale(&beta_k, 2.0 * c));
+    let q: [f64; 2] = add(&q, &[2.0 * jk.gm]);
+    let r: [f64; 2] = sub(&scale(&beta_k, 2.0), &scale(&beta_j, 2.0 * c));
+    let r: [f64; 2] = sub(&r, &[2.0 * jk.gn]);
+    let s = -2.0 * c;
+    let djdk: [f64; 5] = mul(&d_j, &d_k);
+    let pp: [f64; 5] = mul(&p, &p);
+    let qq: [f64; 3] = mul(&q, &q);
+    let qqdj: [f64; 5] = mul(&qq, &d_j);
+    let rr: [f64; 3] = mul(&r, &r);
+    let rrdk: [f64; 5] = mul(&rr, &d_k);
+    let x: [f64; 5] = add(&pp, &scale(&djdk, s * s));
+    let x: [f64; 5] = sub(&x, &qqdj);
+    let x: [f64; 5] = sub(&x, &rrdk);
+    let qr: [f64; 3] = mul(&q, &r);
+    let y: [f64; 3] = sub(&scale(&p, 2.0 * s), &scale(&qr, 2.0));
+    let xx: [f64; 9] = mul(&x, &x);
+    let yy: [f64; 5] = mul(&y, &y);
+    let yydjdk: [f64; 9] = mul(&yy, &djdk);
+    let octic: [f64; 9] = sub(&xx, &yydjdk);
+    (
+        Pieces {
+            beta_j,
+            d_j,
+            beta_k,
+            d_k,
+            p,
+            q,
+            r,
+            x,
+            y,
+        },
+        octic,
+    )
+}
+
+/// `sum_i c_i x^i` from the shared powers `pw[i] = x^i` (`pw[0] = 1`), ascending.
+#[inline(always)]
+fn eval_real<const A: usize>(c: &[f64; A], pw: &[f64; 5]) -> f64 {
+    let mut acc = c[0];
+    for i in 1..A {
+        acc += c[i] * pw[i];
+    }
+    acc
+}
+
+/// `sum_i c_i z^i` from the shared powers `pw[i] = z^i` (`pw[0] = 1`), ascending; the real and
+/// imaginary parts are `sum_i c_i Re z^i` and `sum_i c_i Im z^i` (real coefficients).
+#[inline(always)]
+fn eval_complex<const A: usize>(c: &[f64; A], pw: &[Complex64; 5]) -> Complex64 {
+    const { assert!(A >= 2) };
+    let (mut re, mut im) = (c[0] + c[1] * pw[1].re, c[1] * pw[1].im);
+    for i in 2..A {
+        re += c[i] * pw[i].re;
+        im += c[i] * pw[i].im;
+    }
+    Complex64::new(re, im)
+}
+
+impl Pieces {
+    /// `[beta_j, beta_k, D_j, D_k, P, Q, R, X, Y]` at `z`, each as `sum_i c_i z^i` from the
+    /// powers `z, z^2, z^3, z^4` computed once (`z^2 = z z`, `z^3 = z^2 z`, `z^4 = z^2 z^2`),
+    /// in real arithmetic when `z` is real. Its rounding error is bounded like Horner's,
+    /// by about `(deg + 1) eps sum |c_i| |z|^i` per polynomial (plus that of the powers). The
+    /// complex evaluation commutes exactly with conjugation.
+    fn eval(&self, z: Complex64) -> [Complex64; 9] {
+        if z.im == 0.0 {
+            let x = z.re;
+            let x2 = x * x;
+            let pw = [1.0, x, x2, x2 * x, x2 * x2];
+            [
+                eval_real(&self.beta_j, &pw),
+                eval_real(&self.beta_k, &pw),
+                eval_real(&self.d_j, &pw),
+                eval_real(&self.d_k, &pw),
+                eval_real(&self.p, &pw),
+                eval_real(&self.q, &pw),
+                eval_real(&self.r, &pw),
+                eval_real(&self.x, &pw),
+                eval_real(&self.y, &pw),
+            ]
+            .map(|v| Complex64::new(v, 0.0))
+        } else {
+            let z2 = z * z;
+            let pw = [Complex64::new(1.0, 0.0), z, z2, z2 * z, z2 * z2];
+            [
+                eval_complex(&self.beta_j, &pw),
+                eval_complex(&self.beta_k, &pw),
+                eval_complex(&self.d_j, &pw),
+                eval_complex(&self.d_k, &pw),
+                eval_complex(&self.p, &pw),
+                eval_complex(&self.q, &pw),
+                eval_complex(&self.r, &pw),
+                eval_complex(&self.x, &pw),
+                eval_complex(&self.y, &pw),
+            ]
+        }
+    }
+}
+
 /// The leading (`t_e^8`) coefficient of the octic by the formulas of [`parts`] restricted to
 /// top-degree terms (the top coefficient of a product is the product of the top coefficients):
 /// `D_2 = c^2 - 1`, `P_2 = b_j^2 + D_j2 + b_k^2 + D_k2 - 2 c_jk b_j b_k`, `Q_1 = 2 b_j - 2 c_jk b_k`,
@@ -152,21 +334,13 @@ impl Elimination {
     /// Builds the elimination towards `t_e` (`e` in 0..3), in `f64`.
     pub fn new(sys: &HiddenSystem, e: usize) -> Self {
         let (ej, ek, jk, pair) = oriented(sys, e);
-        let p = parts::<f64>(&ej, &ek, &jk);
+        let (pieces, octic) = parts_f64(&ej, &ek, &jk);
         Self {
             e,
             jk: pair,
-            beta_j: p.beta_j,
-            d_j: p.d_j,
-            beta_k: p.beta_k,
-            d_k: p.d_k,
-            p: p.p,
-            q: p.q,
-            r: p.r,
+            pieces,
             s: -2.0 * jk.c,
-            x: p.x,
-            y: p.y,
-            octic: p.octic,
+            octic: Poly { c: octic, deg: 8 },
             extended: None,
         }
     }
@@ -228,24 +402,7 @@ impl Elimination {
                 &e.beta_j, &e.beta_k, &e.d_j, &e.d_k, &e.p, &e.q, &e.r, &e.x, &e.y,
             ]
             .map(|poly| poly.eval_complex_dd(te)),
-            None => [
-                &self.beta_j,
-                &self.beta_k,
-                &self.d_j,
-                &self.d_k,
-                &self.p,
-                &self.q,
-                &self.r,
-                &self.x,
-                &self.y,
-            ]
-            .map(|poly| {
-                if te.im == 0.0 {
-                    Complex64::new(poly.eval(te.re), 0.0)
-                } else {
-                    poly.eval_complex(te)
-                }
-            }),
+            None => self.pieces.eval(te),
         };
         let scale = 1.0 + l1(dj) + l1(dk);
         let mut sj_sk = None;
@@ -313,6 +470,148 @@ mod tests {
                 );
                 let lead_mag = el.leading_in::<Mag>(&sys).0;
                 assert!((lead_mag - mag).abs() <= 1e-14 * mag, "{lead_mag} vs {mag}");
+            }
+        }
+    }
+
+    /// Bit patterns of a generic piece, checked to have the fixed degree.
+    fn bits(p: &Poly, deg: usize) -> Vec<u64> {
+        assert_eq!(p.deg, deg);
+        p.c.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// Bit patterns of a fixed-degree piece, padded with `+0.0` like a [`Poly`].
+    fn fixed_bits<const A: usize>(a: &[f64; A]) -> Vec<u64> {
+        (0..9).map(|i| coef(a, i).to_bits()).collect()
+    }
+
+    /// Asserts that [`parts_f64`] and `parts::<f64>` agree bit for bit on every piece.
+    fn assert_bit_identical(sys: &HiddenSystem, what: &str) {
+        for e in 0..3 {
+            let (ej, ek, jk, _) = oriented(sys, e);
+            let g = parts::<f64>(&ej, &ek, &jk);
+            let el = Elimination::new(sys, e);
+            let f = &el.pieces;
+            let pairs = [
+                ("beta_j", bits(&g.beta_j, 1), fixed_bits(&f.beta_j)),
+                ("d_j", bits(&g.d_j, 2), fixed_bits(&f.d_j)),
+                ("beta_k", bits(&g.beta_k, 1), fixed_bits(&f.beta_k)),
+                ("d_k", bits(&g.d_k, 2), fixed_bits(&f.d_k)),
+                ("p", bits(&g.p, 2), fixed_bits(&f.p)),
+                ("q", bits(&g.q, 1), fixed_bits(&f.q)),
+                ("r", bits(&g.r, 1), fixed_bits(&f.r)),
+                ("x", bits(&g.x, 4), fixed_bits(&f.x)),
+                ("y", bits(&g.y, 2), fixed_bits(&f.y)),
+                ("octic", bits(&g.octic, 8), bits(&el.octic, 8)),
+            ];
+            for (name, generic, fixed) in pairs {
+                assert_eq!(generic, fixed, "{what} e={e}: {name}");
+            }
+            assert_eq!(el.octic, el.octic_in::<f64>(sys), "{what} e={e}");
+        }
+    }
+
+    #[test]
+    fn fixed_degree_pieces_are_bit_identical_to_the_generic_ones() {
+        use crate::robot::SymmetricParams;
+        let mut g = crate::testutil::Lcg(2024);
+        let mut checked = 0;
+        for case in 0..400 {
+            // A random symmetric robot, pose and leg triple.
+            let params = SymmetricParams {
+                base_radius: g.range(0.1, 2.0),
+                platform_radius: g.range(0.05, 1.5),
+                base_half_angle_deg: g.range(0.5, 25.0),
+                platform_half_angle_deg: g.range(0.5, 25.0),
+            };
+            let Ok(robot) = Robot::symmetric(&params, None) else {
+                continue;
+            };
+            let scale = robot.scale();
+            let pose = g.pose_within(0.3 * scale, (0.4 * scale, 2.0 * scale), 0.5, 1.0);
+            let mut legs = [0i64; 3];
+            legs[0] = 1 + (g.next() * 6.0) as i64;
+            legs[1] = 1 + (legs[0] + (g.next() * 5.0) as i64) % 6;
+            legs[2] = (1..=6).find(|l| !legs[..2].contains(l)).unwrap();
+            let Ok(legs) = LegTriple::from_one_based(legs) else {
+                continue;
+            };
+            let Ok(state) = inverse(&robot, &pose) else {
+                continue;
+            };
+            let Ok(mut sys) = HiddenSystem::new(&robot, legs, &legs.0.map(|i| state.directions[i]))
+            else {
+                continue;
+            };
+            assert_bit_identical(&sys, &format!("case {case}"));
+            checked += 1;
+            // The same system with random quadric coefficients, some of them exactly
+            // 0, +-1 or -0.0 (signed zeros and exact cancellations must agree too).
+            for m in 0..3 {
+                let mut pick = |v: f64| match (g.next() * 10.0) as u32 {
+                    0 => 0.0,
+                    1 => -0.0,
+                    2 => 1.0,
+                    3 => -1.0,
+                    _ => v,
+                };
+                let q = &mut sys.quadrics[m];
+                let v = [q.c, q.gm, q.gn, q.k];
+                q.c = pick(v[0]);
+                q.gm = pick(v[1]);
+                q.gn = pick(v[2]);
+                q.k = pick(v[3]);
+            }
+            assert_bit_identical(&sys, &format!("case {case} (perturbed)"));
+        }
+        assert!(checked > 300, "only {checked} instances");
+    }
+
+    #[test]
+    fn shared_power_evaluation_matches_horner() {
+        let robot = Robot::deltalab();
+        let mut g = crate::testutil::Lcg(77);
+        for case in 0..200 {
+            let pose = g.pose();
+            let legs = LegTriple::from_one_based([1 + case % 3, 4, 5 + case % 2]).unwrap();
+            let state = inverse(&robot, &pose).unwrap();
+            let sys =
+                HiddenSystem::new(&robot, legs, &legs.0.map(|i| state.directions[i])).unwrap();
+            for e in 0..3 {
+                let el = Elimination::new(&sys, e);
+                let (ej, ek, jk, _) = oriented(&sys, e);
+                let gp = parts::<f64>(&ej, &ek, &jk);
+                let generic = [
+                    gp.beta_j, gp.beta_k, gp.d_j, gp.d_k, gp.p, gp.q, gp.r, gp.x, gp.y,
+                ];
+                for z in [
+                    Complex64::new(g.range(-3.0, 3.0), 0.0),
+                    Complex64::new(g.range(-3.0, 3.0), g.range(-3.0, 3.0)),
+                ] {
+                    let got = el.pieces.eval(z);
+                    for (poly, v) in generic.iter().zip(got) {
+                        let horner = if z.im == 0.0 {
+                            Complex64::new(poly.eval(z.re), 0.0)
+                        } else {
+                            poly.eval_complex(z)
+                        };
+                        // Both within a few eps of sum |c_i| |z|^i.
+                        let mag: f64 = poly
+                            .coeffs()
+                            .iter()
+                            .rev()
+                            .fold(0.0, |acc, c| acc * z.norm() + c.abs());
+                        assert!(
+                            l1(v - horner) <= 16.0 * f64::EPSILON * mag,
+                            "case {case} e={e} z={z}: {v} vs {horner}"
+                        );
+                        assert_eq!(v.im == 0.0, z.im == 0.0);
+                    }
+                    let conj = el.pieces.eval(z.conj());
+                    for (a, b) in got.iter().zip(conj) {
+                        assert_eq!(a.conj(), b, "conjugation");
+                    }
+                }
             }
         }
     }
