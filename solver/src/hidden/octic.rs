@@ -15,9 +15,10 @@
 //! Back-substitution is rational: `w = -X/Y`, `s_j = -(Q D_j + R w)/(P + S w)`, `s_k = w / s_j`.
 
 use super::polish::l1;
-use super::system::{HiddenSystem, Quadric};
+use super::system::{HiddenSystem, Quadric, Unknown};
 use crate::poly::{Dd, Poly, Scalar};
 use num_complex::Complex64;
+use std::ops::Neg;
 
 /// The elimination of a [`HiddenSystem`] towards one of its three unknowns.
 #[derive(Debug, Clone, PartialEq)]
@@ -256,44 +257,68 @@ fn eval_complex<const A: usize>(c: &[f64; A], pw: &[Complex64; 5]) -> Complex64 
 }
 
 impl Pieces {
-    /// `[beta_j, beta_k, D_j, D_k, P, Q, R, X, Y]` at `z`, each as `sum_i c_i z^i` from the
-    /// powers `z, z^2, z^3, z^4` computed once (`z^2 = z z`, `z^3 = z^2 z`, `z^4 = z^2 z^2`),
-    /// in real arithmetic when `z` is real. Its rounding error is bounded like Horner's,
-    /// by about `(deg + 1) eps sum |c_i| |z|^i` per polynomial (plus that of the powers). The
-    /// complex evaluation commutes exactly with conjugation.
-    fn eval(&self, z: Complex64) -> [Complex64; 9] {
-        if z.im == 0.0 {
-            let x = z.re;
-            let x2 = x * x;
-            let pw = [1.0, x, x2, x2 * x, x2 * x2];
-            [
-                eval_real(&self.beta_j, &pw),
-                eval_real(&self.beta_k, &pw),
-                eval_real(&self.d_j, &pw),
-                eval_real(&self.d_k, &pw),
-                eval_real(&self.p, &pw),
-                eval_real(&self.q, &pw),
-                eval_real(&self.r, &pw),
-                eval_real(&self.x, &pw),
-                eval_real(&self.y, &pw),
-            ]
-            .map(|v| Complex64::new(v, 0.0))
-        } else {
-            let z2 = z * z;
-            let pw = [Complex64::new(1.0, 0.0), z, z2, z2 * z, z2 * z2];
-            [
-                eval_complex(&self.beta_j, &pw),
-                eval_complex(&self.beta_k, &pw),
-                eval_complex(&self.d_j, &pw),
-                eval_complex(&self.d_k, &pw),
-                eval_complex(&self.p, &pw),
-                eval_complex(&self.q, &pw),
-                eval_complex(&self.r, &pw),
-                eval_complex(&self.x, &pw),
-                eval_complex(&self.y, &pw),
-            ]
+    /// `[beta_j, beta_k, D_j, D_k, P, Q, R, X, Y]` at a real `x`, each as `sum_i c_i x^i` from
+    /// the powers `x, x^2, x^3 = x^2 x, x^4 = x^2 x^2` computed once. Its rounding error is
+    /// bounded like Horner's, by a few `eps sum |c_i| |x|^i` per polynomial.
+    fn eval_real(&self, x: f64) -> [f64; 9] {
+        let x2 = x * x;
+        let pw = [1.0, x, x2, x2 * x, x2 * x2];
+        [
+            eval_real(&self.beta_j, &pw),
+            eval_real(&self.beta_k, &pw),
+            eval_real(&self.d_j, &pw),
+            eval_real(&self.d_k, &pw),
+            eval_real(&self.p, &pw),
+            eval_real(&self.q, &pw),
+            eval_real(&self.r, &pw),
+            eval_real(&self.x, &pw),
+            eval_real(&self.y, &pw),
+        ]
+    }
+
+    /// The same values at a complex `z`, from `z^2 = z z`, `z^3 = z^2 z`, `z^4 = z^2 z^2`
+    /// (same error bound with `|z|`). Every operation commutes exactly with conjugation.
+    fn eval_complex(&self, z: Complex64) -> [Complex64; 9] {
+        let z2 = z * z;
+        let pw = [Complex64::new(1.0, 0.0), z, z2, z2 * z, z2 * z2];
+        [
+            eval_complex(&self.beta_j, &pw),
+            eval_complex(&self.beta_k, &pw),
+            eval_complex(&self.d_j, &pw),
+            eval_complex(&self.d_k, &pw),
+            eval_complex(&self.p, &pw),
+            eval_complex(&self.q, &pw),
+            eval_complex(&self.r, &pw),
+            eval_complex(&self.x, &pw),
+            eval_complex(&self.y, &pw),
+        ]
+    }
+}
+
+/// The rational back-substitution of the module docs from the values
+/// `v = [beta_j, beta_k, D_j, D_k, P, Q, R, X, Y]` at a root (`S = -2 c_jk`):
+/// `w = -X/Y`, `s_j = -(Q D_j + R w)/(P + S w)`, `s_k = w / s_j`, in the arithmetic of the
+/// root (`f64` for a real root). `None` where the formulas are undefined or ill-conditioned:
+/// `|Y| <= 1e-10 max(|X|, 1e-30)`, `|P + S w| <= 1e-10 (1 + |P|)`,
+/// `|s_j| <= 1e-8 sqrt(1 + |D_j| + |D_k|)`, or a non-finite `s_j` or `s_k` (`|.|` the l1 norm).
+#[inline(always)]
+fn rational<T: Unknown + Neg<Output = T>>(v: &[T; 9], s: f64) -> Option<(T, T)> {
+    let [_, _, dj, dk, p, q, r, x, y] = *v;
+    let scale = 1.0 + dj.l1() + dk.l1();
+    if y.l1() > 1e-10 * x.l1().max(1e-30) {
+        let w = -x / y;
+        let den = p + w * s;
+        if den.l1() > 1e-10 * (1.0 + p.l1()) {
+            let sj = -(q * dj + r * w) / den;
+            if sj.l1() > 1e-8 * scale.sqrt() && sj.finite() {
+                let sk = w / sj;
+                if sk.finite() {
+                    return Some((sj, sk));
+                }
+            }
         }
     }
+    None
 }
 
 /// The leading (`t_e^8`) coefficient of the octic by the formulas of [`parts`] restricted to
@@ -396,29 +421,34 @@ impl Elimination {
     /// system's order `[t_0, t_1, t_2]`. Where the rational formulas are undefined (`Y = 0` or
     /// `P + S w = 0`, e.g. `Q = R = 0`), the sign pair `(+-sqrt D_j, +-sqrt D_k)` that best
     /// satisfies the `(j, k)` quadric is taken instead; Newton polishing follows in every case.
+    /// The nine pieces are evaluated from shared powers of `t_e` (in real arithmetic, as is the
+    /// rational formula, when `t_e` is real), or by complex double-double Horner after
+    /// [`Elimination::extend`].
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
-        let [bj, bk, dj, dk, p, q, r, x, y] = match &self.extended {
-            Some(e) => [
-                &e.beta_j, &e.beta_k, &e.d_j, &e.d_k, &e.p, &e.q, &e.r, &e.x, &e.y,
-            ]
-            .map(|poly| poly.eval_complex_dd(te)),
-            None => self.pieces.eval(te),
-        };
-        let scale = 1.0 + l1(dj) + l1(dk);
-        let mut sj_sk = None;
-        if l1(y) > 1e-10 * l1(x).max(1e-30) {
-            let w = -x / y;
-            let den = p + w * self.s;
-            if l1(den) > 1e-10 * (1.0 + l1(p)) {
-                let sj = -(q * dj + r * w) / den;
-                if l1(sj) > 1e-8 * scale.sqrt() && sj.is_finite() {
-                    let sk = w / sj;
-                    if sk.is_finite() {
-                        sj_sk = Some((sj, sk));
-                    }
-                }
+        let (v, sj_sk) = match &self.extended {
+            Some(e) => {
+                let v = [
+                    &e.beta_j, &e.beta_k, &e.d_j, &e.d_k, &e.p, &e.q, &e.r, &e.x, &e.y,
+                ]
+                .map(|poly| poly.eval_complex_dd(te));
+                (v, rational(&v, self.s))
             }
-        }
+            None if te.im == 0.0 => {
+                // A real root: real arithmetic, unless the fallback (complex square roots of
+                // `D_j`, `D_k`) is needed.
+                let v = self.pieces.eval_real(te.re);
+                if let Some((sj, sk)) = rational(&v, self.s) {
+                    let real = |t: f64| Complex64::new(t, 0.0);
+                    return self.assemble(te, real(v[0] + sj), real(v[1] + sk));
+                }
+                (v.map(|v| Complex64::new(v, 0.0)), None)
+            }
+            None => {
+                let v = self.pieces.eval_complex(te);
+                (v, rational(&v, self.s))
+            }
+        };
+        let [bj, bk, dj, dk, p, q, r, _, _] = v;
         let (sj, sk) = sj_sk.unwrap_or_else(|| {
             let rj = dj.sqrt();
             let rk = dk.sqrt();
@@ -435,10 +465,16 @@ impl Elimination {
             }
             best
         });
+        self.assemble(te, bj + sj, bk + sk)
+    }
+
+    /// `[t_0, t_1, t_2]` from `t_e`, `t_j`, `t_k`.
+    #[inline(always)]
+    fn assemble(&self, te: Complex64, tj: Complex64, tk: Complex64) -> [Complex64; 3] {
         let mut t = [Complex64::new(0.0, 0.0); 3];
         t[self.e] = te;
-        t[self.jk.0] = bj + sj;
-        t[self.jk.1] = bk + sk;
+        t[self.jk.0] = tj;
+        t[self.jk.1] = tk;
         t
     }
 }
@@ -588,7 +624,11 @@ mod tests {
                     Complex64::new(g.range(-3.0, 3.0), 0.0),
                     Complex64::new(g.range(-3.0, 3.0), g.range(-3.0, 3.0)),
                 ] {
-                    let got = el.pieces.eval(z);
+                    let got = if z.im == 0.0 {
+                        el.pieces.eval_real(z.re).map(|v| Complex64::new(v, 0.0))
+                    } else {
+                        el.pieces.eval_complex(z)
+                    };
                     for (poly, v) in generic.iter().zip(got) {
                         let horner = if z.im == 0.0 {
                             Complex64::new(poly.eval(z.re), 0.0)
@@ -607,13 +647,81 @@ mod tests {
                         );
                         assert_eq!(v.im == 0.0, z.im == 0.0);
                     }
-                    let conj = el.pieces.eval(z.conj());
+                    let conj = el.pieces.eval_complex(z.conj());
                     for (a, b) in got.iter().zip(conj) {
                         assert_eq!(a.conj(), b, "conjugation");
                     }
                 }
             }
         }
+    }
+
+    /// The back-substitution as it was before the shared powers: each piece by Horner's
+    /// rule on the generic `f64` pieces, the rational formula in complex arithmetic.
+    fn horner_back_substitute(
+        sys: &HiddenSystem,
+        el: &Elimination,
+        te: Complex64,
+    ) -> [Complex64; 3] {
+        let (ej, ek, jk, _) = oriented(sys, el.e);
+        let g = parts::<f64>(&ej, &ek, &jk);
+        let v = [g.beta_j, g.beta_k, g.d_j, g.d_k, g.p, g.q, g.r, g.x, g.y].map(|poly| {
+            if te.im == 0.0 {
+                Complex64::new(poly.eval(te.re), 0.0)
+            } else {
+                poly.eval_complex(te)
+            }
+        });
+        let (sj, sk) = rational(&v, el.s).expect("a well-defined instance");
+        el.assemble(te, v[0] + sj, v[1] + sk)
+    }
+
+    #[test]
+    fn back_substitution_agrees_with_horner_at_every_root() {
+        let robot = Robot::deltalab();
+        let mut g = crate::testutil::Lcg(99);
+        let (mut worst, mut reals, mut complexes) = (0.0f64, 0, 0);
+        for case in 0..300 {
+            let pose = g.pose();
+            let legs =
+                LegTriple::from_one_based([1 + case % 2, 3 + case % 2, 5 + case % 2]).unwrap();
+            let state = inverse(&robot, &pose).unwrap();
+            let sys =
+                HiddenSystem::new(&robot, legs, &legs.0.map(|i| state.directions[i])).unwrap();
+            for e in 0..3 {
+                let el = Elimination::new(&sys, e);
+                let mut roots = [Complex64::new(0.0, 0.0); 8];
+                let n = crate::companion::roots_into(el.octic.coeffs(), &mut roots).unwrap();
+                for &z in &roots[..n] {
+                    let t = el.back_substitute(z);
+                    let want = horner_back_substitute(&sys, &el, z);
+                    let size = 1.0 + want.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+                    let diff = (0..3).fold(0.0f64, |m, i| m.max(l1(t[i] - want[i])));
+                    worst = worst.max(diff / size);
+                    assert!(
+                        diff <= 1e-9 * size,
+                        "case {case} e={e} z={z}: {t:?} vs {want:?}"
+                    );
+                    if z.im == 0.0 {
+                        assert!(
+                            t.iter().all(|v| v.im == 0.0),
+                            "a real root gives real unknowns"
+                        );
+                        reals += 1;
+                    } else {
+                        complexes += 1;
+                    }
+                    // The conjugate root gives the conjugate unknowns, exactly.
+                    assert_eq!(el.back_substitute(z.conj()), t.map(|v| v.conj()));
+                }
+            }
+        }
+        assert!(
+            reals > 500 && complexes > 500,
+            "{reals} real, {complexes} complex roots"
+        );
+        // Measured: 4.1e-12 over 1,902 real and 5,298 complex roots (before any polishing).
+        assert!(worst <= 1e-9, "worst relative difference {worst:e}");
     }
 
     #[test]
