@@ -339,12 +339,21 @@ fn attempt(
     }
     out.at_infinity = 8 - deg;
     let sols = &mut out.sols;
+    // All coefficients are real and every operation below commutes with conjugation exactly
+    // (IEEE arithmetic is symmetric in the sign of the imaginary part), so the partner of a
+    // conjugate pair is the conjugate of the solution just computed.
+    let partner = |i: usize| i > 0 && roots[i].im != 0.0 && roots[i] == roots[i - 1].conj();
+    // Back-substitution of every root first, then polishing: the roots are independent, and
+    // two short loops let the processor overlap consecutive roots.
+    let mut starts = [[Complex64::new(0.0, 0.0); 3]; BEZOUT_BOUND];
+    for (i, t0) in starts[..n].iter_mut().enumerate() {
+        if !partner(i) {
+            *t0 = el.back_substitute(roots[i]);
+        }
+    }
     let mut ok = true;
-    for (i, root) in roots[..n].iter().enumerate() {
-        // All coefficients are real and every operation below commutes with conjugation
-        // exactly (IEEE arithmetic is symmetric in the sign of the imaginary part), so the
-        // partner of a conjugate pair is the conjugate of the solution just computed.
-        if i > 0 && root.im != 0.0 && *root == roots[i - 1].conj() {
+    for (i, t0) in starts[..n].iter().enumerate() {
+        if partner(i) {
             let prev: Polished = sols[i - 1];
             let real = prev.t.iter().all(|v| v.im == 0.0);
             sols[i] = Polished {
@@ -357,14 +366,13 @@ fn attempt(
             };
             continue;
         }
-        let t0 = el.back_substitute(*root);
         let size = t0.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
         let p = if size > PROJECTIVE_THRESHOLD {
-            polish_projective(sys, t0, POLISH_ITERATIONS)
+            polish_projective(sys, *t0, POLISH_ITERATIONS)
         } else if t0.iter().all(|v| v.im == 0.0) {
             polish_real(sys, t0.map(|v| v.re), POLISH_ITERATIONS)
         } else {
-            polish(sys, t0, POLISH_ITERATIONS)
+            polish(sys, *t0, POLISH_ITERATIONS)
         };
         ok &= p.converged;
         let (p, _) = snap_real(sys, p);
