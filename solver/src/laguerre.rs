@@ -16,6 +16,13 @@
 //! relative size at most `1e-8` (the next error is of the order of its cube), or when the step
 //! does not move `z`.
 //!
+//! The step is computed in the equivalent product form (numerator and denominator multiplied
+//! by `p`): `z <- z - n p / (p' +- sqrt(w))`, `w = (n - 1)((n - 1) p'^2 - n p p'')`, with one
+//! division instead of three (`G`, `p'' / p`, the step) and the sign `+` iff
+//! `Re(conj(p') sqrt(w)) >= 0`. The ratio form above is the fallback where `p`, `w` or the
+//! denominator leave the range in which the product form can neither overflow nor lose
+//! accuracy to underflow.
+//!
 //! # Deflation
 //!
 //! Each root found is divided out: a real root `r` by synthetic division by `x - r`, a complex
@@ -232,6 +239,28 @@ fn csqrt(w: Complex64) -> Complex64 {
     }
 }
 
+/// `sqrt(2 v)` for `v = (x + iy) / 2` given as `v`: with `u = |v| + |Re v|` (that is
+/// `(r + |x|) / 2`), `s = sqrt(u)` and `t = Im v * s / u` (that is `y / 2s`), the root is
+/// `s + i t` for `x >= 0` and `|t| + i sign(y) s` for `x < 0`, as in [`csqrt`]. The
+/// quotient `Im v / u` is independent of the square root `s`, so the two run in parallel. When
+/// `max(|Re v|, |Im v|)` is outside `[1e-150, 1e150]` (where `|v|^2` could underflow or
+/// overflow, or `u` vanish) it falls back to the scaled [`csqrt`].
+#[inline]
+fn csqrt_of_twice(v: Complex64) -> Complex64 {
+    let m = v.re.abs().max(v.im.abs());
+    if !(1e-150..=1e150).contains(&m) {
+        return csqrt(v) * std::f64::consts::SQRT_2;
+    }
+    let u = (v.re * v.re + v.im * v.im).sqrt() + v.re.abs();
+    let s = u.sqrt();
+    let t = v.im / u * s;
+    if v.re >= 0.0 {
+        Complex64::new(s, t)
+    } else {
+        Complex64::new(t.abs(), s.copysign(v.im))
+    }
+}
+
 /// One root of the polynomial `a` (ascending, degree `n >= 1`) by Laguerre steps from 0; `None`
 /// when [`MAX_ITERATIONS`] steps do not converge. While the iterate is real the step is taken
 /// in real arithmetic; it leaves the real line when `(n - 1)(n H - G^2) < 0`.
@@ -284,50 +313,30 @@ enum Step {
     Stalled,
 }
 
-/// Laguerre step at a real `x`: `p`, `p'`, `p''/2` by real Horner with the error bound of `p`.
-#[inline]
-fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
+/// `p`, `p'`, `p''/2` at a real `x` by Horner's rule, or `None` when `|p(x)|` is below the
+/// rounding-error bound of its evaluation, `eps sum_k |b_k| |x|^k` (`b_k` the partial values).
+#[inline(always)]
+fn eval_real(a: &[f64], x: f64) -> Option<(f64, f64, f64)> {
     let n = a.len() - 1;
-    let (p, dp, half_ddp) = if x == 0.0 {
-        // Every search starts at 0, where the Taylor coefficients are the coefficients.
-        (a[0], a[1], if n >= 2 { a[2] } else { 0.0 })
-    } else {
-        let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
-        let abs_x = x.abs();
-        let mut bound = p.abs();
-        for &c in a[..n].iter().rev() {
-            half_ddp = half_ddp * x + dp;
-            dp = dp * x + p;
-            p = p * x + c;
-            bound = bound * abs_x + p.abs();
-        }
-        if p.abs() <= f64::EPSILON * bound {
-            return Step::Converged;
-        }
-        (p, dp, half_ddp)
-    };
-    if p == 0.0 {
-        return Step::Converged;
+    let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
+    let abs_x = x.abs();
+    let mut bound = p.abs();
+    for &c in a[..n].iter().rev() {
+        half_ddp = half_ddp * x + dp;
+        dp = dp * x + p;
+        p = p * x + c;
+        bound = bound * abs_x + p.abs();
     }
-    let g = dp / p;
-    let h = g * g - 2.0 * half_ddp / p;
-    let disc = (nf - 1.0) * (nf * h - g * g);
-    if disc >= 0.0 {
-        let den = g + disc.sqrt().copysign(g);
-        if den == 0.0 {
-            Step::Stalled
-        } else {
-            Step::Move(Complex64::new(nf / den, 0.0))
-        }
-    } else {
-        // G +- i sqrt(-disc) have the same modulus: either leaves the real line.
-        Step::Move(nf / Complex64::new(g, (-disc).sqrt()))
+    if p.abs() <= f64::EPSILON * bound {
+        return None;
     }
+    Some((p, dp, half_ddp))
 }
 
-/// Laguerre step at a complex `z`.
-#[inline]
-fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
+/// [`eval_real`] at a complex `z`, with `|w|_1 = |Re w| + |Im w|` for the moduli in the bound
+/// `eps sum_k |b_k|_1 |z|_1^k` and in the test of `|p(z)|_1` against it.
+#[inline(always)]
+fn eval_complex(a: &[f64], z: Complex64) -> Option<(Complex64, Complex64, Complex64)> {
     let n = a.len() - 1;
     let zero = Complex64::new(0.0, 0.0);
     let mut p = Complex64::new(a[n], 0.0);
@@ -341,8 +350,101 @@ fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
         bound = bound * abs_z + l1(p);
     }
     if l1(p) <= f64::EPSILON * bound {
+        return None;
+    }
+    Some((p, dp, half_ddp))
+}
+
+/// Laguerre step at a real `x`.
+///
+/// Multiplying numerator and denominator of `n / (G +- sqrt((n - 1)(n H - G^2)))` by `p` gives
+/// the product form `dx = n p / (p' +- sqrt(w))`, `w = (n - 1)((n - 1) p'^2 - n p p'')`
+/// (`p^2 (n H - G^2) = (n - 1) p'^2 - n p p''`), one division instead of three. For `w >= 0`
+/// the sign is that of `p'`; for `w < 0`, `dx = n p / (p' + i sign(p) sqrt(-w))
+/// = n (p p' - i |p| sqrt(-w)) / (p'^2 - w)` (the ratio form's `G + i sqrt(-disc)`). It is used
+/// when `|p|` is in `[1e-150, 1e150]` and `|den|` in `[1e-140, 1e140]` (nothing in it overflows,
+/// and an underflow in `w` moves `den` by a relative `1e-21` at most); else the ratio form.
+#[inline(always)]
+fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
+    let n = a.len() - 1;
+    let (p, dp, half_ddp) = if x == 0.0 {
+        // Every search starts at 0, where the Taylor coefficients are the coefficients.
+        (a[0], a[1], if n >= 2 { a[2] } else { 0.0 })
+    } else {
+        match eval_real(a, x) {
+            Some(t) => t,
+            None => return Step::Converged,
+        }
+    };
+    if p == 0.0 {
         return Step::Converged;
     }
+    let w = (nf - 1.0) * ((nf - 1.0) * (dp * dp) - 2.0 * nf * (p * half_ddp));
+    let p_ok = (1e-150..=1e150).contains(&p.abs());
+    if w >= 0.0 {
+        let den = dp + w.sqrt().copysign(dp);
+        if p_ok && (1e-140..=1e140).contains(&den.abs()) {
+            return Step::Move(Complex64::new(nf * p / den, 0.0));
+        }
+    } else {
+        let s = (-w).sqrt();
+        let d2 = dp * dp - w;
+        if p_ok && (1e-280..=1e280).contains(&d2) {
+            let k = nf / d2;
+            return Step::Move(Complex64::new(k * (p * dp), -k * (p.abs() * s)));
+        }
+    }
+    real_ratio_step(p, dp, half_ddp, nf)
+}
+
+/// The ratio form of the real step: `G = p'/p`, `H = G^2 - 2 (p''/2) / p`,
+/// `disc = (n - 1)(n H - G^2)`, `dx = n / (G + sign(G) sqrt(disc))` for `disc >= 0`, else
+/// `n / (G + i sqrt(-disc))` (both signs have the same modulus and leave the real line).
+fn real_ratio_step(p: f64, dp: f64, half_ddp: f64, nf: f64) -> Step {
+    let g = dp / p;
+    let h = g * g - 2.0 * half_ddp / p;
+    let disc = (nf - 1.0) * (nf * h - g * g);
+    if disc >= 0.0 {
+        let den = g + disc.sqrt().copysign(g);
+        if den == 0.0 {
+            Step::Stalled
+        } else {
+            Step::Move(Complex64::new(nf / den, 0.0))
+        }
+    } else {
+        Step::Move(nf / Complex64::new(g, (-disc).sqrt()))
+    }
+}
+
+/// Laguerre step at a complex `z`, in the product form of [`real_step`]:
+/// `dx = n p / den`, `den = p' +- sqrt(w)`, `w = (n - 1)((n - 1) p'^2 - n p p'')`, the sign
+/// maximising `|den|`, i.e. `+` iff `Re(conj(p') sqrt(w)) >= 0`
+/// (`|p' + s|^2 - |p' - s|^2 = 4 Re(conj(p') s)`), and `dx = n p conj(den) / |den|^2`. Used
+/// when `|p|_1` is in `[1e-150, 1e150]` and `|den|^2` in `[1e-280, 1e280]`; else the ratio form.
+#[inline(always)]
+fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
+    let Some((p, dp, half_ddp)) = eval_complex(a, z) else {
+        return Step::Converged;
+    };
+    // w / 2, so that its root is taken by `csqrt_of_twice`.
+    let half_w = dp * dp * (0.5 * (nf - 1.0) * (nf - 1.0)) - p * half_ddp * ((nf - 1.0) * nf);
+    let sq = csqrt_of_twice(half_w);
+    let den = if dp.re * sq.re + dp.im * sq.im >= 0.0 {
+        dp + sq
+    } else {
+        dp - sq
+    };
+    let d2 = den.norm_sqr();
+    if (1e-150..=1e150).contains(&l1(p)) && (1e-280..=1e280).contains(&d2) {
+        let num = p * den.conj() * nf;
+        return Step::Move(Complex64::new(num.re / d2, num.im / d2));
+    }
+    complex_ratio_step(p, dp, half_ddp, nf)
+}
+
+/// The ratio form of the complex step: `G = p'/p`, `H = G^2 - 2 (p''/2) / p`,
+/// `dx = n / (G +- sqrt((n - 1)(n H - G^2)))`, the sign maximising the modulus.
+fn complex_ratio_step(p: Complex64, dp: Complex64, half_ddp: Complex64, nf: f64) -> Step {
     let g = dp / p;
     let h = g * g - half_ddp * 2.0 / p;
     let sq = csqrt((h * nf - g * g) * (nf - 1.0));
@@ -450,6 +552,27 @@ mod tests {
             let w = Complex64::new(x, y);
             let (a, b) = (csqrt(w), w.sqrt());
             assert!((a - b).norm() <= 1e-15 * b.norm(), "{w}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn csqrt_of_twice_matches_the_principal_root() {
+        for (x, y) in [
+            (4.0, 0.0),
+            (-4.0, 0.0),
+            (0.0, 2.0),
+            (0.0, -2.0),
+            (-3.0, -4.0),
+            (3.0, -4.0),
+            (-3.0, 4e-9),
+            (1e-300, 1e300),
+            (-1e-200, 1e-200),
+            (1e160, -1e140),
+            (0.0, 0.0),
+        ] {
+            let v = Complex64::new(x, y);
+            let (a, b) = (csqrt_of_twice(v), (v * 2.0).sqrt());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "{v}: {a} vs {b}");
         }
     }
 
