@@ -14,14 +14,15 @@
 //! is below the rounding-error bound of its Horner evaluation,
 //! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), after a step of
 //! relative size at most `1e-6` (the next error is of the order of its cube), or when the step
-//! does not move `z`. A Laguerre step of relative size at most `1e-3` leaves an error of the
-//! order of `1e-9`, and the next step is then Newton's, `z <- z - p / p'` (no `p''`, no square
-//! roots): converged when of relative size at most `1e-8` (the error left is of the order of
-//! its square), else kept when shorter than the step before it and followed by Laguerre steps.
+//! does not move `z`.
 //!
-//! The step is computed in the equivalent product form (numerator and denominator multiplied
-//! by `p`): `z <- z - n p / (p' +- sqrt(w))`, `w = (n - 1)((n - 1) p'^2 - n p p'')`, with one
-//! division instead of three (`G`, `p'' / p`, the step) and the sign `+` iff
+//! Near a simple root, where `alpha = |p p''| / 2|p'|^2 <= 1e-2`, the step is Halley's instead,
+//! `z <- z - p p' / (p'^2 - p p''/2)` (equal to Laguerre's up to `O(alpha^2)`, also cubically
+//! convergent, no square root).
+//!
+//! The Laguerre step is computed in the equivalent product form (numerator and denominator
+//! multiplied by `p`): `z <- z - n p / (p' +- sqrt(w))`, `w = (n - 1)((n - 1) p'^2 - n p p'')`,
+//! with one division instead of three (`G`, `p'' / p`, the step) and the sign `+` iff
 //! `Re(conj(p') sqrt(w)) >= 0`. The ratio form above is the fallback where `p`, `w` or the
 //! denominator leave the range in which the product form can neither overflow nor lose
 //! accuracy to underflow.
@@ -67,16 +68,20 @@ pub const MAX_ITERATIONS: usize = 80;
 /// step of `1e-7`).
 const CONVERGED_STEP: f64 = 1e-6;
 
-/// Relative size of a Laguerre step after which the next step is Newton's (cheaper: no `p''`, no
-/// square roots). Near a simple root the error after the Laguerre step is about `C delta^3`, at
-/// most `1e-9 C` (`C ~ (|r| / gap)^2`), and Newton's step squares it.
-const NEWTON_AFTER: f64 = 1e-3;
+/// Below this value of `alpha = |p p''/2| / |p'|^2` (Smale's `alpha` with `p''` alone: the
+/// iterate is well inside the region of quadratic Newton convergence of a simple root) the step
+/// is Halley's, `dx = p p' / (p'^2 - p p''/2)`, instead of Laguerre's: also cubically
+/// convergent, one product and one division after the evaluation instead of a (complex) square
+/// root and a division. With `a = p p''/2 / p'^2`, the root of the sign taken is
+/// `(n - 1) p' (1 - n a / (n - 1) + O(a^2))`, so Laguerre's step is
+/// `n p / (n p' (1 - a + O(a^2))) = (1 + O(a^2)) p p' / (p'^2 - p p''/2)`. Measured against
+/// `1e-3` (slower, as accurate) and `5e-2` (no faster, less accurate).
+const HALLEY: f64 = 1e-2;
 
-/// Relative size of a Newton step after which its result counts as converged: the error left
-/// is about `C' delta^2` (`C' = |p'' / 2p'| |r| ~ |r| / gap`), below `1e-14` relative for
-/// `gap >= |r| / 100`. A Newton step that does not converge is taken if it is shorter than the
-/// step before it (else dropped), and the search goes on with Laguerre steps.
-const NEWTON_CONVERGED: f64 = 1e-8;
+/// Ranges of `|p|` and of `|p'^2 - p p''/2|^2` in which the Halley quotient neither overflows
+/// nor loses accuracy to underflow (`|p p' conj(den)|` stays within `[1e-250, 1e250]`).
+const HALLEY_P: std::ops::RangeInclusive<f64> = 1e-100..=1e100;
+const HALLEY_D: std::ops::RangeInclusive<f64> = 1e-200..=1e200;
 
 /// Step fractions used every 10th step to break limit cycles.
 const FRACTIONS: [f64; 8] = [0.5, 0.25, 0.75, 0.13, 0.38, 0.62, 0.88, 1.0];
@@ -288,28 +293,7 @@ fn laguerre(a: &[f64]) -> Option<Complex64> {
     let n = a.len() - 1;
     let nf = n as f64;
     let mut z = Complex64::new(0.0, 0.0);
-    // After a Laguerre step of relative size at most `NEWTON_AFTER`, one Newton step; the size
-    // of the last step taken.
-    let (mut newton, mut last) = (false, f64::INFINITY);
     for it in 1..=MAX_ITERATIONS {
-        if std::mem::take(&mut newton) {
-            match newton_step(a, z) {
-                Step::Converged => return Some(z),
-                Step::Move(dx) => {
-                    let z1 = z - dx;
-                    let size = l1(dx);
-                    // Kept only if it contracts; else the Laguerre step below, from `z`.
-                    if z1.is_finite() && size < last {
-                        if z1 == z || size <= NEWTON_CONVERGED * l1(z1) {
-                            return Some(z1);
-                        }
-                        (z, last) = (z1, size);
-                        continue;
-                    }
-                }
-                Step::Stalled => {}
-            }
-        }
         let step = if z.im == 0.0 {
             real_step(a, z.re, nf)
         } else {
@@ -332,11 +316,9 @@ fn laguerre(a: &[f64]) -> Option<Complex64> {
             return Some(z);
         }
         // Cubic convergence: after a step this small the error of `z1` is far below rounding.
-        last = l1(dx);
-        if last <= CONVERGED_STEP * l1(z1) {
+        if l1(dx) <= CONVERGED_STEP * l1(z1) {
             return Some(z1);
         }
-        newton = last <= NEWTON_AFTER * l1(z1);
         z = if it % 10 == 0 {
             z - dx * FRACTIONS[(it / 10) % FRACTIONS.len()]
         } else {
@@ -344,36 +326,6 @@ fn laguerre(a: &[f64]) -> Option<Complex64> {
         };
     }
     None
-}
-
-/// Newton step `dx = p / p'` at `z` (real arithmetic on the real line, else
-/// `p conj(p') / |p'|^2` when `|p|_1 <= 1e150` and `|p'|^2` is in `[1e-280, 1e280]`);
-/// [`Step::Stalled`] when it cannot be formed, and [`Step::Converged`] at the rounding level of
-/// `p` as in the Laguerre steps.
-#[inline(always)]
-fn newton_step(a: &[f64], z: Complex64) -> Step {
-    if z.im == 0.0 {
-        let Some((p, dp, _)) = eval_real(a, z.re) else {
-            return Step::Converged;
-        };
-        let dx = p / dp;
-        if dx.is_finite() {
-            Step::Move(Complex64::new(dx, 0.0))
-        } else {
-            Step::Stalled
-        }
-    } else {
-        let Some((p, dp, _)) = eval_complex(a, z) else {
-            return Step::Converged;
-        };
-        let d2 = dp.norm_sqr();
-        if l1(p) <= 1e150 && (1e-280..=1e280).contains(&d2) {
-            let num = p * dp.conj();
-            Step::Move(Complex64::new(num.re / d2, num.im / d2))
-        } else {
-            Step::Stalled
-        }
-    }
 }
 
 /// Outcome of one Laguerre step.
@@ -452,7 +404,11 @@ fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
     if p == 0.0 {
         return Step::Converged;
     }
-    let w = (nf - 1.0) * ((nf - 1.0) * (dp * dp) - 2.0 * nf * (p * half_ddp));
+    let (dp2, ph) = (dp * dp, p * half_ddp);
+    if ph.abs() <= HALLEY * dp2 && HALLEY_P.contains(&p.abs()) && HALLEY_D.contains(&dp2) {
+        return Step::Move(Complex64::new(p * dp / (dp2 - ph), 0.0));
+    }
+    let w = (nf - 1.0) * ((nf - 1.0) * dp2 - 2.0 * nf * ph);
     let p_ok = (1e-150..=1e150).contains(&p.abs());
     if w >= 0.0 {
         let den = dp + w.sqrt().copysign(dp);
@@ -499,6 +455,15 @@ fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
     let Some((p, dp, half_ddp)) = eval_complex(a, z) else {
         return Step::Converged;
     };
+    let (dp2, ph) = (dp * dp, p * half_ddp);
+    if l1(ph) <= HALLEY * l1(dp2) && HALLEY_P.contains(&l1(p)) {
+        let den = dp2 - ph;
+        let d2 = den.norm_sqr();
+        if HALLEY_D.contains(&d2) {
+            let num = p * dp * den.conj();
+            return Step::Move(Complex64::new(num.re / d2, num.im / d2));
+        }
+    }
     // w / 2, so that its root is taken by `csqrt_of_twice`.
     let half_w = dp * dp * (0.5 * (nf - 1.0) * (nf - 1.0)) - p * half_ddp * ((nf - 1.0) * nf);
     let sq = csqrt_of_twice(half_w);
