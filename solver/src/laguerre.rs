@@ -46,8 +46,8 @@
 //! root each, so two roots are never pulled onto one another), which removes the deflation
 //! error.
 //!
-//! On a Section V octic Laguerre's method is about 4 times cheaper than the QR iteration on the
-//! companion matrix (1.4 against 5.6 us, measured side by side under the same load), but it can
+//! On a Section V octic Laguerre's method is about 6 times cheaper than the QR iteration on the
+//! companion matrix (0.93 against 5.9 us, measured side by side under the same load), but it can
 //! fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
