@@ -8,7 +8,8 @@
 //! `z <- z - n / (G +- sqrt((n - 1) (n H - G^2)))`,
 //!
 //! the sign taken to maximise the modulus of the denominator. It converges cubically to simple
-//! roots and, from `z = 0`, almost always to a root of smallest modulus (it is globally
+//! roots and, from `z = 0` (the start of the first search), almost always to a root of smallest
+//! modulus (it is globally
 //! convergent when all roots are real). Every 10th step is shortened by a varying fraction to
 //! break the rare limit cycles (Numerical Recipes' `laguer`). The iteration stops when `|p(z)|`
 //! is below the rounding-error bound of its Horner evaluation,
@@ -52,8 +53,8 @@
 //! root each, so two roots are never pulled onto one another), which removes the deflation
 //! error.
 //!
-//! On a Section V octic Laguerre's method is about 6 times cheaper than the QR iteration on the
-//! companion matrix (0.93 against 5.9 us, measured side by side under the same load), but it can
+//! On a typical octic Laguerre's method is about 6 times cheaper than the QR iteration on the
+//! companion matrix (0.90 against 5.9 us, criterion, same run), but it can
 //! fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
