@@ -9,10 +9,9 @@
 //!
 //! the sign taken to maximise the modulus of the denominator. It converges cubically to simple
 //! roots and, from `z = 0` (the start of the first search), almost always to a root of smallest
-//! modulus (it is globally
-//! convergent when all roots are real). Every 10th step is shortened by a varying fraction to
-//! break the rare limit cycles (Numerical Recipes' `laguer`). The iteration stops when `|p(z)|`
-//! is below the rounding-error bound of its Horner evaluation,
+//! modulus (it is globally convergent when all roots are real). Every 10th step is shortened by
+//! a varying fraction to break the rare limit cycles (Numerical Recipes' `laguer`). The
+//! iteration stops when `|p(z)|` is below the rounding-error bound of its Horner evaluation,
 //! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), after a step of
 //! relative size at most `1e-6` (the next error is of the order of its cube), or when the step
 //! does not move `z`.
@@ -54,8 +53,8 @@
 //! error.
 //!
 //! On a typical octic Laguerre's method is about 6 times cheaper than the QR iteration on the
-//! companion matrix (0.90 against 5.9 us, criterion, same run), but it can
-//! fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
+//! companion matrix (0.90 against 5.9 us, criterion, same run), but it can fail where the QR
+//! does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
 
@@ -297,9 +296,9 @@ fn csqrt_of_twice(v: Complex64) -> Complex64 {
 }
 
 /// One root of the polynomial `a` (ascending, degree `n >= 1`) by Laguerre steps from the real
-/// point `start`; `None`
-/// when [`MAX_ITERATIONS`] steps do not converge. While the iterate is real the step is taken
-/// in real arithmetic; it leaves the real line when `(n - 1)(n H - G^2) < 0`.
+/// point `start`; `None` when [`MAX_ITERATIONS`] steps do not converge. While the iterate is
+/// real the step is taken in real arithmetic; it leaves the real line when
+/// `(n - 1)(n H - G^2) < 0`.
 fn laguerre(a: &[f64], start: f64) -> Option<Complex64> {
     let n = a.len() - 1;
     let nf = n as f64;
