@@ -587,24 +587,7 @@ mod tests {
     }
 
     #[test]
-    fn csqrt_matches_the_principal_root() {
-        for (x, y) in [
-            (4.0, 0.0),
-            (-4.0, 0.0),
-            (0.0, 2.0),
-            (0.0, -2.0),
-            (-3.0, -4.0),
-            (3.0, -4.0),
-            (1e-300, 1e300),
-        ] {
-            let w = Complex64::new(x, y);
-            let (a, b) = (csqrt(w), w.sqrt());
-            assert!((a - b).norm() <= 1e-15 * b.norm(), "{w}: {a} vs {b}");
-        }
-    }
-
-    #[test]
-    fn csqrt_of_twice_matches_the_principal_root() {
+    fn csqrt_and_csqrt_of_twice_match_the_principal_root() {
         for (x, y) in [
             (4.0, 0.0),
             (-4.0, 0.0),
@@ -618,15 +601,17 @@ mod tests {
             (1e160, -1e140),
             (0.0, 0.0),
         ] {
-            let v = Complex64::new(x, y);
-            let (a, b) = (csqrt_of_twice(v), (v * 2.0).sqrt());
-            assert!((a - b).norm() <= 1e-15 * b.norm(), "{v}: {a} vs {b}");
+            let w = Complex64::new(x, y);
+            let (a, b) = (csqrt(w), w.sqrt());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "csqrt {w}: {a} vs {b}");
+            let (a, b) = (csqrt_of_twice(w), (w * 2.0).sqrt());
+            assert!(
+                (a - b).norm() <= 1e-15 * b.norm(),
+                "csqrt_of_twice {w}: {a} vs {b}"
+            );
         }
     }
 
-    /// A DeltaLab octic (random test pose) whose real root 1.6063 is approached through the
-    /// complex plane and converges with `Im z = 2e-14`: it must be recognised as real, not
-    /// deflated as a conjugate pair (which lost the real root 1.3568).
     #[test]
     fn real_root_reached_through_the_complex_plane_stays_real() {
         let c = [
