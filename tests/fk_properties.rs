@@ -89,18 +89,25 @@ fn check(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<(), TestCaseErro
         )));
     };
     // The orientation of a rigid fit through three points that are off by `dt` is off by up to
-    // about `dt / e` (`e` the shortest edge of the platform triangle): a nearly degenerate
-    // triangle amplifies the (otherwise checked) error of the line parameters.
-    let edge = [(0, 1), (0, 2), (1, 2)]
+    // about `dt / h` (`h` the smallest height of the platform triangle, `2 area / longest edge`):
+    // a nearly degenerate (thin) triangle amplifies the (otherwise checked) error of the line
+    // parameters. The position `p = mean(B) - R mean(P)` is then off by up to about
+    // `dt + angle * |mean(P)|` (the lever of the platform points about the platform origin).
+    let pts = fk.system.platform.map(|v| v * fk.system.scale);
+    let longest = [(0, 1), (0, 2), (1, 2)]
         .iter()
-        .map(|&(m, n)| (fk.system.platform[m] - fk.system.platform[n]).norm() * fk.system.scale)
-        .fold(f64::INFINITY, f64::min);
+        .map(|&(m, n)| (pts[m] - pts[n]).norm())
+        .fold(0.0f64, f64::max);
+    let height = (pts[1] - pts[0]).cross(&(pts[2] - pts[0])).norm() / longest;
+    let lever = ((pts[0] + pts[1] + pts[2]) / 3.0).norm();
     // Near a double root (a Type 2 singularity, small `rcond`) accuracy degrades as eps / rcond,
     // as in the solver's unit test `random_deltalab_instances_lose_no_solution`.
-    let pos_tol = POSE_TOL_M.max(1e-14 / rcond);
     let angle_tol = POSE_TOL_RAD
-        .max(10.0 * dt / edge)
-        .max(1e-14 / (rcond * edge));
+        .max(10.0 * dt / height)
+        .max(1e-14 / (rcond * height));
+    let pos_tol = POSE_TOL_M
+        .max(1e-14 / rcond)
+        .max(10.0 * dt + angle_tol * lever);
     prop_assert!(
         d <= pos_tol && a <= angle_tol,
         "original pose lost: nearest real solution at {d:e} m, {a:e} rad (tolerances {pos_tol:e} \
