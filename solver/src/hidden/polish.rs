@@ -85,28 +85,57 @@ pub fn polish_real(sys: &HiddenSystem, t: [f64; 3], max_iter: usize) -> Polished
     }
 }
 
+/// What `rcond` needs of the last Newton iterate: the half Jacobian
+/// `H = J / 2 = [[a0, a1, 0], [b0, 0, b2], [0, c1, c2]]`, its adjugate and `r = 1 / (2 det H)`,
+/// so that `J^{-1} = adj(H) r`.
+struct NewtonFrame<T> {
+    half: M3<T>,
+    adj: M3<T>,
+    r: T,
+}
+
 /// Newton's method `t <- t - J(t)^{-1} F(t)`; returns the iterate, whether it converged and the
 /// reciprocal condition number of the last Jacobian.
+///
+/// With `F` and the half gradients `(A, B)` of each quadric from one pass
+/// ([`Quadric::eval_with_half_gradient`](super::system::Quadric::eval_with_half_gradient)),
+/// `J = 2 H`, `H = [[a0, a1, 0], [b0, 0, b2], [0, c1, c2]]`, and the step is
+/// `J^{-1} F = adj(H) F / (2 det H)` (`det H = -a0 b2 c1 - a1 b0 c2`, `adj H` as in
+/// [`jacobian_inverse`]): the adjugate applied to `F`, then one scaling.
 fn newton<T: Unknown>(sys: &HiddenSystem, mut t: [T; 3], max_iter: usize) -> ([T; 3], bool, f64) {
     let mut converged = false;
     let mut last_step = f64::INFINITY;
-    // Jacobian and inverse of the last iterate, reused for `rcond` at the end.
-    let mut last: Option<(M3<T>, M3<T>)> = None;
+    let mut last: Option<NewtonFrame<T>> = None;
+    let q = &sys.quadrics;
     for _ in 0..max_iter {
-        let f = sys.eval(&t);
-        let j = sys.jacobian(&t);
-        let Some(inv) = jacobian_inverse(&j) else {
+        let (f0, a0, a1) = q[0].eval_with_half_gradient(t[0], t[1]);
+        let (f1, b0, b2) = q[1].eval_with_half_gradient(t[0], t[2]);
+        let (f2, c1, c2) = q[2].eval_with_half_gradient(t[1], t[2]);
+        let (b2c1, b0c2) = (b2 * c1, b0 * c2);
+        let det = T::ZERO - a0 * b2c1 - a1 * b0c2;
+        if !det.finite() || det.l1() == 0.0 {
             last = None;
             break;
-        };
-        last = Some((j, inv));
+        }
+        let z = T::ZERO;
+        let adj = [
+            [z - b2c1, z - a1 * c2, a1 * b2],
+            [z - b0c2, a0 * c2, z - a0 * b2],
+            [b0 * c1, z - a0 * c1, z - a1 * b0],
+        ];
+        let r = (det * 2.0).recip();
         let mut step = 0.0f64;
         let mut nt = t;
-        for r in 0..3 {
-            let d = inv[r][0] * f[0] + inv[r][1] * f[1] + inv[r][2] * f[2];
-            nt[r] = nt[r] - d;
+        for (row, v) in adj.iter().zip(nt.iter_mut()) {
+            let d = (row[0] * f0 + row[1] * f1 + row[2] * f2) * r;
+            *v = *v - d;
             step = step.max(d.l1());
         }
+        last = Some(NewtonFrame {
+            half: [[a0, a1, z], [b0, z, b2], [z, c1, c2]],
+            adj,
+            r,
+        });
         if !nt.iter().all(|v| v.finite()) {
             break;
         }
@@ -121,8 +150,12 @@ fn newton<T: Unknown>(sys: &HiddenSystem, mut t: [T; 3], max_iter: usize) -> ([T
         }
         last_step = step;
     }
+    // rcond = 1 / (|J|_1 |J^-1|_1) with J = 2 H and J^-1 = adj(H) / (2 det H).
     let rcond = match last {
-        Some((j, inv)) => 1.0 / (norm1(&j) * norm1(&inv)),
+        Some(fr) => {
+            let inv = fr.adj.map(|row| row.map(|v| v * fr.r));
+            1.0 / (2.0 * norm1(&fr.half) * norm1(&inv))
+        }
         None => 0.0,
     };
     if !converged && sys.residual(&t) <= 1e-14 {

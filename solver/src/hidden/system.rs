@@ -141,6 +141,16 @@ impl Quadric {
         )
     }
 
+    /// `f` and half its gradient together: with `A = t_m - c t_n + g_m` and
+    /// `B = t_n - c t_m - g_n` (so that `grad f = 2 (A, B)`),
+    /// `f = t_m (A + g_m) + t_n (B - g_n) + k`: two products instead of three.
+    #[inline]
+    pub fn eval_with_half_gradient<T: Unknown>(&self, tm: T, tn: T) -> (T, T, T) {
+        let a = tm - tn * self.c + self.gm;
+        let b = tn - tm * self.c - self.gn;
+        (tm * (a + self.gm) + tn * (b - self.gn) + self.k, a, b)
+    }
+
     /// `|f| / (size + |t_m|^2 + |t_n|^2)`: the residual relative to the magnitude of the terms.
     pub fn relative_residual<T: Unknown>(&self, tm: T, tn: T) -> f64 {
         self.eval(tm, tn).norm_sqr().sqrt() / (self.size + tm.norm_sqr() + tn.norm_sqr())
