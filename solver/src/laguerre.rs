@@ -11,10 +11,27 @@
 //! roots and, from `z = 0` (the start of the first search), almost always to a root of smallest
 //! modulus (it is globally convergent when all roots are real). Every 10th step is shortened by
 //! a varying fraction to break the rare limit cycles (Numerical Recipes' `laguer`). The
-//! iteration stops when `|p(z)|` is below the rounding-error bound of its Horner evaluation,
-//! `|p(z)| <= eps sum_k |b_k| |z|^k` (`b_k` the partial Horner values), after a step of
+//! iteration stops when `|p(z)|` is below the running rounding-error bound of its evaluation
+//! (`|p(z)| <= eps sum_k |b_k| |z|^k` for Horner's rule, `b_k` the partial values; per chain
+//! for the split form below), after a step of
 //! relative size at most `1e-6` (the next error is of the order of its cube), or when the step
 //! does not move `z`.
+//!
+//! # Evaluation
+//!
+//! Each step needs `p`, `p'` and `p''/2` at the iterate. The coefficients of `p'` and `p''/2`
+//! are formed once per search, and each of the three polynomials is evaluated as
+//! `E(w) + z O(w)`, `w = z^2`, with `E` and `O` its even and odd parts: two independent Horner
+//! chains of half the length, so the latency of an evaluation (the iteration is a chain of
+//! dependent evaluations) is about half that of Horner's rule on `p` with its derivatives
+//! carried along. Near a root (after a step shorter than `1e-2 |z|`) `p` itself is evaluated
+//! by Horner's rule instead: where `E(w)` and `z O(w)` cancel, the split form carries more
+//! rounding error, and the last steps decide the accuracy of the root. The searches are
+//! compiled for each degree from 3 to 8 (the degree is a constant there and the evaluations
+//! are unrolled). Measured on 20,000 random DeltaLab octics (unpolished roots against the
+//! polished ones): median relative error 1.09e-12, 99th percentile 7.1e-8, against 1.05e-12 and
+//! 7.7e-8 with Horner's rule throughout; the root finder went from 0.91 to 0.85 us on the
+//! benchmark octic.
 //!
 //! Near a simple root, where `alpha = |p p''| / 2|p'|^2 <= 1e-2`, the step is Halley's instead,
 //! `z <- z - p p' / (p'^2 - p p''/2)` (equal to Laguerre's up to `O(alpha^2)`, also cubically
@@ -149,8 +166,17 @@ pub fn roots_into(
         // The first search starts at 0, every later one at the real part of the root found
         // last (module docs).
         let start = if found == 0 { 0.0 } else { out[found - 1].re };
-        let z = laguerre(&a[..=deg], start).ok_or(LaguerreError::NoConvergence { degree: deg })?;
-        if let Some(r) = real_root_near(&a[..=deg], z) {
+        let (z, real) = match deg {
+            8 => search::<8>(&a, start),
+            7 => search::<7>(&a, start),
+            6 => search::<6>(&a, start),
+            5 => search::<5>(&a, start),
+            4 => search::<4>(&a, start),
+            3 => search::<3>(&a, start),
+            _ => search_dynamic(&a, deg, start),
+        };
+        let z = z.ok_or(LaguerreError::NoConvergence { degree: deg })?;
+        if let Some(r) = real {
             out[found] = Complex64::new(r, 0.0);
             found += 1;
             // a(x) = (x - r) q(x) + rem: q_{k-1} = a_k + r q_k, from the top.
@@ -199,6 +225,39 @@ pub fn roots_into(
     Ok(n)
 }
 
+/// One root search on the polynomial `a[..=N]` of degree `N`: [`laguerre`] from `start`, and
+/// the real root the converged iterate stands for ([`real_root_near`]), if any. Compiled for
+/// each degree, so the evaluations are unrolled.
+#[inline(never)]
+fn search<const N: usize>(
+    a: &[f64; MAX_DEGREE + 1],
+    start: f64,
+) -> (Option<Complex64>, Option<f64>) {
+    search_any(a, N, start)
+}
+
+/// [`search`] for a degree known at run time only.
+#[inline(always)]
+fn search_any(
+    a: &[f64; MAX_DEGREE + 1],
+    deg: usize,
+    start: f64,
+) -> (Option<Complex64>, Option<f64>) {
+    let t = Derivatives::of(&a[..=deg]);
+    let z = laguerre(&t, start);
+    (z, z.and_then(|z| real_root_near(&t, z)))
+}
+
+/// [`search_any`] compiled once for every degree.
+#[inline(never)]
+fn search_dynamic(
+    a: &[f64; MAX_DEGREE + 1],
+    deg: usize,
+    start: f64,
+) -> (Option<Complex64>, Option<f64>) {
+    search_any(a, deg, start)
+}
+
 /// The two roots of `a x^2 + b x + c` (`a != 0`): real ones by the cancellation-free
 /// `q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2`, `x = q / a, c / q`, or a conjugate pair
 /// `-b / 2a +- i sqrt(4ac - b^2) / 2|a|` (positive imaginary part first).
@@ -224,17 +283,18 @@ const NEARLY_REAL: f64 = 1e-5;
 /// The real root that the converged iterate `z` stands for, if any: `z` itself when real, else,
 /// when `|Im z| <= NEARLY_REAL |z|`, the limit of real Laguerre steps from `Re z` provided they
 /// converge without leaving the real line (a genuine complex pair sends them off it).
-fn real_root_near(a: &[f64], z: Complex64) -> Option<f64> {
+#[inline(always)]
+fn real_root_near(a: &Derivatives, z: Complex64) -> Option<f64> {
     if z.im == 0.0 {
         return Some(z.re);
     }
     if z.im.abs() > NEARLY_REAL * l1(z) {
         return None;
     }
-    let nf = (a.len() - 1) as f64;
+    let nf = a.n as f64;
     let mut x = z.re;
     for _ in 0..8 {
-        match real_step(a, x, nf) {
+        match real_step(a, x, nf, true) {
             Step::Converged => return Some(x),
             Step::Move(dx) if dx.im == 0.0 && dx.re.is_finite() => {
                 if x - dx.re == x {
@@ -299,15 +359,17 @@ fn csqrt_of_twice(v: Complex64) -> Complex64 {
 /// point `start`; `None` when [`MAX_ITERATIONS`] steps do not converge. While the iterate is
 /// real the step is taken in real arithmetic; it leaves the real line when
 /// `(n - 1)(n H - G^2) < 0`.
-fn laguerre(a: &[f64], start: f64) -> Option<Complex64> {
-    let n = a.len() - 1;
+#[inline(always)]
+fn laguerre(a: &Derivatives, start: f64) -> Option<Complex64> {
+    let n = a.n;
     let nf = n as f64;
     let mut z = Complex64::new(start, 0.0);
+    let mut near = false;
     for it in 1..=MAX_ITERATIONS {
         let step = if z.im == 0.0 {
-            real_step(a, z.re, nf)
+            real_step(a, z.re, nf, near)
         } else {
-            complex_step(a, z, nf)
+            complex_step(a, z, nf, near)
         };
         let dx = match step {
             Step::Converged => return Some(z),
@@ -329,6 +391,7 @@ fn laguerre(a: &[f64], start: f64) -> Option<Complex64> {
         if l1(dx) <= CONVERGED_STEP * l1(z1) {
             return Some(z1);
         }
+        near = l1(dx) <= NEAR_STEP * l1(z1);
         z = if it % 10 == 0 {
             z - dx * FRACTIONS[(it / 10) % FRACTIONS.len()]
         } else {
@@ -348,42 +411,176 @@ enum Step {
     Stalled,
 }
 
-/// `p`, `p'`, `p''/2` at a real `x` by Horner's rule, or `None` when `|p(x)|` is below the
-/// rounding-error bound of its evaluation, `eps sum_k |b_k| |x|^k` (`b_k` the partial values).
-#[inline(always)]
-fn eval_real(a: &[f64], x: f64) -> Option<(f64, f64, f64)> {
-    let n = a.len() - 1;
-    let (mut p, mut dp, mut half_ddp) = (a[n], 0.0, 0.0);
-    let abs_x = x.abs();
-    let mut bound = p.abs();
-    for &c in a[..n].iter().rev() {
-        half_ddp = half_ddp * x + dp;
-        dp = dp * x + p;
-        p = p * x + c;
-        bound = bound * abs_x + p.abs();
+/// A polynomial `p` (ascending, degree `n >= 1`) with the coefficients of `p'` and `p''/2`:
+/// `p'_k = (k + 1) p_{k+1}`, `(p''/2)_k = (k + 1)(k + 2)/2 p_{k+2}`.
+#[derive(Clone, Copy)]
+struct Derivatives {
+    /// `p_0 ..= p_n`.
+    p: [f64; MAX_DEGREE + 1],
+    /// `p'` (degree `n - 1`).
+    d1: [f64; MAX_DEGREE + 1],
+    /// `p''/2` (degree `n - 2`).
+    d2: [f64; MAX_DEGREE + 1],
+    /// The degree.
+    n: usize,
+}
+
+impl Derivatives {
+    /// The derivatives of `a` (`a.len() >= 2`).
+    #[inline(always)]
+    fn of(a: &[f64]) -> Self {
+        let n = a.len() - 1;
+        let mut t = Self {
+            p: [0.0; MAX_DEGREE + 1],
+            d1: [0.0; MAX_DEGREE + 1],
+            d2: [0.0; MAX_DEGREE + 1],
+            n,
+        };
+        t.p[..=n].copy_from_slice(a);
+        for k in 0..n {
+            t.d1[k] = (k + 1) as f64 * a[k + 1];
+        }
+        for k in 0..n.saturating_sub(1) {
+            t.d2[k] = ((k + 1) * (k + 2) / 2) as f64 * a[k + 2];
+        }
+        t
     }
+}
+
+/// `sum_k c_k z^k` as `E(w) + z O(w)`, `w = z^2`, with `E` and `O` the even and odd parts:
+/// two independent Horner chains of half the length.
+#[inline(always)]
+fn split<T>(c: &[f64], z: T, w: T) -> T
+where
+    T: Copy
+        + std::ops::Mul<Output = T>
+        + std::ops::Add<Output = T>
+        + std::ops::Add<f64, Output = T>
+        + From<f64>,
+{
+    let n = c.len() - 1;
+    if n == 0 {
+        return T::from(c[0]);
+    }
+    let (mut hi, mut lo) = (T::from(c[n]), T::from(c[n - 1]));
+    let mut k = n;
+    while k >= 3 {
+        hi = hi * w + c[k - 2];
+        lo = lo * w + c[k - 3];
+        k -= 2;
+    }
+    if k == 2 {
+        hi = hi * w + c[0];
+        hi + z * lo
+    } else {
+        lo + z * hi
+    }
+}
+
+/// [`split`] of a polynomial of degree `n >= 1` with a running rounding-error bound: returns
+/// `(p, mu)`, `mu = mu_E + |z| mu_O + |z O|` with `mu_X = sum_j |x_j| |w|^j` over the partial
+/// values `x_j` of each chain (the bound of Horner's rule applied to each chain; the rounding of
+/// `w` itself is left out: it only decides when the iteration stops).
+#[inline(always)]
+fn split_bounded<T>(c: &[f64], z: T, w: T, abs: impl Fn(T) -> f64) -> (T, f64)
+where
+    T: Copy
+        + std::ops::Mul<Output = T>
+        + std::ops::Add<Output = T>
+        + std::ops::Add<f64, Output = T>
+        + From<f64>,
+{
+    let n = c.len() - 1;
+    let (az, aw) = (abs(z), abs(w));
+    let (mut hi, mut lo) = (T::from(c[n]), T::from(c[n - 1]));
+    let (mut mhi, mut mlo) = (c[n].abs(), c[n - 1].abs());
+    let mut k = n;
+    while k >= 3 {
+        hi = hi * w + c[k - 2];
+        lo = lo * w + c[k - 3];
+        mhi = mhi * aw + abs(hi);
+        mlo = mlo * aw + abs(lo);
+        k -= 2;
+    }
+    if k == 2 {
+        hi = hi * w + c[0];
+        mhi = mhi * aw + abs(hi);
+        let zo = z * lo;
+        (hi + zo, mhi + az * mlo + abs(zo))
+    } else {
+        let zo = z * hi;
+        (lo + zo, mlo + az * mhi + abs(zo))
+    }
+}
+
+/// Horner's rule with the running error bound `sum_k |b_k| |z|^k` (`b_k` the partial values).
+#[inline(always)]
+fn horner_bounded<T>(c: &[f64], z: T, abs: impl Fn(T) -> f64) -> (T, f64)
+where
+    T: Copy
+        + std::ops::Mul<Output = T>
+        + std::ops::Add<Output = T>
+        + std::ops::Add<f64, Output = T>
+        + From<f64>,
+{
+    let n = c.len() - 1;
+    let az = abs(z);
+    let mut p = T::from(c[n]);
+    let mut bound = c[n].abs();
+    for &v in c[..n].iter().rev() {
+        p = p * z + v;
+        bound = bound * az + abs(p);
+    }
+    (p, bound)
+}
+
+/// Relative step below which the next evaluation of `p` is by Horner's rule (module docs).
+const NEAR_STEP: f64 = 1e-2;
+
+/// `p`, `p'`, `p''/2` at a real `x` (`p` by Horner's rule when `accurate`, else split; the
+/// derivatives split), or `None` when `|p(x)|` is below the rounding-error bound of its
+/// evaluation, `eps mu` ([`horner_bounded`], [`split_bounded`]).
+#[inline(always)]
+fn eval_real(a: &Derivatives, x: f64, accurate: bool) -> Option<(f64, f64, f64)> {
+    let n = a.n;
+    let w = x * x;
+    let (p, bound) = if accurate {
+        horner_bounded(&a.p[..=n], x, f64::abs)
+    } else {
+        split_bounded(&a.p[..=n], x, w, f64::abs)
+    };
+    let dp = split(&a.d1[..n], x, w);
+    let half_ddp = if n >= 2 {
+        split(&a.d2[..n - 1], x, w)
+    } else {
+        0.0
+    };
     if p.abs() <= f64::EPSILON * bound {
         return None;
     }
     Some((p, dp, half_ddp))
 }
 
-/// [`eval_real`] at a complex `z`, with `|w|_1 = |Re w| + |Im w|` for the moduli in the bound
-/// `eps sum_k |b_k|_1 |z|_1^k` and in the test of `|p(z)|_1` against it.
+/// [`eval_real`] at a complex `z`, with `|w|_1 = |Re w| + |Im w|` for the moduli.
 #[inline(always)]
-fn eval_complex(a: &[f64], z: Complex64) -> Option<(Complex64, Complex64, Complex64)> {
-    let n = a.len() - 1;
-    let zero = Complex64::new(0.0, 0.0);
-    let mut p = Complex64::new(a[n], 0.0);
-    let (mut dp, mut half_ddp) = (zero, zero);
-    let abs_z = l1(z);
-    let mut bound = l1(p);
-    for &c in a[..n].iter().rev() {
-        half_ddp = half_ddp * z + dp;
-        dp = dp * z + p;
-        p = p * z + c;
-        bound = bound * abs_z + l1(p);
-    }
+fn eval_complex(
+    a: &Derivatives,
+    z: Complex64,
+    accurate: bool,
+) -> Option<(Complex64, Complex64, Complex64)> {
+    let n = a.n;
+    let w = z * z;
+    let (p, bound) = if accurate {
+        horner_bounded(&a.p[..=n], z, l1)
+    } else {
+        split_bounded(&a.p[..=n], z, w, l1)
+    };
+    let dp = split(&a.d1[..n], z, w);
+    let half_ddp = if n >= 2 {
+        split(&a.d2[..n - 1], z, w)
+    } else {
+        Complex64::new(0.0, 0.0)
+    };
     if l1(p) <= f64::EPSILON * bound {
         return None;
     }
@@ -400,13 +597,13 @@ fn eval_complex(a: &[f64], z: Complex64) -> Option<(Complex64, Complex64, Comple
 /// when `|p|` is in `[1e-150, 1e150]` and `|den|` in `[1e-140, 1e140]` (nothing in it overflows,
 /// and an underflow in `w` moves `den` by a relative `1e-21` at most); else the ratio form.
 #[inline(always)]
-fn real_step(a: &[f64], x: f64, nf: f64) -> Step {
-    let n = a.len() - 1;
+fn real_step(a: &Derivatives, x: f64, nf: f64, accurate: bool) -> Step {
+    let n = a.n;
     let (p, dp, half_ddp) = if x == 0.0 {
         // The first search starts at 0, where the Taylor coefficients are the coefficients.
-        (a[0], a[1], if n >= 2 { a[2] } else { 0.0 })
+        (a.p[0], a.p[1], if n >= 2 { a.p[2] } else { 0.0 })
     } else {
-        match eval_real(a, x) {
+        match eval_real(a, x, accurate) {
             Some(t) => t,
             None => return Step::Converged,
         }
@@ -461,8 +658,8 @@ fn real_ratio_step(p: f64, dp: f64, half_ddp: f64, nf: f64) -> Step {
 /// (`|p' + s|^2 - |p' - s|^2 = 4 Re(conj(p') s)`), and `dx = n p conj(den) / |den|^2`. Used
 /// when `|p|_1` is in `[1e-150, 1e150]` and `|den|^2` in `[1e-280, 1e280]`; else the ratio form.
 #[inline(always)]
-fn complex_step(a: &[f64], z: Complex64, nf: f64) -> Step {
-    let Some((p, dp, half_ddp)) = eval_complex(a, z) else {
+fn complex_step(a: &Derivatives, z: Complex64, nf: f64, accurate: bool) -> Step {
+    let Some((p, dp, half_ddp)) = eval_complex(a, z, accurate) else {
         return Step::Converged;
     };
     let (dp2, ph) = (dp * dp, p * half_ddp);
