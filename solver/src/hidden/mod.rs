@@ -535,6 +535,9 @@ fn finish(robot: &Robot, system: &HiddenSystem, sols: &[Polished]) -> Vec<Hidden
         let partner = i > 0 && key[i].0 == 2 && sols[i].t == sols[i - 1].t.map(|v| v.conj());
         residual[i] = if partner {
             residual[i - 1]
+        } else if key[i].0 < 2 {
+            // Real: in real arithmetic (the imaginary parts are zero).
+            system.residual(&sols[i].t.map(|v| v.re))
         } else {
             system.residual(&sols[i].t)
         };

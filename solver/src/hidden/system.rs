@@ -155,6 +155,13 @@ impl Quadric {
     pub fn relative_residual<T: Unknown>(&self, tm: T, tn: T) -> f64 {
         self.eval(tm, tn).norm_sqr().sqrt() / (self.size + tm.norm_sqr() + tn.norm_sqr())
     }
+
+    /// The square of [`Quadric::relative_residual`] (no square root).
+    #[inline]
+    fn squared_relative_residual<T: Unknown>(&self, tm: T, tn: T) -> f64 {
+        let den = self.size + tm.norm_sqr() + tn.norm_sqr();
+        self.eval(tm, tn).norm_sqr() / (den * den)
+    }
 }
 
 /// The floating-point inputs of a hidden forward problem, exactly as given (metres, directions
@@ -271,11 +278,62 @@ impl HiddenSystem {
         [[a0, a1, z], [b0, z, b2], [z, c1, c2]]
     }
 
-    /// Largest relative residual of the three quadrics (see [`Quadric::relative_residual`]).
+    /// Largest relative residual of the three quadrics (see [`Quadric::relative_residual`]),
+    /// with one square root, `sqrt(max_q |f_q|^2 / den_q^2)`, unless a square overflows (then
+    /// quadric by quadric).
     pub fn residual<T: Unknown>(&self, t: &[T; 3]) -> f64 {
         let q = &self.quadrics;
-        q[0].relative_residual(t[0], t[1])
-            .max(q[1].relative_residual(t[0], t[2]))
-            .max(q[2].relative_residual(t[1], t[2]))
+        let r = [
+            q[0].squared_relative_residual(t[0], t[1]),
+            q[1].squared_relative_residual(t[0], t[2]),
+            q[2].squared_relative_residual(t[1], t[2]),
+        ];
+        if r.iter().all(|v| v.is_finite()) {
+            r[0].max(r[1]).max(r[2]).sqrt()
+        } else {
+            q[0].relative_residual(t[0], t[1])
+                .max(q[1].relative_residual(t[0], t[2]))
+                .max(q[2].relative_residual(t[1], t[2]))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::Lcg;
+
+    #[test]
+    fn residual_with_one_square_root_is_the_largest_quadric_residual() {
+        let robot = Robot::deltalab();
+        let legs = LegTriple::from_one_based([1, 3, 5]).unwrap();
+        let mut g = Lcg(3);
+        let pose = g.pose_within(0.1, (0.25, 0.45), 0.3, 0.5);
+        let u = crate::kinematics::inverse(&robot, &pose)
+            .unwrap()
+            .directions;
+        let sys = HiddenSystem::new(&robot, legs, &legs.0.map(|i| u[i])).unwrap();
+        let q = &sys.quadrics;
+        let direct = |t: &[Complex64; 3]| {
+            q[0].relative_residual(t[0], t[1])
+                .max(q[1].relative_residual(t[0], t[2]))
+                .max(q[2].relative_residual(t[1], t[2]))
+        };
+        for scale in [1e-3, 1.0, 1e3, 1e60, 1e80, 1e200] {
+            for _ in 0..50 {
+                let mut c = || Complex64::new(g.range(-1.0, 1.0), g.range(-1.0, 1.0)) * scale;
+                let t = [c(), c(), c()];
+                let (a, b) = (sys.residual(&t), direct(&t));
+                // The same, also where both overflow (|f|^2 and den beyond the range of f64).
+                let same = |a: f64, b: f64| {
+                    a == b || (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-14 * b
+                };
+                assert!(same(a, b), "{scale}: {a} vs {b}");
+                let re = t.map(|v| v.re);
+                let real = sys.residual(&re);
+                let direct_real = direct(&re.map(|v| Complex64::new(v, 0.0)));
+                assert!(same(real, direct_real), "{scale}: {real} vs {direct_real}");
+            }
+        }
     }
 }
