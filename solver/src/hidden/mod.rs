@@ -204,19 +204,36 @@ fn coincide(a: &[Complex64; 3], b: &[Complex64; 3]) -> bool {
     (0..3).all(|m| l1(a[m] - b[m]) <= COINCIDENCE_TOLERANCE * size)
 }
 
-/// Whether two of the solutions coincide ([`coincide`] for every pair, with each solution's
-/// size computed once and the first unknown compared first).
+/// Whether two of the solutions coincide ([`coincide`] for every pair, each solution's size
+/// computed once, the first unknown compared first), after a screen that rules out the common
+/// case at a fixed cost.
 fn has_coincident(sols: &[Polished]) -> bool {
+    let n = sols.len();
+    if n > BEZOUT_BOUND {
+        return (0..n).any(|i| (i + 1..n).any(|j| coincide(&sols[i].t, &sols[j].t)));
+    }
     let mut size = [0.0f64; BEZOUT_BOUND];
-    for (s, p) in size.iter_mut().zip(sols) {
-        *s = p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+    // The first unknowns, padded with values that are near nothing.
+    let (mut x, mut y) = ([f64::INFINITY; BEZOUT_BOUND], [0.0f64; BEZOUT_BOUND]);
+    for (i, p) in sols.iter().enumerate() {
+        size[i] = p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+        (x[i], y[i]) = (p.t[0].re, p.t[0].im);
     }
-    if sols.len() > BEZOUT_BOUND {
-        return (0..sols.len())
-            .any(|i| (i + 1..sols.len()).any(|j| coincide(&sols[i].t, &sols[j].t)));
+    // Screen: two solutions coincide only if their first unknowns are within the largest
+    // tolerance. Branch-free over all pairs (a fixed number of operations, no early exit to
+    // mispredict); no pair passes in the common case, and then nothing else is compared.
+    let largest = COINCIDENCE_TOLERANCE * (1.0 + size.iter().fold(0.0f64, |m, v| m.max(*v)));
+    let mut near = false;
+    for i in 0..BEZOUT_BOUND {
+        for j in i + 1..BEZOUT_BOUND {
+            near |= (x[i] - x[j]).abs() + (y[i] - y[j]).abs() <= largest;
+        }
     }
-    for i in 0..sols.len() {
-        for j in i + 1..sols.len() {
+    if !near {
+        return false;
+    }
+    for i in 0..n {
+        for j in i + 1..n {
             let tol = COINCIDENCE_TOLERANCE * (1.0 + size[i].max(size[j]));
             let (a, b) = (&sols[i].t, &sols[j].t);
             if (0..3).all(|m| l1(a[m] - b[m]) <= tol) {
@@ -610,6 +627,59 @@ mod tests {
         for (a, b) in q.iter().zip([0.9313, -0.2896, -0.1008, -0.1967]) {
             assert!((a - b).abs() < 6e-4, "{q:?}");
         }
+    }
+
+    #[test]
+    fn screened_coincidence_test_agrees_with_every_pair() {
+        let mut g = Lcg(11);
+        let c = |re: f64, im: f64| Complex64::new(re, im);
+        let p = |t: [Complex64; 3]| Polished {
+            t,
+            converged: true,
+            rcond: 1.0,
+        };
+        let (mut hits, mut cases) = (0, 0);
+        for _ in 0..20_000 {
+            // Real solutions and conjugate pairs, sometimes a solution repeated, and sometimes a
+            // near copy of another solution (or of its conjugate) in the first unknown only or
+            // in all three; 1 to 8 solutions.
+            let mut sols: Vec<Polished> = Vec::new();
+            let len = 1 + (g.range(0.0, 1.0) * 8.0) as usize;
+            while sols.len() < len {
+                let t = [0; 3].map(|_| c(g.range(-2.0, 2.0), g.range(-2.0, 2.0)));
+                let kind = g.range(0.0, 1.0);
+                if kind < 0.3 {
+                    sols.push(p(t.map(|v| c(v.re, 0.0))));
+                } else if kind < 0.35 {
+                    let r = t.map(|v| c(v.re, 0.0));
+                    sols.extend([p(r), p(r)]);
+                } else if kind < 0.55 && !sols.is_empty() {
+                    let k = (g.range(0.0, 1.0) * sols.len() as f64) as usize;
+                    let e = 10f64.powf(g.range(-11.0, -7.0));
+                    let conj = g.range(0.0, 1.0) < 0.5;
+                    let mut near = sols[k]
+                        .t
+                        .map(|v| if conj { v.conj() } else { v } + c(e, -e));
+                    if g.range(0.0, 1.0) < 0.5 {
+                        near[1] = t[1];
+                    }
+                    sols.push(p(near));
+                } else {
+                    sols.extend([p(t), p(t.map(|v| v.conj()))]);
+                }
+            }
+            sols.truncate(len);
+            let n = sols.len();
+            let every = (0..n).any(|i| (i + 1..n).any(|j| coincide(&sols[i].t, &sols[j].t)));
+            assert_eq!(has_coincident(&sols), every, "{sols:?}");
+            hits += every as usize;
+            cases += 1;
+        }
+        // Both outcomes were exercised.
+        assert!(
+            hits > cases / 20 && hits < cases - cases / 20,
+            "{hits} of {cases}"
+        );
     }
 
     #[test]
