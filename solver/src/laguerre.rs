@@ -70,7 +70,7 @@
 //! error.
 //!
 //! On a typical octic Laguerre's method is about 6 times cheaper than the QR iteration on the
-//! companion matrix (0.90 against 5.9 us, criterion, same run), but it can fail where the QR
+//! companion matrix (0.89 against 6.2 us, criterion, same run), but it can fail where the QR
 //! does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.

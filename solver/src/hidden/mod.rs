@@ -12,7 +12,7 @@
 //! elimination is solved again with the eigenvalues of the balanced companion matrix
 //! ([`crate::companion`]), and every recovery step below uses the eigensolver. Measured on
 //! 20,000 random DeltaLab instances (positions within 0.1 m, heights 0.25-0.45 m, tilts up to
-//! 0.5 rad, the 20 triples in turn): the fast path is accepted on 19,940; 57 of the 60 others
+//! 0.5 rad, the 20 triples in turn): the fast path is accepted on 19,939; 58 of the 61 others
 //! also fail with the eigensolver and go on to the recovery; no true pose is lost.
 //!
 //! **Clustered projections.** Distinct solutions can have nearly equal `t_e` while their other
