@@ -156,11 +156,17 @@ impl Quadric {
         self.eval(tm, tn).norm_sqr().sqrt() / (self.size + tm.norm_sqr() + tn.norm_sqr())
     }
 
-    /// The square of [`Quadric::relative_residual`] (no square root).
+    /// The square of [`Quadric::relative_residual`] (no square root); infinite when the square
+    /// of the denominator overflows.
     #[inline]
     fn squared_relative_residual<T: Unknown>(&self, tm: T, tn: T) -> f64 {
         let den = self.size + tm.norm_sqr() + tn.norm_sqr();
-        self.eval(tm, tn).norm_sqr() / (den * den)
+        let den2 = den * den;
+        if den2.is_finite() {
+            self.eval(tm, tn).norm_sqr() / den2
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -280,7 +286,7 @@ impl HiddenSystem {
 
     /// Largest relative residual of the three quadrics (see [`Quadric::relative_residual`]),
     /// with one square root, `sqrt(max_q |f_q|^2 / den_q^2)`, unless a square overflows (then
-    /// quadric by quadric).
+    /// quadric by quadric, as `|f_q| / den_q`).
     pub fn residual<T: Unknown>(&self, t: &[T; 3]) -> f64 {
         let q = &self.quadrics;
         let r = [
@@ -319,6 +325,22 @@ mod tests {
                 .max(q[1].relative_residual(t[0], t[2]))
                 .max(q[2].relative_residual(t[1], t[2]))
         };
+        // Unknowns so large that the square of a denominator overflows while the square of the
+        // quadric's value does not: the residual is still the quotient, not 0.
+        let mut seen = 0;
+        for k in 0..200 {
+            let v = 10f64.powf(76.0 + 0.01 * k as f64);
+            let t = [Complex64::new(v, 0.0); 3];
+            let den = q[0].size + 2.0 * v * v;
+            let f_ok = sys.eval(&t).iter().all(|f| f.norm_sqr().is_finite());
+            if (den * den).is_finite() || !f_ok {
+                continue;
+            }
+            seen += 1;
+            let (a, b) = (sys.residual(&t), direct(&t));
+            assert!(a > 0.0 && (a - b).abs() <= 1e-14 * b, "{v}: {a} vs {b}");
+        }
+        assert!(seen > 0);
         for scale in [1e-3, 1.0, 1e3, 1e60, 1e80, 1e200] {
             for _ in 0..50 {
                 let mut c = || Complex64::new(g.range(-1.0, 1.0), g.range(-1.0, 1.0)) * scale;
