@@ -177,15 +177,17 @@ struct Attempt {
 }
 
 impl Attempt {
+    /// A placeholder candidate (a constant, so that the array is filled in place).
+    const NONE: Polished = Polished {
+        t: [Complex64::new(0.0, 0.0); 3],
+        converged: false,
+        rcond: 0.0,
+    };
+
     /// No candidate yet.
     fn empty(at_infinity: usize) -> Self {
-        let none = Polished {
-            t: [Complex64::new(0.0, 0.0); 3],
-            converged: false,
-            rcond: 0.0,
-        };
         Self {
-            sols: [none; BEZOUT_BOUND],
+            sols: [Self::NONE; BEZOUT_BOUND],
             n: 0,
             at_infinity,
             ok: false,
@@ -244,19 +246,17 @@ fn has_coincident(sols: &[Polished]) -> bool {
     false
 }
 
-/// Snaps a nearly real polished solution onto the reals and re-polishes it there.
-fn snap_real(sys: &HiddenSystem, p: Polished) -> (Polished, bool) {
+/// Snaps a nearly real polished solution onto the reals and re-polishes it there (in place:
+/// the solution is not copied when it stays as it is).
+fn snap_real(sys: &HiddenSystem, p: &mut Polished) {
     if p.t.iter().all(|v| v.im == 0.0) {
-        return (p, true);
+        return;
     }
     let size = 1.0 + p.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
     let im = p.t.iter().fold(0.0f64, |m, v| m.max(v.im.abs()));
     if im <= REAL_TOLERANCE * size {
         let t = p.t.map(|v| Complex64::new(v.re, 0.0));
-        let q = polish(sys, t, 4);
-        (q, true)
-    } else {
-        (p, false)
+        *p = polish(sys, t, 4);
     }
 }
 
@@ -366,7 +366,7 @@ fn attempt(
     let mut starts = [[Complex64::new(0.0, 0.0); 3]; BEZOUT_BOUND];
     for (i, t0) in starts[..n].iter_mut().enumerate() {
         if !partner(i) {
-            *t0 = el.back_substitute(roots[i]);
+            el.back_substitute_into(roots[i], t0);
         }
     }
     let mut ok = true;
@@ -385,7 +385,9 @@ fn attempt(
             continue;
         }
         let size = t0.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
-        let p = if size > PROJECTIVE_THRESHOLD {
+        // Written in place (a copy through a temporary costs store-forwarding stalls).
+        let p = &mut sols[i];
+        *p = if size > PROJECTIVE_THRESHOLD {
             polish_projective(sys, *t0, POLISH_ITERATIONS)
         } else if t0.iter().all(|v| v.im == 0.0) {
             polish_real(sys, t0.map(|v| v.re), POLISH_ITERATIONS)
@@ -393,9 +395,8 @@ fn attempt(
             polish(sys, *t0, POLISH_ITERATIONS)
         };
         ok &= p.converged;
-        let (p, _) = snap_real(sys, p);
+        snap_real(sys, p);
         ok &= p.converged;
-        sols[i] = p;
     }
     out.n = n;
     out.ok = ok && !has_coincident(out.sols());

@@ -425,6 +425,14 @@ impl Elimination {
     /// rational formula, when `t_e` is real), or by complex double-double Horner after
     /// [`Elimination::extend`].
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
+        let mut t = [Complex64::new(0.0, 0.0); 3];
+        self.back_substitute_into(te, &mut t);
+        t
+    }
+
+    /// [`Elimination::back_substitute`] written to `t` (no temporary for the caller to copy:
+    /// copying a just-returned array costs store-forwarding stalls).
+    pub fn back_substitute_into(&self, te: Complex64, t: &mut [Complex64; 3]) {
         let (v, sj_sk) = match &self.extended {
             Some(e) => {
                 let v = [
@@ -439,7 +447,8 @@ impl Elimination {
                 let v = self.pieces.eval_real(te.re);
                 if let Some((sj, sk)) = rational(&v, self.s) {
                     let real = |t: f64| Complex64::new(t, 0.0);
-                    return self.assemble(te, real(v[0] + sj), real(v[1] + sk));
+                    self.assemble(t, te, real(v[0] + sj), real(v[1] + sk));
+                    return;
                 }
                 (v.map(|v| Complex64::new(v, 0.0)), None)
             }
@@ -465,17 +474,15 @@ impl Elimination {
             }
             best
         });
-        self.assemble(te, bj + sj, bk + sk)
+        self.assemble(t, te, bj + sj, bk + sk);
     }
 
-    /// `[t_0, t_1, t_2]` from `t_e`, `t_j`, `t_k`.
+    /// `t = [t_0, t_1, t_2]` from `t_e`, `t_j`, `t_k`.
     #[inline(always)]
-    fn assemble(&self, te: Complex64, tj: Complex64, tk: Complex64) -> [Complex64; 3] {
-        let mut t = [Complex64::new(0.0, 0.0); 3];
+    fn assemble(&self, t: &mut [Complex64; 3], te: Complex64, tj: Complex64, tk: Complex64) {
         t[self.e] = te;
         t[self.jk.0] = tj;
         t[self.jk.1] = tk;
-        t
     }
 }
 
@@ -673,7 +680,9 @@ mod tests {
             }
         });
         let (sj, sk) = rational(&v, el.s).expect("a well-defined instance");
-        el.assemble(te, v[0] + sj, v[1] + sk)
+        let mut t = [Complex64::new(0.0, 0.0); 3];
+        el.assemble(&mut t, te, v[0] + sj, v[1] + sk);
+        t
     }
 
     #[test]
