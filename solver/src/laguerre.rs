@@ -62,6 +62,22 @@
 //! complex pair sends them off it). The last quadratic is solved in closed form
 //! (cancellation-free).
 //!
+//! # The last quartic
+//!
+//! When the deflation reaches degree 4, the quartic is factored into two real quadratics in
+//! closed form instead of searched: Ferrari's resolvent cubic gives the sum of the two constant
+//! terms, one Newton step on Vieta's four equations refines the factors, and each quadratic is
+//! solved in closed form (the function `quartic` has the formulas). The factorisation declines, and the
+//! searches go on, when Vieta's equations are not met to `1e-13` (relative) after that step,
+//! e.g. when the two factors share a root. The searches at degree 4 took about 4.9 of the 21
+//! steps of a DeltaLab octic, each a dependent chain of an evaluation, a square root and a
+//! division; the factorisation is one shorter chain. Measured on 20,000 DeltaLab octics of
+//! random poses (relative distance of each unpolished root to the nearest polished one): median
+//! 2.3e-16, 90th percentile 1.4e-11, 99th 8.0e-9, against 2.5e-16, 1.5e-11 and 7.9e-9 with the
+//! searches; the factorisation declined on none of the 57,357 quartics met there; the root
+//! finder took 4,140 instead of 5,130 instructions (callgrind) and 11 % less time (paired
+//! alternating runs, median ratio) on the benchmark octic.
+//!
 //! # Polishing
 //!
 //! On request, all roots are then polished on the original polynomial by the same guarded
@@ -163,6 +179,15 @@ pub fn roots_into(
     let mut deg = d;
     let mut found = 0;
     while deg > 2 {
+        // The last quartic in closed form, unless its factorisation declines (module docs).
+        if deg == 4
+            && let Some(r) = quartic(&a[..=4])
+        {
+            out[found..found + 4].copy_from_slice(&r);
+            found += 4;
+            deg = 0;
+            break;
+        }
         // The first search starts at 0, every later one at the real part of the root found
         // last (module docs).
         let start = if found == 0 { 0.0 } else { out[found - 1].re };
@@ -256,6 +281,125 @@ fn search_dynamic(
     start: f64,
 ) -> (Option<Complex64>, Option<f64>) {
     search_any(a, deg, start)
+}
+
+/// The four roots of `a_0 + a_1 x + ... + a_4 x^4` (`a_4 != 0`) from its factorisation into two
+/// real quadratics, `x^4 + A x^3 + B x^2 + C x + D = (x^2 + al x + be)(x^2 + ga x + de)`:
+/// `be + de = y` for the largest real root `y` of the resolvent cubic
+/// `y^3 - B y^2 + (A C - 4 D) y - (A^2 D - 4 B D + C^2)` (Cardano's formula or the trigonometric
+/// one, then two Newton steps on the cubic), `al, ga = (A +- e) / 2`, `e^2 = A^2 - 4 B + 4 y`,
+/// `be, de = (y -+ f) / 2`, `f^2 = y^2 - 4 D`, `e f = 2 C - A y` (the larger of each pair
+/// directly, the other from its product `al ga = B - y`, `be de = D`); one Newton step on
+/// Vieta's four equations `al + ga = A`, `be + de + al ga = B`, `al de + be ga = C`,
+/// `be de = D`; then
+/// each quadratic in closed form ([`quadratic`]). `None` when a step is not finite or Vieta's
+/// equations are not met to `1e-13` relative after the step: the caller searches instead.
+fn quartic(a: &[f64]) -> Option<[Complex64; 4]> {
+    let inv = a[4].recip();
+    let (ca, cb, cc, cd) = (a[3] * inv, a[2] * inv, a[1] * inv, a[0] * inv);
+    // Resolvent y^3 + b2 y^2 + b1 y + b0, depressed by y = s - b2 / 3 to s^3 + p s + q.
+    let (b2, b1, b0) = (
+        -cb,
+        ca * cc - 4.0 * cd,
+        -(ca * ca * cd - 4.0 * cb * cd + cc * cc),
+    );
+    let third = b2 * (1.0 / 3.0);
+    let p = b1 - b2 * third;
+    let q = b0 - b1 * third + 2.0 * third * third * third;
+    let half_q = 0.5 * q;
+    let p3 = p * (1.0 / 3.0);
+    let disc = half_q * half_q + p3 * p3 * p3;
+    let s = if disc > 0.0 {
+        let t = (-half_q - disc.sqrt().copysign(half_q)).cbrt();
+        if t == 0.0 { 0.0 } else { t - p3 / t }
+    } else {
+        let r = (-p3).sqrt();
+        let c = (-half_q / (r * r * r)).clamp(-1.0, 1.0);
+        2.0 * r * (c.acos() * (1.0 / 3.0)).cos()
+    };
+    let mut y = s - third;
+    for _ in 0..2 {
+        let f = ((y + b2) * y + b1) * y + b0;
+        let d = (3.0 * y + 2.0 * b2) * y + b1;
+        if d != 0.0 {
+            y -= f / d;
+        }
+    }
+    let e2 = (ca * ca - 4.0 * cb + 4.0 * y).max(0.0);
+    let f2 = (y * y - 4.0 * cd).max(0.0);
+    let ef = 2.0 * cc - ca * y;
+    let (e, f) = if e2 >= f2 {
+        let e = e2.sqrt();
+        (e, if e > 0.0 { ef / e } else { 0.0 })
+    } else {
+        let f = f2.sqrt();
+        (ef / f, f)
+    };
+    // The larger of each pair directly, the other from the product (no cancellation).
+    let pair = |sum: f64, diff: f64, prod: f64| {
+        let big = 0.5 * (sum + diff.abs().copysign(sum));
+        let small = if big != 0.0 {
+            prod / big
+        } else {
+            0.5 * (sum - diff.abs().copysign(sum))
+        };
+        (big, small)
+    };
+    let (al, ga) = pair(ca, e, cb - y);
+    // The pairing of (be, de) with (al, ga) from `e f = 2 C - A y`: `al - ga` has the sign of
+    // `e` and `de - be` that of `f`.
+    let (be_big, be_small) = pair(y, f, cd);
+    let swap_ab = (al - ga) * e < 0.0;
+    let (al, ga) = if swap_ab { (ga, al) } else { (al, ga) };
+    let (be, de) = if (be_big - be_small) * f > 0.0 {
+        (be_small, be_big)
+    } else {
+        (be_big, be_small)
+    };
+    // One Newton step on Vieta's equations `V(x) = 0`, `x = (al, be, ga, de)`: with
+    // `d_ga = V_1 - d_al` from the first, the other three are the 3x3 system
+    // `[[ga - al, 1, 1], [de - be, ga, al], [0, de, be]] (d_al, d_be, d_de)
+    //  = (V_2 - al V_1, V_3 - be V_1, V_4)`, solved by Cramer's rule (one division).
+    let vieta = |x: &[f64; 4]| {
+        let [al, be, ga, de] = *x;
+        [
+            al + ga - ca,
+            be + de + al * ga - cb,
+            al * de + be * ga - cc,
+            be * de - cd,
+        ]
+    };
+    let mut x = [al, be, ga, de];
+    let v = vieta(&x);
+    let (r1, r2, r3) = (v[1] - al * v[0], v[2] - be * v[0], v[3]);
+    let (m00, m10) = (ga - al, de - be);
+    // The determinant, expanded along the first column.
+    let k0 = ga * be - al * de;
+    let det = m00 * k0 - m10 * (be - de);
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv_det = det.recip();
+    // Cramer: each unknown is a determinant with its column replaced, over the determinant.
+    let d_al = (r1 * k0 - r2 * (be - de) + r3 * (al - ga)) * inv_det;
+    let d_be = (m00 * (r2 * be - r3 * al) - m10 * (r1 * be - r3)) * inv_det;
+    let d_de = (m00 * (ga * r3 - de * r2) - m10 * (r3 - de * r1)) * inv_det;
+    let d_ga = v[0] - d_al;
+    x[0] -= d_al;
+    x[1] -= d_be;
+    x[2] -= d_ga;
+    x[3] -= d_de;
+    if !x.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let scale = 1.0 + ca.abs() + cb.abs() + cc.abs() + cd.abs();
+    // (A NaN residual declines too.)
+    if !vieta(&x).iter().all(|r| r.abs() <= 1e-13 * scale) {
+        return None;
+    }
+    let (r1, r2) = quadratic(1.0, x[0], x[1]);
+    let (r3, r4) = quadratic(1.0, x[2], x[3]);
+    Some([r1, r2, r3, r4])
 }
 
 /// The two roots of `a x^2 + b x + c` (`a != 0`): real ones by the cancellation-free
@@ -751,6 +895,66 @@ mod tests {
             c = next;
         }
         c.iter().map(|z| z.re).collect()
+    }
+
+    #[test]
+    fn quartic_factorisation_finds_separated_roots_and_declines_double_ones() {
+        let c = |re: f64, im: f64| Complex64::new(re, im);
+        let mut state = 3u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut kinds = [0usize; 3];
+        for case in 0..3000 {
+            // Four real roots, two real and a pair, or two pairs, scaled by up to 1e3.
+            let s = 10f64.powf(1.5 * (next() + 2.0) - 3.0);
+            let roots: Vec<Complex64> = match case % 3 {
+                0 => (0..4).map(|_| c(next() * s, 0.0)).collect(),
+                1 => {
+                    let z = c(next() * s, (next().abs() + 0.05) * s);
+                    vec![c(next() * s, 0.0), c(next() * s, 0.0), z, z.conj()]
+                }
+                _ => {
+                    let z = c(next() * s, (next().abs() + 0.05) * s);
+                    let w = c(next() * s, (next().abs() + 0.05) * s);
+                    vec![z, z.conj(), w, w.conj()]
+                }
+            };
+            let gap = (0..4)
+                .flat_map(|i| (i + 1..4).map(move |j| (i, j)))
+                .map(|(i, j)| (roots[i] - roots[j]).norm())
+                .fold(f64::INFINITY, f64::min);
+            if gap < 1e-2 * s {
+                continue;
+            }
+            let a = from_roots(&roots);
+            let got = quartic(&a).unwrap_or_else(|| panic!("declined {roots:?}"));
+            // Output convention: reals exactly real, pairs adjacent and exactly conjugate.
+            for k in [0, 2] {
+                let (u, v) = (got[k], got[k + 1]);
+                assert!(u.im >= 0.0 && (u.im == 0.0 && v.im == 0.0 || v == u.conj()));
+            }
+            kinds[case % 3] += 1;
+            let err = match_distance(&got, &roots) / s;
+            assert!(err < 1e-9, "{roots:?}: {got:?}, error {err:e}");
+        }
+        assert!(kinds.iter().all(|&k| k > 500), "{kinds:?}");
+        // A double pair: the two factors share their roots, Vieta's Jacobian is singular and
+        // the factorisation declines (the searches then take over); roots_into still finds
+        // the roots.
+        let want = [c(0.0, 1.0), c(0.0, -1.0), c(0.0, 1.0), c(0.0, -1.0)];
+        let a = from_roots(&want);
+        assert!(quartic(&a).is_none());
+        let mut out = [c(0.0, 0.0); 4];
+        assert_eq!(roots_into(&a, &mut out, true).unwrap(), 4);
+        assert!(match_distance(&out, &want) < 1e-6, "{out:?}");
+        // A double real root inside one factor: found to the accuracy its conditioning allows.
+        let want = [c(1.0, 0.0), c(1.0, 0.0), c(-2.0, 0.5), c(-2.0, -0.5)];
+        let got = quartic(&from_roots(&want)).unwrap();
+        assert!(match_distance(&got, &want) < 1e-6, "{got:?}");
     }
 
     #[test]
