@@ -67,11 +67,11 @@
 //! When the deflation reaches degree 4, the quartic is factored into two real quadratics in
 //! closed form instead of searched: Ferrari's resolvent cubic gives the sum of the two constant
 //! terms, one Newton step on Vieta's four equations refines the factors, and each quadratic is
-//! solved in closed form (the function `quartic` has the formulas). The factorisation declines, and the
-//! searches go on, when Vieta's equations are not met to `1e-13` (relative) after that step,
-//! e.g. when the two factors share a root. The searches at degree 4 took about 4.9 of the 21
-//! steps of a DeltaLab octic, each a dependent chain of an evaluation, a square root and a
-//! division; the factorisation is one shorter chain. Measured on 20,000 DeltaLab octics of
+//! solved in closed form (the function `quartic` has the formulas). The factorisation
+//! declines, and the searches go on, when Vieta's equations are not met to `1e-13` (relative)
+//! after that step, e.g. when the two factors share a root. The searches at degree 4 took
+//! about 4.9 of the 21 steps of a DeltaLab octic, each a dependent chain of an evaluation, a
+//! square root and a division; the factorisation is one shorter chain. Measured on 20,000 DeltaLab octics of
 //! random poses (relative distance of each unpolished root to the nearest polished one): median
 //! 2.3e-16, 90th percentile 1.4e-11, 99th 8.0e-9, against 2.5e-16, 1.5e-11 and 7.9e-9 with the
 //! searches; the factorisation declined on none of the 57,357 quartics met there (the searches
@@ -292,9 +292,9 @@ fn search_dynamic(
 /// `be, de = (y -+ f) / 2`, `f^2 = y^2 - 4 D`, `e f = 2 C - A y` (the larger of each pair
 /// directly, the other from its product `al ga = B - y`, `be de = D`); one Newton step on
 /// Vieta's four equations `al + ga = A`, `be + de + al ga = B`, `al de + be ga = C`,
-/// `be de = D`; then
-/// each quadratic in closed form ([`quadratic`]). `None` when a step is not finite or Vieta's
-/// equations are not met to `1e-13` relative after the step: the caller searches instead.
+/// `be de = D`; then each quadratic in closed form ([`quadratic`]). `None` when a step is not
+/// finite or Vieta's equations are not met to `1e-13` relative after the step: the caller
+/// searches instead.
 fn quartic(a: &[f64]) -> Option<[Complex64; 4]> {
     let inv = a[4].recip();
     let (ca, cb, cc, cd) = (a[3] * inv, a[2] * inv, a[1] * inv, a[0] * inv);
