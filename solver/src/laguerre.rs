@@ -74,8 +74,8 @@
 //! square root and a division; the factorisation is one shorter chain. Measured on 20,000 DeltaLab octics of
 //! random poses (relative distance of each unpolished root to the nearest polished one): median
 //! 2.3e-16, 90th percentile 1.4e-11, 99th 8.0e-9, against 2.5e-16, 1.5e-11 and 7.9e-9 with the
-//! searches; the factorisation declined on none of the 57,357 quartics met there (the searches
-//! now take 15.7 steps per octic, 6.7 of them at degree 8, over 60,000 such octics); the root
+//! searches; the factorisation declined on none of the 19,119 quartics met there (the searches
+//! now take 15.7 steps per octic, 6.7 of them at degree 8); the root
 //! finder took 4,140 instead of 5,130 instructions (callgrind) and 11 % less time (paired
 //! alternating runs, median ratio) on the benchmark octic.
 //!
