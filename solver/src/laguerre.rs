@@ -87,7 +87,8 @@
 //! error.
 //!
 //! On a typical octic Laguerre's method is about 6 times cheaper than the QR iteration on the
-//! companion matrix (0.89 against 6.2 us, criterion, same run), but it can fail where the QR
+//! companion matrix (0.89 against 6.2 us, criterion, same run, Zen 1 host, before the quartic
+//! above), but it can fail where the QR
 //! does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
@@ -901,13 +902,8 @@ mod tests {
     #[test]
     fn quartic_factorisation_finds_separated_roots_and_declines_double_ones() {
         let c = |re: f64, im: f64| Complex64::new(re, im);
-        let mut state = 3u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-        };
+        let mut g = crate::testutil::Lcg(3);
+        let mut next = move || g.range(-2.0, 2.0);
         let mut kinds = [0usize; 3];
         for case in 0..3000 {
             // Four real roots, two real and a pair, or two pairs, scaled by up to 1e3.
