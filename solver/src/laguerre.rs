@@ -71,8 +71,9 @@
 //! declines, and the searches go on, when Vieta's equations are not met to `1e-13` (relative)
 //! after that step, e.g. when the two factors share a root. The searches at degree 4 took
 //! about 4.9 of the 21 steps of a DeltaLab octic, each a dependent chain of an evaluation, a
-//! square root and a division; the factorisation is one shorter chain. Measured on 20,000 DeltaLab octics of
-//! random poses (relative distance of each unpolished root to the nearest polished one): median
+//! square root and a division; the factorisation is one shorter chain. Measured on 20,000
+//! DeltaLab octics of random poses (relative distance of each unpolished root to the nearest
+//! polished one): median
 //! 2.3e-16, 90th percentile 1.4e-11, 99th 8.0e-9, against 2.5e-16, 1.5e-11 and 7.9e-9 with the
 //! searches; the factorisation declined on none of the 19,119 quartics met there (the searches
 //! now take 15.7 steps per octic, 6.7 of them at degree 8); the root
