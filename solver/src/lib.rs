@@ -27,6 +27,7 @@ pub mod atomic_file;
 pub mod batch;
 pub mod companion;
 pub mod error;
+pub mod gs;
 pub mod hidden;
 pub mod kinematics;
 pub mod laguerre;
