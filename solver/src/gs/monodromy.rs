@@ -34,17 +34,21 @@ pub struct StartData {
 
 /// A random complex problem (leg points complex Gaussian of modulus about 0.7, constants about 1)
 /// with one known solution in the chart.
-pub fn random_problem_with_solution(rng: &mut SplitMix, chart: &[C; 4]) -> (Params, Vec8) {
-    let e: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
-    let g0: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
+pub fn random_problem_with_solution(rng: &mut SplitMix, chart: &[C; 4], imag: f64) -> (Params, Vec8) {
+    let mut z = |s: f64| {
+        let v = rng.complex_gaussian();
+        C::new(v.re, imag * v.im) * s
+    };
+    let e: [C; 4] = core::array::from_fn(|_| z(1.0));
+    let g0: [C; 4] = core::array::from_fn(|_| z(0.3));
     let t = dot4(&e, &g0) / dot4(&e, &e);
     let g: [C; 4] = core::array::from_fn(|k| g0[k] - e[k] * t);
     let mut x: Vec8 = core::array::from_fn(|k| if k < 4 { e[k] } else { g[k - 4] });
     x = to_chart(&x, chart).unwrap_or(x);
     let (e, g) = split(&x);
     let params = core::array::from_fn(|_| {
-        let a: [C; 3] = core::array::from_fn(|_| rng.complex_gaussian() * 0.5);
-        let b: [C; 3] = core::array::from_fn(|_| rng.complex_gaussian() * 0.5);
+        let a: [C; 3] = core::array::from_fn(|_| z(0.5));
+        let b: [C; 3] = core::array::from_fn(|_| z(0.5));
         let q = LegQuadric::new(&a, &b, ZERO, ZERO);
         let c = -q.value(&e, &g) / dot4(&e, &e);
         LegParams { a, b, c }
@@ -70,23 +74,61 @@ fn around(q0: &Params, qa: &Params, qb: &Params, chart: [C; 4], x: &Vec8) -> Opt
     let one = C::new(1.0, 0.0);
     let mut y = *x;
     for (from, to) in [(q0, qa), (qa, qb), (qb, q0)] {
-        let end = track(&Homotopy::new(from, to, chart, one), &y, &opts);
+        let end = track(&Homotopy::new(from, to, one), &y, &opts);
         if end.failure.is_some() {
             return None;
         }
-        y = end.x;
+        y = to_chart(&end.x, &chart)?;
     }
     let p = polish(&system_of(q0, &chart), &y, 10);
     p.converged.then_some(p.x)
 }
 
+/// Monodromy from a given start problem with one known solution (see [`generate`]).
+pub fn generate_from(
+    seed: u64,
+    q0: Params,
+    x0: Vec8,
+    max_loops: usize,
+    extra_loops: usize,
+) -> Result<StartData, String> {
+    let mut rng = SplitMix(seed);
+    let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
+    let x0 = to_chart(&x0, &chart).ok_or("start solution at infinity of the chart")?;
+    let mut known = vec![x0];
+    let mut after = 0;
+    for _ in 0..max_loops {
+        let qa = random_params(&mut rng);
+        let qb = random_params(&mut rng);
+        let mut fresh = Vec::new();
+        for x in &known {
+            if let Some(y) = around(&q0, &qa, &qb, chart, x)
+                && !known.iter().chain(fresh.iter()).any(|k| distance(k, &y) < 1e-8)
+            {
+                fresh.push(y);
+            }
+        }
+        known.extend(fresh);
+        if known.len() > ROOT_COUNT {
+            return Err(format!("monodromy found {} solutions", known.len()));
+        }
+        if known.len() == ROOT_COUNT {
+            after += 1;
+            if after > extra_loops {
+                return Ok(StartData { params: q0, chart, solutions: known });
+            }
+        }
+    }
+    Err(format!("monodromy found {} of {ROOT_COUNT} solutions", known.len()))
+}
+
 /// Runs the monodromy of the module docs from `seed`: `extra_loops` loops after the 40th
 /// solution, at most `max_loops` in all. Fails with a message when the loops do not find
 /// exactly [`ROOT_COUNT`] solutions.
-pub fn generate(seed: u64, max_loops: usize, extra_loops: usize) -> Result<StartData, String> {
+pub fn generate(seed: u64, imag: f64, max_loops: usize, extra_loops: usize) -> Result<StartData, String> {
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
-    let (q0, x0) = random_problem_with_solution(&mut rng, &chart);
+    let (q0, x0) = random_problem_with_solution(&mut rng, &chart, imag);
     let mut known = vec![x0];
     let mut after = 0;
     for _ in 0..max_loops {

@@ -43,6 +43,28 @@ pub fn qmul<T: Ring>(a: &[T; 4], b: &[T; 4]) -> [T; 4] {
     ]
 }
 
+/// `a q` for the pure quaternion `a = (0, a1, a2, a3)`: `(-a.q, q0 a + a x q)`.
+#[inline(always)]
+pub fn pure_mul<T: Ring>(a: &[T; 3], q: &[T; 4]) -> [T; 4] {
+    [
+        -(a[0] * q[1] + a[1] * q[2] + a[2] * q[3]),
+        q[0] * a[0] + a[1] * q[3] - a[2] * q[2],
+        q[0] * a[1] + a[2] * q[1] - a[0] * q[3],
+        q[0] * a[2] + a[0] * q[2] - a[1] * q[1],
+    ]
+}
+
+/// `q b` for the pure quaternion `b = (0, b1, b2, b3)`: `(-q.b, q0 b + q x b)`.
+#[inline(always)]
+pub fn mul_pure<T: Ring>(q: &[T; 4], b: &[T; 3]) -> [T; 4] {
+    [
+        -(q[1] * b[0] + q[2] * b[1] + q[3] * b[2]),
+        q[0] * b[0] + q[2] * b[2] - q[3] * b[1],
+        q[0] * b[1] + q[3] * b[0] - q[1] * b[2],
+        q[0] * b[2] + q[1] * b[1] - q[2] * b[0],
+    ]
+}
+
 /// The conjugate `(x0, -x)`.
 pub fn conj<T: Ring>(x: &[T; 4]) -> [T; 4] {
     [x[0], -x[1], -x[2], -x[3]]
@@ -134,6 +156,15 @@ mod tests {
         let ayb = qmul(&qmul(&pure(a), &y), &pure(b));
         let form = dot4(&y, &apply(&s, &y));
         assert!((form - 2.0 * qmul(&ayb, &conj(&y))[0]).abs() < 1e-13);
+        // The pure products.
+        let q = [0.3, -0.7, 1.1, 0.4];
+        let x = pure_mul(&a, &q);
+        let y = qmul(&pure(a), &q);
+        let z = mul_pure(&q, &b);
+        let w = qmul(&q, &pure(b));
+        for i in 0..4 {
+            assert!((x[i] - y[i]).abs() < 1e-15 && (z[i] - w[i]).abs() < 1e-15);
+        }
         // The unit i: i i = -1, i j = k.
         let q = qmul(&[0.0, 1.0, 0.0, 0.0], &[0.0, 0.0, 1.0, 0.0]);
         assert_eq!(q, [0.0, 0.0, 0.0, 1.0]);

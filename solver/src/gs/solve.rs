@@ -113,28 +113,21 @@ impl Pool {
         }
     }
 
-    /// Tracks the 40 start solutions once with the randomness of `rng`; returns the polished
-    /// end points (tracking chart).
+    /// Tracks the 40 start solutions once with the randomness of `rng`; returns the end points
+    /// (projective representatives).
     fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> Vec<Vec8> {
         self.attempts += 1;
         let data = start::data();
-        let h: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
         let gamma = rng.unit_complex();
-        let hom = Homotopy::new(&data.params, &self.problem.params, h, gamma);
-        let target = system_of(&self.problem.params, &h);
+        let hom = Homotopy::new(&data.params, &self.problem.params, gamma);
         let mut ends = Vec::with_capacity(ROOT_COUNT);
-        for x in &data.solutions {
-            let Some(x0) = to_chart(x, &h) else {
-                self.failed_paths += 1;
-                continue;
-            };
-            let end = track(&hom, &x0, &opts.track);
+        for x0 in &data.solutions {
+            let end = track(&hom, x0, &opts.track);
             if end.failure.is_some() {
                 self.failed_paths += 1;
                 continue;
             }
-            let p = polish(&target, &end.x, POLISH_ITERATIONS);
-            ends.push(p.x);
+            ends.push(end.x);
         }
         ends
     }

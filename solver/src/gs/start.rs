@@ -89,7 +89,7 @@ mod tests {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(20_250_618u64);
-        let data = monodromy::generate(seed, 60, 3).expect("monodromy");
+        let data = monodromy::generate(seed, 1.0, 60, 3).expect("monodromy");
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/gs/start_data.rs");
         std::fs::write(path, monodromy::render(&data, seed)).expect("write start_data.rs");
     }

@@ -38,19 +38,25 @@ pub struct TrackOptions {
     pub predictor_target: f64,
     /// Largest accepted `|x|_inf` (a path beyond it heads for infinity).
     pub max_norm: f64,
+    /// Largest factor by which the step grows after an accepted step.
+    pub max_growth: f64,
+    /// Factor by which the step shrinks after a rejected step.
+    pub shrink: f64,
 }
 
 impl Default for TrackOptions {
     fn default() -> Self {
         Self {
             initial_step: 0.05,
-            max_step: 0.2,
+            max_step: 0.5,
             min_step: 1e-7,
             max_steps: 3000,
             corrector_iterations: 3,
-            corrector_tolerance: 1e-9,
-            predictor_target: 1e-5,
+            corrector_tolerance: 1e-6,
+            predictor_target: 1e-3,
             max_norm: 1e8,
+            max_growth: 2.0,
+            shrink: 0.5,
         }
     }
 }
@@ -85,13 +91,18 @@ pub struct PathEnd {
     pub s: f64,
     /// Accepted plus rejected steps.
     pub steps: usize,
+    /// Evaluations of `H`, `H_x` (and `H_s`) with an LU factorisation each.
+    pub evals: usize,
+    /// Rejected steps.
+    pub rejected: usize,
     /// `None` when the path reached `s = 1`.
     pub failure: Option<PathFailure>,
 }
 
 /// `dx/ds = -H_x^{-1} H_s` at `(x, s)`; `None` if `H_x` is singular.
-fn velocity(hom: &Homotopy, x: &Vec8, s: f64) -> Option<Vec8> {
-    let v = hom.eval(x, s);
+fn velocity(hom: &Homotopy, x: &Vec8, s: f64, chart: &[C; 4], evals: &mut usize) -> Option<Vec8> {
+    *evals += 1;
+    let v = hom.eval(x, s, chart);
     let lu = Lu::factor(&v.hx)?;
     Some(lu.solve(&v.hs).map(|z| -z))
 }
@@ -100,88 +111,164 @@ fn axpy(x: &Vec8, h: f64, k: &Vec8) -> Vec8 {
     core::array::from_fn(|i| x[i] + k[i] * h)
 }
 
-/// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`.
-fn predict(hom: &Homotopy, x: &Vec8, s: f64, h: f64, k1: &Vec8) -> Option<Vec8> {
-    let k2 = velocity(hom, &axpy(x, 0.5 * h, k1), s + 0.5 * h)?;
-    let k3 = velocity(hom, &axpy(x, 0.5 * h, &k2), s + 0.5 * h)?;
-    let k4 = velocity(hom, &axpy(x, h, &k3), s + h)?;
-    Some(core::array::from_fn(|i| {
-        x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0)
-    }))
+/// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`: the predicted
+/// point and the factorisation of `H_x` at the last stage `(x + h k3, s + h)`, which the
+/// corrector reuses for its first (chord) iteration.
+fn predict(
+    hom: &Homotopy,
+    x: &Vec8,
+    s: f64,
+    h: f64,
+    k1: &Vec8,
+    chart: &[C; 4],
+    evals: &mut usize,
+) -> Option<(Vec8, Lu<DIM>)> {
+    let k2 = velocity(hom, &axpy(x, 0.5 * h, k1), s + 0.5 * h, chart, evals)?;
+    let k3 = velocity(hom, &axpy(x, 0.5 * h, &k2), s + 0.5 * h, chart, evals)?;
+    *evals += 1;
+    let v4 = hom.eval(&axpy(x, h, &k3), s + h, chart);
+    let lu4 = Lu::factor(&v4.hx)?;
+    let k4 = lu4.solve(&v4.hs).map(|z| -z);
+    let p = core::array::from_fn(|i| x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0));
+    Some((p, lu4))
 }
 
-/// Chord corrector at `s` from `x`: the corrected point and the size of the first correction
-/// (relative), or `None` when it does not converge.
-fn correct(hom: &Homotopy, x: &Vec8, s: f64, opts: &TrackOptions) -> Option<(Vec8, f64)> {
-    let v = hom.eval(x, s);
-    let lu = Lu::factor(&v.hx)?;
-    let sys = hom.system_at(s);
+/// A converged corrector run.
+struct Corrected {
+    /// The corrected point.
+    y: Vec8,
+    /// Size of the first correction (relative): the predictor's error.
+    first: f64,
+    /// The velocity `dx/ds` from the last Jacobian evaluated (at the last-but-one iterate),
+    /// reused as the next step's first Runge-Kutta stage.
+    velocity: Vec8,
+}
+
+/// Corrector at `s` from the prediction `x`: a first chord iteration with the factorisation
+/// `lu0` of a nearby Jacobian at the same `s`, then Newton iterations. With
+/// `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon as
+/// `theta > 1/2` (not in the quadratic basin of a solution) and converges when the estimated
+/// remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. At least one Newton
+/// iteration is made, so that the returned velocity comes from a Jacobian near the point.
+fn correct(
+    hom: &Homotopy,
+    x: &Vec8,
+    s: f64,
+    chart: &[C; 4],
+    lu0: &Lu<DIM>,
+    opts: &TrackOptions,
+    evals: &mut usize,
+) -> Option<Corrected> {
     let mut y = *x;
-    let mut f = v.h;
-    let mut first = None;
+    let d = lu0.solve(&hom.residual(&y, s, chart));
+    for i in 0..DIM {
+        y[i] -= d[i];
+    }
+    let first = norm_inf(&d) / (1.0 + norm_inf(&y));
+    if !first.is_finite() {
+        return None;
+    }
+    let mut last = first;
     for _ in 0..opts.corrector_iterations {
-        let d = lu.solve(&f);
+        *evals += 1;
+        let v = hom.eval(&y, s, chart);
+        let lu = Lu::factor(&v.hx)?;
+        let d = lu.solve(&v.h);
         for i in 0..DIM {
             y[i] -= d[i];
         }
-        let scale = 1.0 + norm_inf(&y);
-        let rel = norm_inf(&d) / scale;
+        let rel = norm_inf(&d) / (1.0 + norm_inf(&y));
         if !rel.is_finite() {
             return None;
         }
-        let d1 = *first.get_or_insert(rel);
-        if rel <= opts.corrector_tolerance {
-            return Some((y, d1));
+        let theta = rel / last;
+        if theta > 0.5 {
+            return None;
         }
-        f = sys.eval(&y);
+        last = rel;
+        if rel <= opts.corrector_tolerance || rel * theta / (1.0 - theta) <= opts.corrector_tolerance {
+            let velocity = lu.solve(&v.hs).map(|z| -z);
+            return Some(Corrected { y, first, velocity });
+        }
     }
     None
 }
 
-/// Tracks the path of `H(x, s) = 0` from `x0` at `s = 0` to `s = 1` and polishes the end point
-/// on the target system (see the [module docs](self)).
+/// The unit-size representative of `x` (`|e| = 1`, Hermitian norm), the chart `h = conj(e)`
+/// of its tangent patch (`h.e = 1`) and the scale factor applied.
+fn renormalise(x: &Vec8) -> Option<(Vec8, [C; 4], f64)> {
+    let n = (0..4).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
+    if !(n > 0.0 && n.is_finite()) {
+        return None;
+    }
+    let y = x.map(|v| v / n);
+    Some((y, [y[0].conj(), y[1].conj(), y[2].conj(), y[3].conj()], 1.0 / n))
+}
+
+/// The velocity `v` of a path at `x` expressed in the chart `h.e = 1`: the component along `x`
+/// (a change of representative) is removed so that `h.e` stays 1 to first order,
+/// `v - (h.v_e) x` (`h.x_e = 1`).
+fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &[C; 4]) -> Vec8 {
+    let t = chart[0] * v[0] + chart[1] * v[1] + chart[2] * v[2] + chart[3] * v[3];
+    core::array::from_fn(|i| v[i] - x[i] * t)
+}
+
+/// Tracks the path of `H(x, s) = 0` from `x0` at `s = 0` to `s = 1` (see the
+/// [module docs](self)). The affine chart follows the path: after every accepted step the
+/// point is rescaled to `|e| = 1` and the chart is its tangent patch `conj(e).e = 1`, so the
+/// representative stays of unit size (projective tracking); the corrector's velocity,
+/// re-expressed in the new chart, is the next step's first Runge-Kutta stage. The end point is
+/// returned in its last chart (any representative of the projective solution).
 pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
-    let mut x = *x0;
-    let mut s = 0.0f64;
-    let mut h = opts.initial_step;
-    let mut steps = 0usize;
-    let mut k1: Option<Vec8> = None;
-    let fail = |x: Vec8, s: f64, steps: usize, why: PathFailure| PathEnd {
+    let mut evals = 0usize;
+    let mut rejected = 0usize;
+    let fail = |x: Vec8, s: f64, steps: usize, evals: usize, why: PathFailure| PathEnd {
         x,
         s,
         steps,
+        evals,
+        rejected: 0,
         failure: Some(why),
     };
+    let Some((mut x, mut chart, _)) = renormalise(x0) else {
+        return fail(*x0, 0.0, 0, 0, PathFailure::Diverged);
+    };
+    let Some(mut k1) = velocity(hom, &x, 0.0, &chart, &mut evals) else {
+        return fail(x, 0.0, 0, evals, PathFailure::StepTooSmall);
+    };
+    let mut s = 0.0f64;
+    let mut h = opts.initial_step;
+    let mut steps = 0usize;
     while s < 1.0 {
         if steps >= opts.max_steps {
-            return fail(x, s, steps, PathFailure::TooManySteps);
+            return fail(x, s, steps, evals, PathFailure::TooManySteps);
         }
         steps += 1;
         let step = h.min(1.0 - s);
         let s1 = if step >= 1.0 - s { 1.0 } else { s + step };
-        let kk = match k1 {
-            Some(k) => k,
-            None => match velocity(hom, &x, s) {
-                Some(k) => *k1.insert(k),
-                None => return fail(x, s, steps, PathFailure::StepTooSmall),
-            },
-        };
-        let accepted = predict(hom, &x, s, s1 - s, &kk).and_then(|p| correct(hom, &p, s1, opts));
+        let accepted = predict(hom, &x, s, s1 - s, &k1, &chart, &mut evals)
+            .and_then(|(p, lu)| correct(hom, &p, s1, &chart, &lu, opts, &mut evals));
         match accepted {
-            Some((y, d1)) => {
-                if norm_inf(&y) > opts.max_norm {
-                    return fail(y, s1, steps, PathFailure::Diverged);
+            Some(c) => {
+                let Some((yn, ch, scale)) = renormalise(&c.y) else {
+                    return fail(c.y, s1, steps, evals, PathFailure::Diverged);
+                };
+                // With |e| = 1, a large |g| means a pose heading for infinity.
+                if norm_inf(&yn) > opts.max_norm {
+                    return fail(c.y, s1, steps, evals, PathFailure::Diverged);
                 }
-                x = y;
+                x = yn;
+                chart = ch;
                 s = s1;
-                k1 = None;
-                let ratio = (opts.predictor_target / d1.max(1e-300)).powf(0.2);
-                h = (step * (0.9 * ratio).clamp(0.5, 2.0)).min(opts.max_step);
+                k1 = tangent_in_chart(&c.velocity.map(|v| v * scale), &x, &chart);
+                let ratio = (opts.predictor_target / c.first.max(1e-300)).powf(0.2);
+                h = (step * (0.9 * ratio).clamp(0.5, opts.max_growth)).min(opts.max_step);
             }
             None => {
-                h = 0.5 * step;
+                rejected += 1;
+                h = opts.shrink * step;
                 if h < opts.min_step {
-                    return fail(x, s, steps, PathFailure::StepTooSmall);
+                    return fail(x, s, steps, evals, PathFailure::StepTooSmall);
                 }
             }
         }
@@ -190,6 +277,8 @@ pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
         x,
         s: 1.0,
         steps,
+        evals,
+        rejected,
         failure: None,
     }
 }
