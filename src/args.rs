@@ -38,6 +38,9 @@ impl Common {
 pub enum Command {
     /// Hidden-robot forward geometry: all 8 assembly modes for three observed leg directions.
     Fk(crate::commands::fk::FkArgs),
+    /// GS platform forward geometry: all 40 assembly modes for six leg lengths, proved complete
+    /// with --certify; --compare sets them beside the hidden robots' modes.
+    Gsfk(crate::commands::gsfk::GsfkArgs),
     /// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
     Accuracy(crate::commands::accuracy::AccuracyArgs),
     /// Accuracy map over an (x, y) grid at fixed z and orientation (Fig. 4), CSV and PNG.

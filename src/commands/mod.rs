@@ -3,6 +3,7 @@
 pub mod accuracy;
 pub mod demo;
 pub mod fk;
+pub mod gsfk;
 pub mod map;
 pub mod select;
 pub mod simulate;
@@ -15,6 +16,7 @@ use anyhow::Result;
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Fk(a) => fk::run(&a),
+        Command::Gsfk(a) => gsfk::run(&a),
         Command::Accuracy(a) => accuracy::run(&a),
         Command::Map(a) => map::run(&a),
         Command::Track(a) => track::run(&a),

@@ -45,7 +45,12 @@ pub struct DenseQuadrics<T> {
 /// `c (e.e) + 4 (g.g) + g^T K e + e^T S e`: `Q[e_j][e_j] = c + S_jj`,
 /// `Q[e_j][e_k] = S_jk + S_kj` (`j < k`), `Q[g_j][g_j] = 4`, `Q[e_k][g_j] = K_jk`,
 /// `Q[e_k][g_k] = 1` in the Study row.
-pub fn dense_quadrics<T>(legs: &[LegQuadric<T>; 6], chart: &[T; 4], zero: T, one: T) -> DenseQuadrics<T>
+pub fn dense_quadrics<T>(
+    legs: &[LegQuadric<T>; 6],
+    chart: &[T; 4],
+    zero: T,
+    one: T,
+) -> DenseQuadrics<T>
 where
     T: super::quat::Ring,
 {
@@ -110,12 +115,31 @@ fn to_iv(v: Option<MidRad>) -> Interval {
 impl IntervalStudySystem {
     /// The system of the interval leg quadrics in the real chart `r.e = 1`.
     pub fn new(legs: &[LegQuadric<Interval>; 6], chart: &[f64; 4]) -> Self {
-        let dense = dense_quadrics(
+        Self::with_g_scale(legs, chart, 1.0)
+    }
+
+    /// The system in the unknowns `(e, g')` with `g = sigma g'` for a power of two `sigma`
+    /// (exact scaling of the coefficients: a coefficient of a monomial of degree `k` in `g` is
+    /// multiplied by `sigma^k`). Solutions far from the origin in `g` (poses far away) are
+    /// better conditioned in these unknowns.
+    pub fn with_g_scale(legs: &[LegQuadric<Interval>; 6], chart: &[f64; 4], sigma: f64) -> Self {
+        let mut dense = dense_quadrics(
             legs,
             &chart.map(Interval::point),
             Interval::ZERO,
             Interval::ONE,
         );
+        if sigma != 1.0 {
+            let w = |j: usize| if j >= 4 { sigma } else { 1.0 };
+            for i in 0..DIM {
+                for j in 0..DIM {
+                    dense.lin[i][j] = dense.lin[i][j].scale(w(j));
+                    for k in j..DIM {
+                        dense.quad[i][j][k] = dense.quad[i][j][k].scale(w(j) * w(k));
+                    }
+                }
+            }
+        }
         let zero = MidRad::point(0.0);
         let mut terms = [[(zero, 0u8, 0u8); TERMS]; DIM];
         let mut d = [[[zero; DIM]; DIM]; DIM];
@@ -340,9 +364,8 @@ mod tests {
         }
         // A box around x encloses f and f' at points inside it.
         let r = 1e-3;
-        let b: CIVector<DIM> = x.map(|v| {
-            ComplexInterval::new(Interval::mid_rad(v.re, r), Interval::mid_rad(v.im, r))
-        });
+        let b: CIVector<DIM> =
+            x.map(|v| ComplexInterval::new(Interval::mid_rad(v.re, r), Interval::mid_rad(v.im, r)));
         let fb = sys.eval(&b);
         let jb = sys.jacobian(&b);
         let y: [C; DIM] = core::array::from_fn(|k| x[k] + C::new(0.7 * r, -0.4 * r));

@@ -78,7 +78,9 @@ pub fn compare_at_pose(robot: &Robot, pose: &Pose, options: &GsOptions) -> GsRes
     let l = platform.scale();
     let mut triples = Vec::new();
     for set in LegSet::all_of_size(3)? {
-        let Some(legs) = set.as_triple() else { continue };
+        let Some(legs) = set.as_triple() else {
+            continue;
+        };
         let fk = hidden::solve_at_pose(robot, legs, pose)?;
         let modes = fk
             .solutions
@@ -86,10 +88,14 @@ pub fn compare_at_pose(robot: &Robot, pose: &Pose, options: &GsOptions) -> GsRes
             .filter_map(|s| s.pose.map(|p| (p, s.physical)))
             .map(|(p, physical)| {
                 let q = platform.lengths(&p);
-                let diff = (0..6).map(|n| (q[n] - lengths[n]).abs()).fold(0.0, f64::max);
+                let diff = (0..6)
+                    .map(|n| (q[n] - lengths[n]).abs())
+                    .fold(0.0, f64::max);
                 let is_gs_mode = diff <= LENGTH_MATCH * l;
                 let gs_mode = if is_gs_mode {
-                    gs.nearest_to(&p, l).filter(|(_, d)| *d <= 1e-6 * l).map(|(i, _)| i)
+                    gs.nearest_to(&p, l)
+                        .filter(|(_, d)| *d <= 1e-6 * l)
+                        .map(|(i, _)| i)
                 } else {
                     None
                 };

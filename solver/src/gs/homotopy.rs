@@ -246,7 +246,8 @@ mod tests {
         core::array::from_fn(|n| {
             let t = seed + n as f64;
             LegParams {
-                a: [0.3 * t.sin(), 0.2 * t.cos(), 0.1 * (2.0 * t).sin()].map(|v| C::new(v, 0.1 * v)),
+                a: [0.3 * t.sin(), 0.2 * t.cos(), 0.1 * (2.0 * t).sin()]
+                    .map(|v| C::new(v, 0.1 * v)),
                 b: [0.1 * t.cos(), -0.25 * t.sin(), 0.05].map(|v| C::new(v, -0.2 * v)),
                 c: C::new(0.1 * t, 0.05),
             }
@@ -257,7 +258,12 @@ mod tests {
     fn ends_are_the_two_problems_and_hs_matches_differences() {
         let p0 = params(0.3);
         let p1 = params(1.7);
-        let chart = [C::new(0.5, 0.1), C::new(0.2, -0.3), C::new(-0.1, 0.2), C::new(0.3, 0.0)];
+        let chart = [
+            C::new(0.5, 0.1),
+            C::new(0.2, -0.3),
+            C::new(-0.1, 0.2),
+            C::new(0.3, 0.0),
+        ];
         let hom = Homotopy::new(&p0, &p1, C::new(0.6, 0.8));
         let x: Vec8 = core::array::from_fn(|k| C::new(0.2 * k as f64 - 0.5, 0.1 - 0.03 * k as f64));
         let f0 = system_of(&p0, &chart).eval(&x);
@@ -274,7 +280,10 @@ mod tests {
         let vp = hom.eval(&x, s + d, &chart);
         for i in 0..8 {
             let fd = (vp.h[i] - v.h[i]) / d;
-            assert!((fd - v.hs[i]).norm() < 1e-5 * (1.0 + v.hs[i].norm()), "H_s[{i}]");
+            assert!(
+                (fd - v.hs[i]).norm() < 1e-5 * (1.0 + v.hs[i].norm()),
+                "H_s[{i}]"
+            );
         }
         // The Jacobian matches finite differences; the residual is H.
         let r = hom.residual(&x, s, &chart);
@@ -285,7 +294,10 @@ mod tests {
             for i in 0..8 {
                 assert!((r[i] - v.h[i]).norm() < 1e-15);
                 let fd = (hp[i] - v.h[i]) / d;
-                assert!((fd - v.hx[i][k]).norm() < 1e-5 * (1.0 + fd.norm()), "H_x[{i}][{k}]");
+                assert!(
+                    (fd - v.hx[i][k]).norm() < 1e-5 * (1.0 + fd.norm()),
+                    "H_x[{i}][{k}]"
+                );
             }
         }
     }

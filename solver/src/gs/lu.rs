@@ -84,7 +84,8 @@ impl<const N: usize> Lu<N> {
 
 /// The maximum modulus of a vector's entries.
 pub fn norm_inf<const N: usize>(v: &[C; N]) -> f64 {
-    v.iter().fold(0.0f64, |m, z| m.max(z.re.abs().max(z.im.abs())))
+    v.iter()
+        .fold(0.0f64, |m, z| m.max(z.re.abs().max(z.im.abs())))
 }
 
 #[cfg(test)]

@@ -58,6 +58,7 @@
 //! assert!(d < 1e-9);
 //! ```
 
+pub mod batch;
 pub mod certified;
 pub mod compare;
 pub mod error;
@@ -160,6 +161,11 @@ pub struct GsFk {
     pub attempts: usize,
     /// Paths that failed, over all runs.
     pub failed_paths: usize,
+    /// Paths of the last run that ended at infinity (no pose; see [`solve::AT_INFINITY`]). A
+    /// special geometry (e.g. the DeltaLab robot: planar base and platform with three-fold
+    /// symmetry) has fewer than 40 finite solutions; its set cannot be proved complete by the
+    /// root count.
+    pub at_infinity: usize,
 }
 
 impl GsFk {
@@ -179,7 +185,10 @@ impl GsFk {
         self.solutions
             .iter()
             .enumerate()
-            .filter_map(|(i, s)| s.pose.map(|p| (i, p.distance_to(pose) + l * p.angle_to(pose))))
+            .filter_map(|(i, s)| {
+                s.pose
+                    .map(|p| (i, p.distance_to(pose) + l * p.angle_to(pose)))
+            })
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 }
@@ -198,6 +207,7 @@ pub fn solve(platform: &GsPlatform, lengths: &[f64; 6], options: &GsOptions) -> 
             singular: Some(reason),
             attempts: 0,
             failed_paths: 0,
+            at_infinity: 0,
         });
     }
     let mut pool = solve::Pool::new(Problem::new(platform, &lengths));
@@ -209,6 +219,7 @@ pub fn solve(platform: &GsPlatform, lengths: &[f64; 6], options: &GsOptions) -> 
         singular: None,
         attempts: pool.attempts,
         failed_paths: pool.failed_paths,
+        at_infinity: pool.at_infinity,
     })
 }
 

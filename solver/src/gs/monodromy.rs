@@ -34,7 +34,11 @@ pub struct StartData {
 
 /// A random complex problem (leg points complex Gaussian of modulus about 0.7, constants about 1)
 /// with one known solution in the chart.
-pub fn random_problem_with_solution(rng: &mut SplitMix, chart: &[C; 4], imag: f64) -> (Params, Vec8) {
+pub fn random_problem_with_solution(
+    rng: &mut SplitMix,
+    chart: &[C; 4],
+    imag: f64,
+) -> (Params, Vec8) {
     let mut z = |s: f64| {
         let v = rng.complex_gaussian();
         C::new(v.re, imag * v.im) * s
@@ -103,7 +107,10 @@ pub fn generate_from(
         let mut fresh = Vec::new();
         for x in &known {
             if let Some(y) = around(&q0, &qa, &qb, chart, x)
-                && !known.iter().chain(fresh.iter()).any(|k| distance(k, &y) < 1e-8)
+                && !known
+                    .iter()
+                    .chain(fresh.iter())
+                    .any(|k| distance(k, &y) < 1e-8)
             {
                 fresh.push(y);
             }
@@ -115,17 +122,29 @@ pub fn generate_from(
         if known.len() == ROOT_COUNT {
             after += 1;
             if after > extra_loops {
-                return Ok(StartData { params: q0, chart, solutions: known });
+                return Ok(StartData {
+                    params: q0,
+                    chart,
+                    solutions: known,
+                });
             }
         }
     }
-    Err(format!("monodromy found {} of {ROOT_COUNT} solutions", known.len()))
+    Err(format!(
+        "monodromy found {} of {ROOT_COUNT} solutions",
+        known.len()
+    ))
 }
 
 /// Runs the monodromy of the module docs from `seed`: `extra_loops` loops after the 40th
 /// solution, at most `max_loops` in all. Fails with a message when the loops do not find
 /// exactly [`ROOT_COUNT`] solutions.
-pub fn generate(seed: u64, imag: f64, max_loops: usize, extra_loops: usize) -> Result<StartData, String> {
+pub fn generate(
+    seed: u64,
+    imag: f64,
+    max_loops: usize,
+    extra_loops: usize,
+) -> Result<StartData, String> {
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
     let (q0, x0) = random_problem_with_solution(&mut rng, &chart, imag);
@@ -137,7 +156,10 @@ pub fn generate(seed: u64, imag: f64, max_loops: usize, extra_loops: usize) -> R
         let mut fresh = Vec::new();
         for x in &known {
             if let Some(y) = around(&q0, &qa, &qb, chart, x)
-                && !known.iter().chain(fresh.iter()).any(|k| distance(k, &y) < 1e-8)
+                && !known
+                    .iter()
+                    .chain(fresh.iter())
+                    .any(|k| distance(k, &y) < 1e-8)
             {
                 fresh.push(y);
             }
@@ -187,18 +209,20 @@ pub fn render(data: &StartData, seed: u64) -> String {
     s += "/// Leg parameters `a` (3), `b` (3), `c` of the start problem, `[re, im]`.\n";
     s += "pub const PARAMS: [[[f64; 2]; 7]; 6] = [\n";
     for p in &data.params {
-        let vals: Vec<String> = p
-            .a
-            .iter()
-            .chain(p.b.iter())
-            .chain(std::iter::once(&p.c))
-            .map(c_lit)
-            .collect();
+        let vals: Vec<String> =
+            p.a.iter()
+                .chain(p.b.iter())
+                .chain(std::iter::once(&p.c))
+                .map(c_lit)
+                .collect();
         s += &format!("    [{}],\n", vals.join(", "));
     }
     s += "];\n\n";
     s += "/// The 40 solutions `(e0..e3, g0..g3)` in the chart, `[re, im]`.\n";
-    s += &format!("pub const SOLUTIONS: [[[f64; 2]; 8]; {}] = [\n", data.solutions.len());
+    s += &format!(
+        "pub const SOLUTIONS: [[[f64; 2]; 8]; {}] = [\n",
+        data.solutions.len()
+    );
     for x in &data.solutions {
         let vals: Vec<String> = x.iter().map(c_lit).collect();
         s += &format!("    [{}],\n", vals.join(", "));

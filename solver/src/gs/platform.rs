@@ -53,12 +53,15 @@ impl GsPlatform {
             )));
         }
         let tol = COINCIDENCE * l;
-        let spread = |pts: &[Vector3<f64>; 6]| pts.iter().map(|p| (p - pts[0]).norm()).fold(0.0, f64::max);
+        let spread =
+            |pts: &[Vector3<f64>; 6]| pts.iter().map(|p| (p - pts[0]).norm()).fold(0.0, f64::max);
         if spread(&base) <= tol {
             return Err(GsError::InvalidRobot("all six base points coincide".into()));
         }
         if spread(&platform) <= tol {
-            return Err(GsError::InvalidRobot("all six platform points coincide".into()));
+            return Err(GsError::InvalidRobot(
+                "all six platform points coincide".into(),
+            ));
         }
         for i in 0..6 {
             for j in i + 1..6 {
@@ -102,22 +105,22 @@ impl GsPlatform {
         ];
         if forms.iter().filter(|f| **f).count() != 1 {
             return Err(GsError::InvalidRobot(
-                "robot file needs exactly one of `legs`, `[symmetric]`, `base` + `platform`"
-                    .into(),
+                "robot file needs exactly one of `legs`, `[symmetric]`, `base` + `platform`".into(),
             ));
         }
         if let Some(params) = &file.symmetric {
             return Ok(Self::from_robot(&Robot::symmetric(params, range)?));
         }
-        let (base, platform): (Vec<[f64; 3]>, Vec<[f64; 3]>) = match (&file.legs, &file.base, &file.platform) {
-            (Some(legs), _, _) => legs.iter().map(|l| (l.base, l.platform)).unzip(),
-            (None, Some(b), Some(p)) => (b.clone(), p.clone()),
-            _ => {
-                return Err(GsError::InvalidRobot(
-                    "robot file gives `base` without `platform` or the reverse".into(),
-                ));
-            }
-        };
+        let (base, platform): (Vec<[f64; 3]>, Vec<[f64; 3]>) =
+            match (&file.legs, &file.base, &file.platform) {
+                (Some(legs), _, _) => legs.iter().map(|l| (l.base, l.platform)).unzip(),
+                (None, Some(b), Some(p)) => (b.clone(), p.clone()),
+                _ => {
+                    return Err(GsError::InvalidRobot(
+                        "robot file gives `base` without `platform` or the reverse".into(),
+                    ));
+                }
+            };
         if base.len() != 6 || platform.len() != 6 {
             return Err(GsError::InvalidRobot(format!(
                 "a Gough-Stewart platform has 6 legs, got {} base and {} platform points",
@@ -125,7 +128,8 @@ impl GsPlatform {
                 platform.len()
             )));
         }
-        let arr = |v: &[[f64; 3]]| -> [Vector3<f64>; 6] { core::array::from_fn(|i| Vector3::from(v[i])) };
+        let arr =
+            |v: &[[f64; 3]]| -> [Vector3<f64>; 6] { core::array::from_fn(|i| Vector3::from(v[i])) };
         let mut p = Self::new(arr(&base), arr(&platform))?;
         if let Some((lo, hi)) = range {
             if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo < hi) {
@@ -160,8 +164,9 @@ impl GsPlatform {
             return Ok(Self::deltalab());
         }
         let path = Path::new(spec);
-        let cannot =
-            |e: std::io::Error| GsError::InvalidRobot(format!("cannot read robot file {spec}: {e}"));
+        let cannot = |e: std::io::Error| {
+            GsError::InvalidRobot(format!("cannot read robot file {spec}: {e}"))
+        };
         let mut text = String::new();
         std::fs::File::open(path)
             .map_err(cannot)?
@@ -217,17 +222,29 @@ impl GsPlatform {
 /// Validates six leg lengths: finite and positive.
 pub fn check_lengths(lengths: &[f64]) -> GsResult<[f64; 6]> {
     let arr: [f64; 6] = lengths.try_into().map_err(|_| {
-        GsError::InvalidLengths(format!("a Gough-Stewart platform has 6 legs, got {} lengths", lengths.len()))
+        GsError::InvalidLengths(format!(
+            "a Gough-Stewart platform has 6 legs, got {} lengths",
+            lengths.len()
+        ))
     })?;
     for (n, l) in arr.iter().enumerate() {
         if !l.is_finite() {
-            return Err(GsError::InvalidLengths(format!("length of leg {} is not finite ({l})", n + 1)));
+            return Err(GsError::InvalidLengths(format!(
+                "length of leg {} is not finite ({l})",
+                n + 1
+            )));
         }
         if *l <= 0.0 {
-            return Err(GsError::InvalidLengths(format!("length of leg {} must be positive, got {l}", n + 1)));
+            return Err(GsError::InvalidLengths(format!(
+                "length of leg {} must be positive, got {l}",
+                n + 1
+            )));
         }
         if *l > 1e7 {
-            return Err(GsError::InvalidLengths(format!("length of leg {} is out of range ({l:e} m)", n + 1)));
+            return Err(GsError::InvalidLengths(format!(
+                "length of leg {} is out of range ({l:e} m)",
+                n + 1
+            )));
         }
     }
     Ok(arr)
@@ -248,11 +265,21 @@ mod tests {
         let mut badb = b;
         badb[3] = badb[0];
         assert!(GsPlatform::new(b, bad).is_ok());
-        assert!(GsPlatform::new(badb, bad).unwrap_err().to_string().contains("legs 1 and 4"));
+        assert!(
+            GsPlatform::new(badb, bad)
+                .unwrap_err()
+                .to_string()
+                .contains("legs 1 and 4")
+        );
         assert!(GsPlatform::new([b[0]; 6], p).is_err());
         let mut nan = b;
         nan[2].x = f64::NAN;
-        assert!(GsPlatform::new(nan, p).unwrap_err().to_string().contains("leg 3"));
+        assert!(
+            GsPlatform::new(nan, p)
+                .unwrap_err()
+                .to_string()
+                .contains("leg 3")
+        );
         assert!(check_lengths(&[0.4; 5]).is_err());
         assert!(check_lengths(&[0.4; 7]).is_err());
         assert!(check_lengths(&[0.4, 0.4, -1.0, 0.4, 0.4, 0.4]).is_err());

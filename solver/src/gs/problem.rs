@@ -13,7 +13,9 @@
 use super::homotopy::{LegParams, Params};
 use super::platform::GsPlatform;
 use super::quat::dot4;
-use super::study::{C, LegQuadric, Vec8, leg_constant, pose_from_study, split, study_from_pose, to_complex};
+use super::study::{
+    C, LegQuadric, Vec8, leg_constant, pose_from_study, split, study_from_pose, to_complex,
+};
 use crate::pose::Pose;
 use legsight_certify::Interval;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -88,7 +90,10 @@ impl Problem {
             return None;
         }
         let q = UnitQuaternion::from_quaternion(Quaternion::new(e[0], e[1], e[2], e[3]));
-        let (_, p) = pose_from_study(&split(x).0.map(|v| C::new(v.re, 0.0)), &split(x).1.map(|v| C::new(v.re, 0.0)))?;
+        let (_, p) = pose_from_study(
+            &split(x).0.map(|v| C::new(v.re, 0.0)),
+            &split(x).1.map(|v| C::new(v.re, 0.0)),
+        )?;
         let pn = Vector3::new(p[0].re, p[1].re, p[2].re);
         let position = pn * self.scale + self.base_shift - (q * self.platform_shift);
         Some(Pose::new(position, q))
@@ -107,7 +112,8 @@ impl Problem {
 
     /// The normalised Study point `(q, p' q / 2)` of a robot pose (unit `e`).
     pub fn study_of(&self, pose: &Pose) -> Vec8 {
-        let pn = (pose.position + pose.orientation * self.platform_shift - self.base_shift) / self.scale;
+        let pn =
+            (pose.position + pose.orientation * self.platform_shift - self.base_shift) / self.scale;
         let q = pose.orientation.quaternion();
         let (e, g) = study_from_pose(&[pn.x, pn.y, pn.z], &[q.w, q.i, q.j, q.k]);
         to_complex(&e, &g)
@@ -118,5 +124,9 @@ impl Problem {
 pub fn chart_quality(x: &Vec8, chart: &[C; 4]) -> f64 {
     let (e, _) = split(x);
     let n = e.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-    if n > 0.0 { dot4(chart, &e).norm() / n } else { 0.0 }
+    if n > 0.0 {
+        dot4(chart, &e).norm() / n
+    } else {
+        0.0
+    }
 }

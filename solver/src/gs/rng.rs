@@ -49,7 +49,10 @@ mod tests {
         assert_eq!(a.next_u64(), b.next_u64());
         let mean: f64 = (0..10_000).map(|_| a.uniform()).sum::<f64>() / 10_000.0;
         assert!((mean - 0.5).abs() < 0.02);
-        let var: f64 = (0..10_000).map(|_| a.complex_gaussian().norm_sqr()).sum::<f64>() / 10_000.0;
+        let var: f64 = (0..10_000)
+            .map(|_| a.complex_gaussian().norm_sqr())
+            .sum::<f64>()
+            / 10_000.0;
         assert!((var - 1.0).abs() < 0.05);
     }
 }

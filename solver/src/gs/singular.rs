@@ -13,7 +13,7 @@
 
 use super::platform::GsPlatform;
 use super::rng::SplitMix;
-use nalgebra::{Matrix6, UnitQuaternion, Quaternion, Vector3};
+use nalgebra::{Matrix6, Quaternion, UnitQuaternion, Vector3};
 
 /// Number of pseudo-random poses probed.
 pub const PROBE_POSES: usize = 8;
@@ -23,7 +23,12 @@ pub const SINGULAR_RCOND: f64 = 1e-9;
 
 /// The reciprocal condition number `sigma_min / sigma_max` of the row-normalised Plucker
 /// matrix of the legs at the normalised pose `(q, p)` (platform points `b_n`, base `a_n`).
-fn plucker_rcond(a: &[Vector3<f64>; 6], b: &[Vector3<f64>; 6], q: &UnitQuaternion<f64>, p: &Vector3<f64>) -> f64 {
+fn plucker_rcond(
+    a: &[Vector3<f64>; 6],
+    b: &[Vector3<f64>; 6],
+    q: &UnitQuaternion<f64>,
+    p: &Vector3<f64>,
+) -> f64 {
     let mut m = Matrix6::zeros();
     for n in 0..6 {
         let bb = q * b[n] + p;
@@ -46,7 +51,10 @@ fn plucker_rcond(a: &[Vector3<f64>; 6], b: &[Vector3<f64>; 6], q: &UnitQuaternio
 /// The largest reciprocal condition number of the leg lines over the probe poses.
 pub fn best_rcond(platform: &GsPlatform) -> f64 {
     let ca = (0..6).map(|n| platform.base_point(n)).sum::<Vector3<f64>>() / 6.0;
-    let cb = (0..6).map(|n| platform.platform_point(n)).sum::<Vector3<f64>>() / 6.0;
+    let cb = (0..6)
+        .map(|n| platform.platform_point(n))
+        .sum::<Vector3<f64>>()
+        / 6.0;
     let l = platform.scale().max(f64::MIN_POSITIVE);
     let a: [Vector3<f64>; 6] = core::array::from_fn(|n| (platform.base_point(n) - ca) / l);
     let b: [Vector3<f64>; 6] = core::array::from_fn(|n| (platform.platform_point(n) - cb) / l);
@@ -55,7 +63,11 @@ pub fn best_rcond(platform: &GsPlatform) -> f64 {
     for _ in 0..PROBE_POSES {
         let g: [f64; 4] = core::array::from_fn(|_| rng.complex_gaussian().re);
         let q = UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3] + 1e-3));
-        let p = Vector3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, 0.5 + rng.uniform());
+        let p = Vector3::new(
+            rng.uniform() - 0.5,
+            rng.uniform() - 0.5,
+            0.5 + rng.uniform(),
+        );
         best = best.max(plucker_rcond(&a, &b, &q, &p));
     }
     best
@@ -101,7 +113,11 @@ mod tests {
         assert!(architectural_singularity(&GsPlatform::deltalab()).is_none());
         assert!(best_rcond(&GsPlatform::deltalab()) > 1e-3);
         let gd = griffis_duffy();
-        assert!(architectural_singularity(&gd).unwrap().contains("architecturally singular"));
+        assert!(
+            architectural_singularity(&gd)
+                .unwrap()
+                .contains("architecturally singular")
+        );
         // Similar planar hexagons, joints paired: platform = base scaled and rotated.
         let d = GsPlatform::deltalab();
         let rot = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.4);
@@ -110,7 +126,8 @@ mod tests {
         let sim = GsPlatform::new(base, plat).unwrap();
         assert!(architectural_singularity(&sim).is_some());
         // Collinear platform points: rotation about that line is free.
-        let line: [Vector3<f64>; 6] = core::array::from_fn(|n| Vector3::new(0.05 * n as f64 - 0.1, 0.0, 0.0));
+        let line: [Vector3<f64>; 6] =
+            core::array::from_fn(|n| Vector3::new(0.05 * n as f64 - 0.1, 0.0, 0.0));
         assert!(architectural_singularity(&GsPlatform::new(base, line).unwrap()).is_some());
     }
 }

@@ -10,8 +10,8 @@ use super::study::{C, StudySystem, Vec8, to_chart};
 use super::track::{distance, polish, track};
 use super::{GsOptions, GsSolution};
 use legsight_certify::{
-    CertifyOptions, ComplexCertificate, Realness, check_solution_set, complex_boxes_disjoint,
-    certify_complex,
+    CertifyOptions, ComplexCertificate, Realness, certify_complex, check_solution_set,
+    complex_boxes_disjoint,
 };
 
 /// Relative distance under which two polished end points are one solution.
@@ -22,6 +22,11 @@ pub const REAL_TOLERANCE: f64 = 1e-8;
 
 /// Pivot ratio under which a solution counts as numerically singular.
 pub const SINGULAR_PIVOT_RATIO: f64 = 1e-13;
+
+/// An end point with `|g| > AT_INFINITY |e|` (normalised units: a position beyond
+/// `AT_INFINITY` robot sizes) or `|e.e| < 1e-10 |e|^2` (an isotropic Study point) is a path
+/// that went to infinity: no pose.
+pub const AT_INFINITY: f64 = 1e4;
 
 /// Newton iterations of the final polish.
 const POLISH_ITERATIONS: usize = 8;
@@ -56,6 +61,8 @@ pub(crate) struct Pool {
     pub interval: Option<IntervalStudySystem>,
     pub candidates: Vec<Candidate>,
     pub failed_paths: usize,
+    /// Paths of the last run that ended at infinity.
+    pub at_infinity: usize,
     pub attempts: usize,
 }
 
@@ -92,7 +99,10 @@ fn choose_chart(ends: &[Vec8]) -> [f64; 4] {
     let mut best = ([1.0, 0.0, 0.0, 0.0], -1.0);
     for r in real_charts() {
         let rc = r.map(|v| C::new(v, 0.0));
-        let q = ends.iter().map(|x| chart_quality(x, &rc)).fold(f64::INFINITY, f64::min);
+        let q = ends
+            .iter()
+            .map(|x| chart_quality(x, &rc))
+            .fold(f64::INFINITY, f64::min);
         if q > best.1 {
             best = (r, q);
         }
@@ -109,6 +119,7 @@ impl Pool {
             interval: None,
             candidates: Vec::new(),
             failed_paths: 0,
+            at_infinity: 0,
             attempts: 0,
         }
     }
@@ -133,8 +144,12 @@ impl Pool {
     }
 
     /// Adds the end points of one attempt to the pool (certification chart, polished,
-    /// deduplicated; certified when asked).
-    fn merge(&mut self, ends: &[Vec8], certify: bool) {
+    /// deduplicated; certified when asked); returns the number of new solutions.
+    fn merge(&mut self, ends: &[Vec8], certify: bool) -> usize {
+        let before = self.candidates.len();
+        let (ends, infinite): (Vec<Vec8>, Vec<Vec8>) = ends.iter().partition(|x| !at_infinity(x));
+        self.at_infinity = infinite.len();
+        let ends = &ends[..];
         if self.chart.is_none() {
             let r = choose_chart(ends);
             self.chart = Some(r);
@@ -155,11 +170,17 @@ impl Pool {
                     p = q;
                 }
             }
-            if self.candidates.iter().any(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE) {
+            if self
+                .candidates
+                .iter()
+                .any(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE)
+            {
                 continue;
             }
             let cert = if certify {
-                self.interval.as_ref().map(|s| certify_complex(s, &p.x, &CertifyOptions::default()))
+                self.interval
+                    .as_ref()
+                    .map(|s| certify_complex(s, &p.x, &CertifyOptions::default()))
             } else {
                 None
             };
@@ -168,10 +189,15 @@ impl Pool {
                 && c.status.is_unique()
                 && self.candidates.iter().any(|k| {
                     k.cert.as_ref().is_some_and(|kc| {
-                        kc.status.is_unique() && !complex_boxes_disjoint(&kc.enclosure, &c.enclosure)
+                        kc.status.is_unique()
+                            && !complex_boxes_disjoint(&kc.enclosure, &c.enclosure)
                     })
                 })
             {
+                continue;
+            }
+            if at_infinity(&p.x) {
+                self.at_infinity += 1;
                 continue;
             }
             self.candidates.push(Candidate {
@@ -181,6 +207,7 @@ impl Pool {
                 cert,
             });
         }
+        self.candidates.len() - before
     }
 
     /// Proved complete: 40 certified, pairwise disjoint, realness decided.
@@ -199,14 +226,20 @@ impl Pool {
         self.candidates.iter().filter(|c| c.good()).count() >= ROOT_COUNT
     }
 
-    /// Runs attempts until complete (or enough, uncertified) or out of attempts.
+    /// Runs attempts until complete (or enough, uncertified), out of attempts, or until a
+    /// run adds no new solution (the missing ones went to infinity or are singular: another
+    /// `gamma` finds the same set).
     pub fn run(&mut self, opts: &GsOptions) {
         let mut rng = SplitMix(opts.seed);
-        for _ in 0..opts.attempts.max(1) {
+        for k in 0..opts.attempts.max(1) {
             let ends = self.attempt(&mut rng, opts);
-            self.merge(&ends, opts.certify);
-            let done = if opts.certify { self.complete() } else { self.enough() };
-            if done {
+            let fresh = self.merge(&ends, opts.certify);
+            let done = if opts.certify {
+                self.complete()
+            } else {
+                self.enough()
+            };
+            if done || (k > 0 && fresh == 0) {
                 break;
             }
         }
@@ -224,7 +257,11 @@ impl Pool {
                     Some(k) if k.realness == Realness::ProvedNonReal => false,
                     _ => is_nearly_real(&c.x),
                 };
-                let pose = if real { self.problem.pose_of(&c.x) } else { None };
+                let pose = if real {
+                    self.problem.pose_of(&c.x)
+                } else {
+                    None
+                };
                 GsSolution {
                     real,
                     pose,
@@ -236,9 +273,21 @@ impl Pool {
                 }
             })
             .collect();
-        out.sort_by(|a, b| order_key(a).partial_cmp(&order_key(b)).unwrap_or(std::cmp::Ordering::Equal));
+        out.sort_by(|a, b| {
+            order_key(a)
+                .partial_cmp(&order_key(b))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
         out
     }
+}
+
+/// Whether an end point is at infinity (see [`AT_INFINITY`]).
+pub fn at_infinity(x: &Vec8) -> bool {
+    let en = (0..4).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
+    let gn = (4..8).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
+    let ee = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]).norm();
+    !(gn <= AT_INFINITY * en) || !(ee >= 1e-10 * en * en)
 }
 
 fn is_nearly_real(x: &Vec8) -> bool {
@@ -248,6 +297,8 @@ fn is_nearly_real(x: &Vec8) -> bool {
 
 /// Sort key: real before complex, then by the position's real parts.
 fn order_key(s: &GsSolution) -> (u8, f64, f64, f64) {
-    let p = s.position_complex.unwrap_or([C::new(f64::INFINITY, 0.0); 3]);
+    let p = s
+        .position_complex
+        .unwrap_or([C::new(f64::INFINITY, 0.0); 3]);
     (u8::from(!s.real), p[0].re, p[1].re, p[2].re)
 }

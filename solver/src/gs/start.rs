@@ -69,9 +69,17 @@ mod tests {
         let dense = dense_quadrics(&sys.legs, &sys.chart, ZERO, C::new(1.0, 0.0));
         let q = ComplexQuadraticSystem::new(dense.quad, dense.lin, dense.cst);
         let o = CertifyOptions::default();
-        let certs: Vec<_> = d.solutions.iter().map(|x| certify_complex(&q, x, &o)).collect();
+        let certs: Vec<_> = d
+            .solutions
+            .iter()
+            .map(|x| certify_complex(&q, x, &o))
+            .collect();
         for (i, c) in certs.iter().enumerate() {
-            assert!(c.status.is_unique(), "start solution {i} not certified: {:?}", c.status);
+            assert!(
+                c.status.is_unique(),
+                "start solution {i} not certified: {:?}",
+                c.status
+            );
         }
         let report = check_solution_set(&certs, ROOT_COUNT);
         assert!(report.complete, "{report:?}");

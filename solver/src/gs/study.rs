@@ -298,7 +298,12 @@ mod tests {
         let b = [C::new(-0.1, 0.2), C::new(0.6, 0.0), C::new(0.1, 0.7)];
         let leg = LegQuadric::new(&a, &b, C::new(0.4, -0.9), ZERO);
         let sys = StudySystem {
-            chart: [C::new(0.3, 0.2), C::new(-0.1, 0.5), C::new(0.7, 0.0), C::new(0.2, -0.4)],
+            chart: [
+                C::new(0.3, 0.2),
+                C::new(-0.1, 0.5),
+                C::new(0.7, 0.0),
+                C::new(0.2, -0.4),
+            ],
             legs: [leg; 6],
         };
         let x: Vec8 = core::array::from_fn(|k| C::new(0.1 * k as f64 - 0.3, 0.05 * (k * k) as f64));

@@ -31,7 +31,12 @@ fn dietmaier_has_40_real_certified_solutions() {
     let (p, l) = dietmaier();
     let t = std::time::Instant::now();
     let fk = solve(&p, &l, &GsOptions::certified()).unwrap();
-    eprintln!("dietmaier: {:?}, attempts {}, failed {}", t.elapsed(), fk.attempts, fk.failed_paths);
+    eprintln!(
+        "dietmaier: {:?}, attempts {}, failed {}",
+        t.elapsed(),
+        fk.attempts,
+        fk.failed_paths
+    );
     assert_eq!(fk.solutions.len(), 40);
     assert_eq!(fk.n_real(), 40);
     assert_eq!(fk.complete, Some(true));
@@ -56,10 +61,20 @@ pub(crate) fn random_instance(rng: &mut rng::SplitMix) -> (GsPlatform, Pose) {
         };
         let base: [Vector3<f64>; 6] = core::array::from_fn(|_| pt(0.3, 0.06));
         let plat: [Vector3<f64>; 6] = core::array::from_fn(|_| pt(0.2, 0.04));
-        let Ok(p) = GsPlatform::new(base, plat) else { continue };
-        let axis = Vector3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+        let Ok(p) = GsPlatform::new(base, plat) else {
+            continue;
+        };
+        let axis = Vector3::new(
+            rng.uniform() - 0.5,
+            rng.uniform() - 0.5,
+            rng.uniform() - 0.5,
+        );
         let q = nalgebra::UnitQuaternion::from_scaled_axis(axis * rng.uniform());
-        let pos = Vector3::new(0.2 * rng.uniform() - 0.1, 0.2 * rng.uniform() - 0.1, 0.2 + 0.3 * rng.uniform());
+        let pos = Vector3::new(
+            0.2 * rng.uniform() - 0.1,
+            0.2 * rng.uniform() - 0.1,
+            0.2 + 0.3 * rng.uniform(),
+        );
         return (p, Pose::new(pos, q));
     }
 }
@@ -73,16 +88,27 @@ fn profile_scratch() {
         let (p, pose) = random_instance(&mut rng::SplitMix(3));
         let l = p.lengths(&pose);
         (p, l)
-    } else { dietmaier() };
+    } else {
+        dietmaier()
+    };
     let problem = Problem::new(&p, &l);
     let data = start::data();
     if std::env::var("GS_TRACE").is_ok() {
-        let hom = Homotopy::new(&data.params, &problem.params, C::new(0.8f64.cos(), -0.8f64.sin()));
-        let o = TrackOptions { predictor_target: 1e-3, max_step: 0.5, corrector_tolerance: 1e-8, ..TrackOptions::default() };
+        let hom = Homotopy::new(
+            &data.params,
+            &problem.params,
+            C::new(0.8f64.cos(), -0.8f64.sin()),
+        );
+        let o = TrackOptions {
+            predictor_target: 1e-3,
+            max_step: 0.5,
+            corrector_tolerance: 1e-8,
+            ..TrackOptions::default()
+        };
         {
             let x = data.solutions[3];
             for sv in [0.99, 0.999999, 1.0] {
-                let r = hom.residual(&x, sv, &[C::new(1.0,0.0);4]);
+                let r = hom.residual(&x, sv, &[C::new(1.0, 0.0); 4]);
                 eprintln!("s {sv}: {:?}", r.map(|z| (z.re * 1e6).round() / 1e6));
             }
         }
@@ -94,8 +120,19 @@ fn profile_scratch() {
     }
     for th in [-1.5f64, -0.8, 0.0, 0.8, 1.5] {
         let hom = Homotopy::new(&data.params, &problem.params, C::new(th.cos(), th.sin()));
-        for (pt, ms, ct, ci) in [(1e-5, 0.2, 1e-9, 3), (1e-4, 0.5, 1e-8, 3), (1e-3, 0.5, 1e-8, 3), (1e-3, 0.5, 1e-8, 2)] {
-            let o = TrackOptions { predictor_target: pt, max_step: ms, corrector_tolerance: ct, corrector_iterations: ci, ..TrackOptions::default() };
+        for (pt, ms, ct, ci) in [
+            (1e-5, 0.2, 1e-9, 3),
+            (1e-4, 0.5, 1e-8, 3),
+            (1e-3, 0.5, 1e-8, 3),
+            (1e-3, 0.5, 1e-8, 2),
+        ] {
+            let o = TrackOptions {
+                predictor_target: pt,
+                max_step: ms,
+                corrector_tolerance: ct,
+                corrector_iterations: ci,
+                ..TrackOptions::default()
+            };
             let mut st = vec![];
             let mut fails = 0;
             let mut es = vec![];
@@ -103,19 +140,47 @@ fn profile_scratch() {
             for x in &data.solutions {
                 let e = track(&hom, x, &o);
                 st.push(e.steps);
-                if e.failure.is_some() { fails += 1; }
-                es.push(study::to_chart(&e.x, &[C::new(1.0, 0.0), C::new(0.0, 0.0), C::new(0.0, 0.0), C::new(0.0, 0.0)]).unwrap());
+                if e.failure.is_some() {
+                    fails += 1;
+                }
+                es.push(
+                    study::to_chart(
+                        &e.x,
+                        &[
+                            C::new(1.0, 0.0),
+                            C::new(0.0, 0.0),
+                            C::new(0.0, 0.0),
+                            C::new(0.0, 0.0),
+                        ],
+                    )
+                    .unwrap(),
+                );
             }
             let el = t.elapsed();
             let mut dup = 0;
-            for i in 0..es.len() { for j in 0..i { if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 { dup += 1; } } }
+            for i in 0..es.len() {
+                for j in 0..i {
+                    if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 {
+                        dup += 1;
+                    }
+                }
+            }
             st.sort();
-            eprintln!("th {th} pt {pt} ms {ms} ct {ct} ci {ci}: {el:?} total {} median {} max {} fails {fails} dups {dup}", st.iter().sum::<usize>(), st[20], st[39]);
+            eprintln!(
+                "th {th} pt {pt} ms {ms} ct {ct} ci {ci}: {el:?} total {} median {} max {} fails {fails} dups {dup}",
+                st.iter().sum::<usize>(),
+                st[20],
+                st[39]
+            );
         }
     }
     let t = std::time::Instant::now();
     let fk = solve(&p, &l, &GsOptions::default()).unwrap();
-    eprintln!("uncertified solve {:?} n {}", t.elapsed(), fk.solutions.len());
+    eprintln!(
+        "uncertified solve {:?} n {}",
+        t.elapsed(),
+        fk.solutions.len()
+    );
     let t = std::time::Instant::now();
     let fk = solve(&p, &l, &GsOptions::certified()).unwrap();
     eprintln!("certified solve {:?} n {}", t.elapsed(), fk.solutions.len());
@@ -154,15 +219,27 @@ fn start_selection_scratch() {
             leg.c = -q.value(&e, &g) / quat::dot4(&e, &e);
         }
         monodromy::generate_from(7, pr.params, x0, 80, 1).unwrap()
-    } else { start::data() };
+    } else {
+        start::data()
+    };
     for (pt, mg, sh, ct) in [(1e-3, 2.0, 0.5, 1e-6)] {
         {
             let mut per = vec![];
             let mut fails = 0;
             for q in &targets {
-                let th: f64 = std::env::var("GS_THETA").ok().and_then(|v| v.parse().ok()).unwrap_or(0.0);
+                let th: f64 = std::env::var("GS_THETA")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(0.0);
                 let hom = Homotopy::new(&d.params, q, C::new(th.cos(), th.sin()));
-                let o = TrackOptions { predictor_target: pt, max_step: 0.5, corrector_tolerance: ct, max_growth: mg, shrink: sh, ..TrackOptions::default() };
+                let o = TrackOptions {
+                    predictor_target: pt,
+                    max_step: 0.5,
+                    corrector_tolerance: ct,
+                    max_growth: mg,
+                    shrink: sh,
+                    ..TrackOptions::default()
+                };
                 let mut st = 0;
                 let mut es = vec![];
                 let mut steps = 0;
@@ -172,13 +249,35 @@ fn start_selection_scratch() {
                     st += e.evals;
                     steps += e.steps;
                     rej += e.rejected;
-                    if e.failure.is_some() { fails += 1; }
-                    es.push(study::to_chart(&e.x, &[C::new(1.0, 0.0), C::new(0.0, 0.0), C::new(0.0, 0.0), C::new(0.0, 0.0)]).unwrap());
+                    if e.failure.is_some() {
+                        fails += 1;
+                    }
+                    es.push(
+                        study::to_chart(
+                            &e.x,
+                            &[
+                                C::new(1.0, 0.0),
+                                C::new(0.0, 0.0),
+                                C::new(0.0, 0.0),
+                                C::new(0.0, 0.0),
+                            ],
+                        )
+                        .unwrap(),
+                    );
                 }
-                for i in 0..es.len() { for j in 0..i { if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 { fails += 100; } } }
+                for i in 0..es.len() {
+                    for j in 0..i {
+                        if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 {
+                            fails += 100;
+                        }
+                    }
+                }
                 per.push((st, steps, rej));
             }
-            eprintln!("pt {pt} mg {mg} sh {sh} ct {ct}: evals {per:?} total {} fails {fails}", per.iter().map(|p| p.0).sum::<usize>());
+            eprintln!(
+                "pt {pt} mg {mg} sh {sh} ct {ct}: evals {per:?} total {} fails {fails}",
+                per.iter().map(|p| p.0).sum::<usize>()
+            );
         }
     }
 }
@@ -199,10 +298,26 @@ fn micro_scratch() {
         let lu = lu::Lu::factor(&v.hx).unwrap();
         for i in 0..1_000_000 {
             match w.as_str() {
-                "eval" => { std::hint::black_box(hom.eval(std::hint::black_box(&x), 0.3 + 1e-9 * i as f64, &ch)); }
-                "res" => { std::hint::black_box(hom.residual(std::hint::black_box(&x), 0.3 + 1e-9 * i as f64, &ch)); }
-                "lu" => { std::hint::black_box(lu::Lu::factor(std::hint::black_box(&v.hx))); }
-                _ => { std::hint::black_box(lu.solve(std::hint::black_box(&v.h))); }
+                "eval" => {
+                    std::hint::black_box(hom.eval(
+                        std::hint::black_box(&x),
+                        0.3 + 1e-9 * i as f64,
+                        &ch,
+                    ));
+                }
+                "res" => {
+                    std::hint::black_box(hom.residual(
+                        std::hint::black_box(&x),
+                        0.3 + 1e-9 * i as f64,
+                        &ch,
+                    ));
+                }
+                "lu" => {
+                    std::hint::black_box(lu::Lu::factor(std::hint::black_box(&v.hx)));
+                }
+                _ => {
+                    std::hint::black_box(lu.solve(std::hint::black_box(&v.h)));
+                }
             }
         }
         return;
@@ -232,11 +347,18 @@ fn micro_scratch() {
 #[test]
 #[ignore]
 fn timing_scratch() {
-    let n: usize = std::env::var("GS_N").ok().and_then(|v| v.parse().ok()).unwrap_or(20);
+    let n: usize = std::env::var("GS_N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20);
     let certify = std::env::var("GS_CERT").is_ok();
     let mut rng = rng::SplitMix(99);
     let inst: Vec<_> = (0..5).map(|_| random_instance(&mut rng)).collect();
-    let o = if certify { GsOptions::certified() } else { GsOptions::default() };
+    let o = if certify {
+        GsOptions::certified()
+    } else {
+        GsOptions::default()
+    };
     let mut found = 0;
     let t = std::time::Instant::now();
     for i in 0..n {
@@ -244,5 +366,198 @@ fn timing_scratch() {
         let fk = solve_at_pose(p, pose, &o).unwrap();
         found += fk.solutions.len();
     }
-    eprintln!("{n} solves: {:?} per solve, found {found}", t.elapsed() / n as u32);
+    eprintln!(
+        "{n} solves: {:?} per solve, found {found}",
+        t.elapsed() / n as u32
+    );
+}
+
+#[test]
+#[ignore]
+fn rate_scratch() {
+    let n: usize = std::env::var("GS_N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(200);
+    let mut rng = rng::SplitMix(2024);
+    let (mut complete, mut found_pose, mut forty, mut attempts) = (0, 0, 0, 0);
+    let mut evals = 0usize;
+    let t = std::time::Instant::now();
+    for i in 0..n {
+        let (p, pose) = random_instance(&mut rng);
+        let fk = solve_at_pose(&p, &pose, &GsOptions::certified()).unwrap();
+        attempts += fk.attempts;
+        if fk.complete == Some(true) {
+            complete += 1;
+        } else {
+            let nc = fk
+                .solutions
+                .iter()
+                .filter(|s| s.certified == Some(true))
+                .count();
+            eprintln!(
+                "instance {i}: {} solutions, {nc} certified, attempts {}, failed paths {}, min pivot {:.1e}",
+                fk.solutions.len(),
+                fk.attempts,
+                fk.failed_paths,
+                fk.solutions
+                    .iter()
+                    .map(|s| s.pivot_ratio)
+                    .fold(1.0, f64::min)
+            );
+        }
+        if fk.solutions.len() == 40 {
+            forty += 1;
+        }
+        if fk
+            .nearest_to(&pose, p.scale())
+            .is_some_and(|(_, d)| d < 1e-8)
+        {
+            found_pose += 1;
+        }
+        let _ = &mut evals;
+    }
+    eprintln!(
+        "{n}: complete {complete}, pose found {found_pose}, 40 found {forty}, attempts {attempts}, {:?} per solve",
+        t.elapsed() / n as u32
+    );
+}
+
+#[test]
+#[ignore]
+fn debug_scratch() {
+    let k: usize = std::env::var("GS_K")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(191);
+    let mut rng = rng::SplitMix(2024);
+    let mut inst = random_instance(&mut rng);
+    for _ in 0..k {
+        inst = random_instance(&mut rng);
+    }
+    let (p, pose) = inst;
+    let problem = Problem::new(&p, &p.lengths(&pose));
+    let mut pool = solve::Pool::new(problem);
+    pool.run(&GsOptions::certified());
+    for (i, c) in pool.candidates.iter().enumerate() {
+        if let Some(k) = &c.cert {
+            if !(k.status.is_unique() && k.realness != legsight_certify::Realness::Unknown) {
+                eprintln!(
+                    "{i}: {:?} {:?} pivot {:.2e} conv {} x {:?}",
+                    k.status,
+                    k.realness,
+                    c.pivot_ratio,
+                    c.converged,
+                    c.x.map(|z| (z.re * 1e6).round() / 1e6)
+                );
+                let nearest = pool
+                    .candidates
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .map(|(j, d)| (j, crate::gs::track::distance(&d.x, &c.x)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                eprintln!(
+                    "   nearest {nearest:?}, imag {:.2e}",
+                    c.x.iter().map(|z| z.im.abs()).fold(0.0, f64::max)
+                );
+                let r = pool.chart.unwrap();
+                for (ns, rf, mi) in [
+                    (1u32, 8.0, 8u32),
+                    (3, 8.0, 20),
+                    (1, 1000.0, 20),
+                    (1, 1e5, 30),
+                    (0, 1e6, 40),
+                ] {
+                    let sy = certified::IntervalStudySystem::new(&pool.problem.interval_legs, &r);
+                    let o = legsight_certify::CertifyOptions {
+                        newton_steps: ns,
+                        radius_factor: rf,
+                        max_iterations: mi,
+                        ..Default::default()
+                    };
+                    let cert = legsight_certify::certify_complex(&sy, &c.x, &o);
+                    eprintln!(
+                        "   opts {ns} {rf} {mi}: {:?} {:?} {}",
+                        cert.status, cert.realness, cert.iterations
+                    );
+                }
+                {
+                    let sys = pool.system.unwrap();
+                    let (_, j) = sys.eval_jacobian(&c.x);
+                    let m = nalgebra::DMatrix::<C>::from_fn(8, 8, |r, q| j[r][q]);
+                    let sv = m.singular_values();
+                    eprintln!(
+                        "   singular values {:?}",
+                        sv.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>()
+                    );
+                    let sy = certified::IntervalStudySystem::new(&pool.problem.interval_legs, &r);
+                    use legsight_certify::ComplexIntervalSystem;
+                    let fe = sy.enclose_at(&c.x);
+                    eprintln!(
+                        "   enclosure widths {:?}",
+                        fe.iter()
+                            .map(|v| format!("{:.1e}", v.re.width().max(v.im.width())))
+                            .collect::<Vec<_>>()
+                    );
+                }
+                for sigma in [1.0, 64.0] {
+                    let sy = certified::IntervalStudySystem::with_g_scale(
+                        &pool.problem.interval_legs,
+                        &r,
+                        sigma,
+                    );
+                    let xs: study::Vec8 =
+                        core::array::from_fn(|q| if q < 4 { c.x[q] } else { c.x[q] / sigma });
+                    let cert = legsight_certify::certify_complex(
+                        &sy,
+                        &xs,
+                        &legsight_certify::CertifyOptions::default(),
+                    );
+                    eprintln!("   sigma {sigma}: {:?} {:?}", cert.status, cert.realness);
+                }
+                let sys = pool.system.unwrap();
+                let mut y = c.x;
+                for it in 0..8 {
+                    let (f, j) = sys.eval_jacobian(&y);
+                    let lu = lu::Lu::factor(&j).unwrap();
+                    let d = lu.solve(&f);
+                    eprintln!(
+                        "   it {it}: |f| {:.2e} rel res {:.2e} |d| {:.2e}",
+                        lu::norm_inf(&f),
+                        sys.relative_residual(&y),
+                        lu::norm_inf(&d)
+                    );
+                    for q in 0..8 {
+                        y[q] -= d[q];
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn deltalab_scratch() {
+    let p = GsPlatform::deltalab();
+    let pose = Pose::from_position(-0.1, 0.1, 0.3);
+    let problem = Problem::new(&p, &p.lengths(&pose));
+    let mut pool = solve::Pool::new(problem);
+    let o = GsOptions {
+        attempts: 1,
+        ..GsOptions::certified()
+    };
+    pool.run(&o);
+    for c in &pool.candidates {
+        let (e, _) = study::split(&c.x);
+        let n = quat::dot4(&e, &e).norm() / e.iter().map(|v| v.norm_sqr()).sum::<f64>();
+        eprintln!(
+            "N {n:.2e} pivot {:.1e} cert {:?} |x| {:.1e}",
+            c.pivot_ratio,
+            c.cert.map(|k| (k.status.is_unique(), k.realness)),
+            lu::norm_inf(&c.x)
+        );
+    }
 }

@@ -186,7 +186,9 @@ fn correct(
             return None;
         }
         last = rel;
-        if rel <= opts.corrector_tolerance || rel * theta / (1.0 - theta) <= opts.corrector_tolerance {
+        if rel <= opts.corrector_tolerance
+            || rel * theta / (1.0 - theta) <= opts.corrector_tolerance
+        {
             let velocity = lu.solve(&v.hs).map(|z| -z);
             return Some(Corrected { y, first, velocity });
         }
@@ -202,7 +204,11 @@ fn renormalise(x: &Vec8) -> Option<(Vec8, [C; 4], f64)> {
         return None;
     }
     let y = x.map(|v| v / n);
-    Some((y, [y[0].conj(), y[1].conj(), y[2].conj(), y[3].conj()], 1.0 / n))
+    Some((
+        y,
+        [y[0].conj(), y[1].conj(), y[2].conj(), y[3].conj()],
+        1.0 / n,
+    ))
 }
 
 /// The velocity `v` of a path at `x` expressed in the chart `h.e = 1`: the component along `x`

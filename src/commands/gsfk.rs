@@ -1,0 +1,438 @@
+//! `legsight gsfk`: the GS platform's own forward geometry (all 40 assembly modes for six leg
+//! lengths, optionally proved complete), single, batch, or compared with the hidden robots.
+
+use crate::args::{Common, parse_pose};
+use crate::commands::fk::{MAX_LINE_BYTES, read_bounded_line};
+use crate::output::emit;
+use anyhow::{Context, Result, bail};
+use legsight_solver::Robot;
+use legsight_solver::gs::{self, Comparison, GsFk, GsOptions, GsPlatform, batch};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::io::{BufReader, BufWriter, Write};
+
+/// Arguments of `gsfk`.
+#[derive(Debug, clap::Args)]
+pub struct GsfkArgs {
+    /// Six leg lengths `l1,l2,l3,l4,l5,l6` (m).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "pose")]
+    pub lengths: Option<String>,
+    /// Solve for the leg lengths the robot has at this pose: `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// JSON-lines input file (or /dev/stdin): one problem a line (`lengths` or `pose`, optional
+    /// `robot`), one JSON line out a line.
+    #[arg(long, conflicts_with_all = ["lengths", "pose", "compare"])]
+    pub batch: Option<String>,
+    /// Prove each solution with a Krawczyk certificate (and its realness) and the set complete.
+    #[arg(long)]
+    pub certify: bool,
+    /// With --pose: the hidden robot's real assembly modes for every leg triple beside the GS
+    /// platform's, and which of them are not GS modes (their leg lengths differ).
+    #[arg(long, requires = "pose")]
+    pub compare: bool,
+    /// Lines per parallel chunk in batch mode (bounds memory).
+    #[arg(long, default_value_t = 1024, hide = true)]
+    pub chunk: usize,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// One solution of the `gsfk` JSON document.
+#[derive(Debug, Serialize)]
+pub struct GsSolutionJson {
+    /// Real solution.
+    pub real: bool,
+    /// Position of a real solution (m).
+    pub position: Option<[f64; 3]>,
+    /// Quaternion `[w, x, y, z]`, `w >= 0`, of a real solution.
+    pub quaternion: Option<[f64; 4]>,
+    /// The (complex) position `[[re, im] x3]` (null for an isotropic Study point).
+    pub position_complex: Option<[[f64; 2]; 3]>,
+    /// Largest relative residual of the eight quadrics.
+    pub residual: f64,
+    /// Proved by a certificate with its realness (null without --certify).
+    pub certified: Option<bool>,
+}
+
+/// The `gsfk --json` document and a batch output line.
+#[derive(Debug, Serialize)]
+pub struct GsFkJson {
+    /// The caller's id (batch) or null.
+    pub id: serde_json::Value,
+    /// The leg lengths solved for (m).
+    pub lengths: [f64; 6],
+    /// Number of distinct solutions found.
+    pub n_solutions: usize,
+    /// Number of real solutions.
+    pub n_real: usize,
+    /// Proved complete (null without --certify).
+    pub complete: Option<bool>,
+    /// Why the platform was not solved (architecturally singular), or null.
+    pub singular: Option<String>,
+    /// Tracking runs made (a run repeats with a new random gamma when solutions are missing).
+    pub attempts: usize,
+    /// Paths of the last run that went to infinity (no pose).
+    pub at_infinity: usize,
+    /// The solutions: real first.
+    pub solutions: Vec<GsSolutionJson>,
+}
+
+impl GsFkJson {
+    /// The document of one solve.
+    pub fn new(id: serde_json::Value, fk: &GsFk) -> Self {
+        Self {
+            id,
+            lengths: fk.lengths,
+            n_solutions: fk.solutions.len(),
+            n_real: fk.n_real(),
+            complete: fk.complete,
+            singular: fk.singular.clone(),
+            attempts: fk.attempts,
+            at_infinity: fk.at_infinity,
+            solutions: fk
+                .solutions
+                .iter()
+                .map(|s| GsSolutionJson {
+                    real: s.real,
+                    position: s.pose.map(|p| p.position_array()),
+                    quaternion: s.pose.map(|p| p.canonical_quaternion()),
+                    position_complex: s.position_complex.map(|p| p.map(|z| [z.re, z.im])),
+                    residual: s.residual,
+                    certified: s.certified,
+                })
+                .collect(),
+        }
+    }
+}
+
+fn options(certify: bool) -> GsOptions {
+    GsOptions {
+        certify,
+        ..GsOptions::default()
+    }
+}
+
+/// Parses `l1,..,l6`.
+pub fn parse_lengths(text: &str) -> Result<[f64; 6]> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            let s = s.trim();
+            s.parse::<f64>().map_err(|_| {
+                anyhow::anyhow!("invalid leg lengths: '{s}' is not a number in '{text}'")
+            })
+        })
+        .collect::<Result<_>>()?;
+    Ok(gs::check_lengths(&values)?)
+}
+
+/// Runs `gsfk`.
+pub fn run(a: &GsfkArgs) -> Result<()> {
+    if let Some(path) = &a.batch {
+        return run_batch(a, path);
+    }
+    if a.compare {
+        return run_compare(a);
+    }
+    let platform = GsPlatform::from_spec(&a.common.robot)?;
+    let fk = match (&a.lengths, &a.pose) {
+        (Some(l), None) => gs::solve(&platform, &parse_lengths(l)?, &options(a.certify))?,
+        (None, Some(p)) => gs::solve_at_pose(&platform, &parse_pose(p)?, &options(a.certify))?,
+        _ => bail!("give --lengths l1,..,l6 or --pose P (or --batch FILE)"),
+    };
+    if a.common.json {
+        emit(&serde_json::to_string_pretty(&GsFkJson::new(
+            serde_json::Value::Null,
+            &fk,
+        ))?)
+    } else {
+        emit(&table(&fk))
+    }
+}
+
+fn fmt_complex(z: [f64; 2]) -> String {
+    if z[1] == 0.0 {
+        format!("{:.4}", z[0])
+    } else {
+        format!("{:.4}{:+.4}i", z[0], z[1])
+    }
+}
+
+/// Values that round to zero print as 0.0000, never -0.0000.
+fn tidy(v: f64) -> f64 {
+    if v.abs() < 5e-5 { 0.0 } else { v }
+}
+
+/// The human-readable table of one solve.
+pub fn table(fk: &GsFk) -> String {
+    let mut o = String::new();
+    if let Some(why) = &fk.singular {
+        let _ = writeln!(o, "GS platform not solved: {why}");
+        return o;
+    }
+    let _ = writeln!(
+        o,
+        "GS platform forward geometry: {} solutions, {} real{}",
+        fk.solutions.len(),
+        fk.n_real(),
+        if fk.at_infinity > 0 {
+            format!(
+                " ({} of the {} paths went to infinity: no pose)",
+                fk.at_infinity,
+                gs::ROOT_COUNT
+            )
+        } else {
+            String::new()
+        }
+    );
+    let _ = writeln!(
+        o,
+        "{:>2}  {:<4} {:<4} {:<66} {:<34} {:>8}",
+        "#", "real", "cert", "position (m)", "quaternion (w,x,y,z)", "residual"
+    );
+    for (i, s) in fk.solutions.iter().enumerate() {
+        let (pos, quat) = match (s.pose, s.position_complex) {
+            (Some(p), _) => {
+                let x = p.position_array().map(tidy);
+                let q = p.canonical_quaternion().map(tidy);
+                (
+                    format!("({:.4}, {:.4}, {:.4})", x[0], x[1], x[2]),
+                    format!("({:.4}, {:.4}, {:.4}, {:.4})", q[0], q[1], q[2], q[3]),
+                )
+            }
+            (None, Some(p)) => {
+                let c = p.map(|z| fmt_complex([tidy(z.re), tidy(z.im)]));
+                (format!("({}, {}, {})", c[0], c[1], c[2]), "-".into())
+            }
+            (None, None) => ("-".into(), "-".into()),
+        };
+        let cert = match s.certified {
+            None => "-",
+            Some(true) => "yes",
+            Some(false) => "no",
+        };
+        let _ = writeln!(
+            o,
+            "{:>2}  {:<4} {:<4} {:<66} {:<34} {:>8.1e}",
+            i + 1,
+            if s.real { "yes" } else { "no" },
+            cert,
+            pos,
+            quat,
+            s.residual
+        );
+    }
+    match fk.complete {
+        Some(true) => {
+            let _ = writeln!(
+                o,
+                "solution set proved complete: {} disjoint certified solutions (the generic number), \
+                 so no other nonsingular assembly mode exists",
+                gs::ROOT_COUNT
+            );
+        }
+        Some(false) => {
+            let n = fk
+                .solutions
+                .iter()
+                .filter(|s| s.certified == Some(true))
+                .count();
+            let why = if fk.at_infinity > 0 {
+                format!(
+                    "; {} paths went to infinity, so this geometry has fewer than {} finite \
+                     solutions and the root count cannot prove the set complete",
+                    fk.at_infinity,
+                    gs::ROOT_COUNT
+                )
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                o,
+                "solution set not proved complete: {n} of {} certified after {} tracking run(s){why}",
+                gs::ROOT_COUNT,
+                fk.attempts
+            );
+        }
+        None => {}
+    }
+    o
+}
+
+/// One mode of the comparison document.
+#[derive(Debug, Serialize)]
+struct ModeJson {
+    position: [f64; 3],
+    quaternion: [f64; 4],
+    lengths: [f64; 6],
+    max_length_difference_m: f64,
+    is_gs_mode: bool,
+    gs_mode: Option<usize>,
+    is_given_pose: bool,
+    physical: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct TripleJson {
+    legs: [usize; 3],
+    n_real: usize,
+    not_gs_modes: usize,
+    modes: Vec<ModeJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct CompareJson {
+    position: [f64; 3],
+    quaternion: [f64; 4],
+    lengths: [f64; 6],
+    gs: GsFkJson,
+    triples: Vec<TripleJson>,
+}
+
+fn compare_json(c: &Comparison) -> CompareJson {
+    CompareJson {
+        position: c.pose.position_array(),
+        quaternion: c.pose.canonical_quaternion(),
+        lengths: c.lengths,
+        gs: GsFkJson::new(serde_json::Value::Null, &c.gs),
+        triples: c
+            .triples
+            .iter()
+            .map(|t| TripleJson {
+                legs: t.legs.one_based(),
+                n_real: t.modes.len(),
+                not_gs_modes: t.not_gs_modes(),
+                modes: t
+                    .modes
+                    .iter()
+                    .map(|m| ModeJson {
+                        position: m.pose.position_array(),
+                        quaternion: m.pose.canonical_quaternion(),
+                        lengths: m.lengths,
+                        max_length_difference_m: m.max_length_difference,
+                        is_gs_mode: m.is_gs_mode,
+                        gs_mode: m.gs_mode.map(|i| i + 1),
+                        is_given_pose: m.is_given_pose,
+                        physical: m.physical,
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+/// The human-readable comparison.
+pub fn compare_table(c: &Comparison) -> String {
+    let mut o = String::new();
+    let l = c.lengths.map(|v| format!("{v:.4}"));
+    let _ = writeln!(o, "pose {}; leg lengths (m) {}", c.pose, l.join(", "));
+    let proved = match c.gs.complete {
+        Some(true) => ", proved complete",
+        Some(false) => ", not proved complete",
+        None => "",
+    };
+    let _ = writeln!(
+        o,
+        "GS platform: {} real assembly modes of {} solutions{proved}",
+        c.gs.n_real(),
+        c.gs.solutions.len()
+    );
+    for (i, s) in c.gs.solutions.iter().enumerate().filter(|(_, s)| s.real) {
+        if let Some(p) = s.pose {
+            let _ = writeln!(o, "  GS mode {:>2}: {p}", i + 1);
+        }
+    }
+    for t in &c.triples {
+        let _ = writeln!(
+            o,
+            "legs {}: {} real hidden modes, {} not GS modes",
+            t.legs,
+            t.modes.len(),
+            t.not_gs_modes()
+        );
+        for m in &t.modes {
+            let what = match (m.is_gs_mode, m.gs_mode) {
+                (true, Some(i)) if m.is_given_pose => format!("GS mode {} (the given pose)", i + 1),
+                (true, Some(i)) => format!("GS mode {}", i + 1),
+                (true, None) => "same leg lengths (GS mode)".to_string(),
+                (false, _) => format!(
+                    "not a GS mode: leg lengths differ by up to {:.1} mm",
+                    1e3 * m.max_length_difference
+                ),
+            };
+            let _ = writeln!(o, "  {}  {what}", m.pose);
+        }
+    }
+    o
+}
+
+fn run_compare(a: &GsfkArgs) -> Result<()> {
+    let robot = Robot::from_spec(&a.common.robot)?;
+    let pose = parse_pose(a.pose.as_deref().context("--compare needs --pose")?)?;
+    let c = gs::compare_at_pose(&robot, &pose, &options(a.certify))?;
+    if a.common.json {
+        emit(&serde_json::to_string_pretty(&compare_json(&c))?)
+    } else {
+        emit(&compare_table(&c))
+    }
+}
+
+fn render_line(line: &str, default: &GsPlatform, certify: bool) -> String {
+    let (id, problem) = batch::parse_line(line);
+    match problem.and_then(|p| p.solve(default, &options(certify))) {
+        Ok(fk) => serde_json::to_string(&GsFkJson::new(id, &fk))
+            .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}")),
+        Err(e) => serde_json::json!({"id": id, "error": e.to_string()}).to_string(),
+    }
+}
+
+fn run_batch(a: &GsfkArgs, path: &str) -> Result<()> {
+    let default = GsPlatform::from_spec(&a.common.robot)?;
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot open batch file {path}"))?;
+    let mut reader = BufReader::new(file);
+    let mut out = BufWriter::new(std::io::stdout().lock());
+    let chunk_size = a.chunk.max(1);
+    let mut chunk: Vec<std::result::Result<String, String>> = Vec::with_capacity(chunk_size);
+    let mut buf = Vec::new();
+    let mut line_no = 0usize;
+    loop {
+        chunk.clear();
+        while chunk.len() < chunk_size {
+            let Some(fits) = read_bounded_line(&mut reader, &mut buf, MAX_LINE_BYTES)
+                .with_context(|| format!("cannot read batch file {path}"))?
+            else {
+                break;
+            };
+            line_no += 1;
+            if !fits {
+                chunk.push(Err(format!(
+                    "line {line_no} is longer than {MAX_LINE_BYTES} bytes"
+                )));
+                continue;
+            }
+            match std::str::from_utf8(&buf) {
+                Ok(text) if text.trim().is_empty() => {}
+                Ok(text) => chunk.push(Ok(text.to_owned())),
+                Err(_) => chunk.push(Err(format!("line {line_no} is not valid UTF-8"))),
+            }
+        }
+        if chunk.is_empty() {
+            break;
+        }
+        let rendered: Vec<String> = chunk
+            .par_iter()
+            .map(|item| match item {
+                Ok(l) => render_line(l, &default, a.certify),
+                Err(why) => serde_json::json!({"id": null, "error": why}).to_string(),
+            })
+            .collect();
+        for r in rendered {
+            writeln!(out, "{r}")?;
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
