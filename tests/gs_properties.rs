@@ -54,9 +54,15 @@ fn check(platform: &GsPlatform, pose: &Pose) -> Outcome {
 fn run_random(n: usize, seed: u64) -> (usize, usize, usize) {
     let mut rng = Lcg(seed);
     let mut counts = (0, 0, 0);
-    for _ in 0..n {
+    for i in 0..n {
         let (p, pose) = instance(&mut rng);
         let o = check(&p, &pose);
+        if !(o.complete && o.found_pose && o.distinct_40) {
+            eprintln!(
+                "instance {i} (seed {seed:#x}): complete {}, pose found {}, 40 distinct {}",
+                o.complete, o.found_pose, o.distinct_40
+            );
+        }
         counts.0 += usize::from(o.complete);
         counts.1 += usize::from(o.found_pose);
         counts.2 += usize::from(o.distinct_40);

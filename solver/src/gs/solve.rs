@@ -28,6 +28,9 @@ pub const SINGULAR_PIVOT_RATIO: f64 = 1e-13;
 /// that went to infinity: no pose.
 pub const AT_INFINITY: f64 = 1e4;
 
+/// A failed path that reached this `s` is polished at the target from where it stopped.
+pub const ENDGAME_S: f64 = 0.999;
+
 /// Newton iterations of the final polish.
 const POLISH_ITERATIONS: usize = 8;
 
@@ -129,14 +132,27 @@ impl Pool {
     fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> Vec<Vec8> {
         self.attempts += 1;
         let data = start::data();
-        let gamma = rng.unit_complex();
+        // gamma = exp(i theta) with 0.2 <= |theta| <= 1.2: away from 1 (the straight real
+        // segment) and from -1 (where lambda(s) makes a long excursion).
+        let u = rng.uniform();
+        let theta = if u < 0.5 {
+            0.2 + 2.0 * u
+        } else {
+            -0.2 - 2.0 * (u - 0.5)
+        };
+        let gamma = C::new(theta.cos(), theta.sin());
         let hom = Homotopy::new(&data.params, &self.problem.params, gamma);
         let mut ends = Vec::with_capacity(ROOT_COUNT);
         for x0 in &data.solutions {
             let end = track(&hom, x0, &opts.track);
             if end.failure.is_some() {
                 self.failed_paths += 1;
-                continue;
+                // Endgame: a path that stalls just before the end (two solutions of the
+                // target very close together, whose branch point is near s = 1) is polished
+                // from where it stopped; certification decides what it found.
+                if end.s < ENDGAME_S {
+                    continue;
+                }
             }
             ends.push(end.x);
         }
@@ -245,12 +261,22 @@ impl Pool {
         }
     }
 
-    /// The solutions, real first.
+    /// The solutions, real first: when the set is proved complete, the 40 certified ones;
+    /// otherwise every certified one and every uncertified one whose polish converged (an end
+    /// point that did not converge is not reported as a solution).
     pub fn solutions(&self) -> Vec<GsSolution> {
         let sys = self.system;
+        let complete = self.complete();
         let mut out: Vec<GsSolution> = self
             .candidates
             .iter()
+            .filter(|c| {
+                if complete {
+                    c.proved()
+                } else {
+                    c.proved() || c.converged
+                }
+            })
             .map(|c| {
                 let real = match c.cert.as_ref().filter(|k| k.status.is_unique()) {
                     Some(k) if k.realness == Realness::ProvedReal => true,
