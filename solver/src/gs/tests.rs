@@ -561,3 +561,53 @@ fn deltalab_scratch() {
         );
     }
 }
+
+#[test]
+#[ignore]
+fn bench_instances_scratch() {
+    let (dp, dl) = dietmaier();
+    for o in [GsOptions::default(), GsOptions::certified()] {
+        let fk = solve(&dp, &dl, &o).unwrap();
+        eprintln!(
+            "dietmaier certify {}: attempts {} n {} failed {} inf {}",
+            o.certify,
+            fk.attempts,
+            fk.solutions.len(),
+            fk.failed_paths,
+            fk.at_infinity
+        );
+    }
+    let base = [
+        [0.28, 0.03, 0.01],
+        [0.12, 0.25, -0.02],
+        [-0.16, 0.22, 0.02],
+        [-0.27, -0.05, 0.0],
+        [-0.06, -0.26, -0.01],
+        [0.19, -0.17, 0.03],
+    ];
+    let platform = [
+        [0.15, 0.09, 0.0],
+        [0.02, 0.18, 0.01],
+        [-0.12, 0.13, -0.01],
+        [-0.17, -0.03, 0.02],
+        [-0.02, -0.16, 0.0],
+        [0.14, -0.1, -0.02],
+    ];
+    let p = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
+    let pose = Pose::new(
+        Vector3::new(0.03, -0.02, 0.36),
+        nalgebra::UnitQuaternion::from_euler_angles(0.1, -0.15, 0.3),
+    );
+    for o in [GsOptions::default(), GsOptions::certified()] {
+        let fk = solve_at_pose(&p, &pose, &o).unwrap();
+        eprintln!(
+            "general certify {}: attempts {} n {} failed {} inf {} complete {:?}",
+            o.certify,
+            fk.attempts,
+            fk.solutions.len(),
+            fk.failed_paths,
+            fk.at_infinity,
+            fk.complete
+        );
+    }
+}
