@@ -2,7 +2,7 @@
 //! pose) and reports how often the pose was found and the set proved complete, and the time per
 //! solve (the figures of docs/gs.md).
 //!
-//! `cargo run --release -p legsight-solver --example gs_random -- [N] [--uncertified] [--seed S]`
+//! `cargo run --release -p legsight-solver --example gs_random -- [N] [--uncertified] [--seed S] [--verbose]`
 
 use legsight_solver::Pose;
 use legsight_solver::gs::{self, GsOptions, GsPlatform};
@@ -70,13 +70,69 @@ fn main() {
     let instances: Vec<(GsPlatform, Pose)> = (0..n).map(|_| instance(&mut rng)).collect();
     let (mut complete, mut found, mut forty, mut retried) = (0, 0, 0, 0);
     let t = std::time::Instant::now();
-    for (p, pose) in &instances {
+    let verbose = args.iter().any(|a| a == "--verbose");
+    if let Some(k) = std::env::var("GS_DUMP")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        let (p, pose) = &instances[k];
+        for seed in 0..4u64 {
+            let o = GsOptions {
+                seed: opts.seed + seed,
+                ..opts
+            };
+            let fk = gs::solve_at_pose(p, pose, &o).unwrap();
+            println!(
+                "seed+{seed}: n {} complete {:?} runs {} failed {} nearest {:?}",
+                fk.solutions.len(),
+                fk.complete,
+                fk.attempts,
+                fk.failed_paths,
+                fk.nearest_to(pose, p.scale())
+            );
+            if seed == 0 {
+                for s in &fk.solutions {
+                    if s.certified != Some(true) {
+                        println!(
+                            "   uncertified: real {} pos {:?} res {:.1e} pivot {:.1e}",
+                            s.real,
+                            s.position_complex
+                                .map(|p| p.map(|z| (z.re as f32, z.im as f32))),
+                            s.residual,
+                            s.pivot_ratio
+                        );
+                    }
+                    if s.real {
+                        println!(
+                            "   {} cert {:?} pivot {:.1e}",
+                            s.pose.unwrap(),
+                            s.certified,
+                            s.pivot_ratio
+                        );
+                    }
+                }
+                println!("   given {pose}");
+            }
+        }
+        return;
+    }
+    for (i, (p, pose)) in instances.iter().enumerate() {
         let fk = gs::solve_at_pose(p, pose, &opts).expect("valid instance");
+        let hit = fk
+            .nearest_to(pose, p.scale())
+            .is_some_and(|(_, d)| d < 1e-9 * p.scale());
+        if verbose && (!hit || fk.complete != Some(true)) {
+            println!(
+                "instance {i}: pose found {hit}, {} solutions, complete {:?}, runs {}, failed paths {}, at infinity {}",
+                fk.solutions.len(),
+                fk.complete,
+                fk.attempts,
+                fk.failed_paths,
+                fk.at_infinity
+            );
+        }
         complete += usize::from(fk.complete == Some(true));
-        found += usize::from(
-            fk.nearest_to(pose, p.scale())
-                .is_some_and(|(_, d)| d < 1e-9 * p.scale()),
-        );
+        found += usize::from(hit);
         forty += usize::from(fk.solutions.len() == gs::ROOT_COUNT);
         retried += usize::from(fk.attempts > 1);
     }

@@ -20,6 +20,10 @@ pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
 /// Relative imaginary size under which an uncertified solution counts as real.
 pub const REAL_TOLERANCE: f64 = 1e-8;
 
+/// Largest relative residual of an uncertified, unconverged end point still reported as a
+/// solution (see [`Pool::solutions`]).
+pub const REPORT_RESIDUAL: f64 = 1e-9;
+
 /// Pivot ratio under which a solution counts as numerically singular.
 pub const SINGULAR_PIVOT_RATIO: f64 = 1e-13;
 
@@ -27,6 +31,9 @@ pub const SINGULAR_PIVOT_RATIO: f64 = 1e-13;
 /// `AT_INFINITY` robot sizes) or `|e.e| < 1e-10 |e|^2` (an isotropic Study point) is a path
 /// that went to infinity: no pose.
 pub const AT_INFINITY: f64 = 1e4;
+
+/// Newton iterations for an end point that the first polish did not converge.
+const SLOW_POLISH_ITERATIONS: usize = 60;
 
 /// A failed path that reached this `s` is polished at the target from where it stopped.
 pub const ENDGAME_S: f64 = 0.999;
@@ -132,13 +139,14 @@ impl Pool {
     fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> Vec<Vec8> {
         self.attempts += 1;
         let data = start::data();
-        // gamma = exp(i theta) with 0.2 <= |theta| <= 1.2: away from 1 (the straight real
-        // segment) and from -1 (where lambda(s) makes a long excursion).
+        // gamma = exp(i theta) with 0.4 <= |theta| <= 1.2: away from 1 (the straight real
+        // segment, near which paths of real targets come close) and from -1 (where lambda(s)
+        // makes a long excursion).
         let u = rng.uniform();
         let theta = if u < 0.5 {
-            0.2 + 2.0 * u
+            0.4 + 1.6 * u
         } else {
-            -0.2 - 2.0 * (u - 0.5)
+            -0.4 - 1.6 * (u - 0.5)
         };
         let gamma = C::new(theta.cos(), theta.sin());
         let hom = Homotopy::new(&data.params, &self.problem.params, gamma);
@@ -179,6 +187,15 @@ impl Pool {
         for x in ends {
             let Some(y) = to_chart(x, &r) else { continue };
             let mut p = polish(&sys, &y, POLISH_ITERATIONS);
+            if !p.converged {
+                // Near a singular configuration (two solutions close together) Newton's
+                // method converges linearly until it is closer to one of them than to the
+                // other: give it more iterations.
+                let q = polish(&sys, &p.x, SLOW_POLISH_ITERATIONS);
+                if q.converged || sys.relative_residual(&q.x) < sys.relative_residual(&p.x) {
+                    p = q;
+                }
+            }
             if is_nearly_real(&p.x) {
                 let real: Vec8 = p.x.map(|v| C::new(v.re, 0.0));
                 let q = polish(&sys, &real, POLISH_ITERATIONS);
@@ -262,11 +279,15 @@ impl Pool {
     }
 
     /// The solutions, real first: when the set is proved complete, the 40 certified ones;
-    /// otherwise every certified one and every uncertified one whose polish converged (an end
-    /// point that did not converge is not reported as a solution).
+    /// otherwise every certified one and every uncertified one whose polish converged or whose
+    /// relative residual is at most [`REPORT_RESIDUAL`] (a solution near a singular
+    /// configuration, where Newton's method converges slowly, is reported uncertified rather
+    /// than dropped; an end point with a larger residual is not a solution).
     pub fn solutions(&self) -> Vec<GsSolution> {
         let sys = self.system;
         let complete = self.complete();
+        let small =
+            |c: &Candidate| sys.is_some_and(|s| s.relative_residual(&c.x) <= REPORT_RESIDUAL);
         let mut out: Vec<GsSolution> = self
             .candidates
             .iter()
@@ -274,7 +295,7 @@ impl Pool {
                 if complete {
                     c.proved()
                 } else {
-                    c.proved() || c.converged
+                    c.proved() || c.converged || small(c)
                 }
             })
             .map(|c| {

@@ -222,7 +222,17 @@ fn start_selection_scratch() {
     } else {
         start::data()
     };
-    for (pt, mg, sh, ct) in [(1e-3, 2.0, 0.5, 1e-6)] {
+    let ss: f64 = std::env::var("GS_SS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1e-5);
+    for (pt, mg, sh, ct) in [
+        (1e-3, 2.0, 0.5, 1e-6),
+        (5e-4, 2.0, 0.5, 1e-6),
+        (2e-3, 2.0, 0.5, 1e-6),
+        (1e-3, 1.5, 0.5, 1e-6),
+        (1e-3, 2.5, 0.5, 1e-6),
+    ] {
         {
             let mut per = vec![];
             let mut fails = 0;
@@ -238,6 +248,7 @@ fn start_selection_scratch() {
                     corrector_tolerance: ct,
                     max_growth: mg,
                     shrink: sh,
+                    single_step: ss,
                     ..TrackOptions::default()
                 };
                 let mut st = 0;
@@ -610,4 +621,36 @@ fn bench_instances_scratch() {
             fk.complete
         );
     }
+}
+
+#[test]
+#[ignore]
+fn cert_cost_scratch() {
+    let (dp, dl) = dietmaier();
+    let mut pool = solve::Pool::new(Problem::new(&dp, &dl));
+    pool.run(&GsOptions::certified());
+    let sys = pool.interval.clone().unwrap();
+    let xs: Vec<_> = pool.candidates.iter().map(|c| c.x).collect();
+    let what = std::env::var("GS_WHAT").unwrap_or_default();
+    let reps = 100;
+    let mut iters = 0;
+    for _ in 0..reps {
+        for x in &xs {
+            if what == "cert" {
+                let c = legsight_certify::certify_complex(
+                    &sys,
+                    x,
+                    &legsight_certify::CertifyOptions::default(),
+                );
+                iters += c.iterations;
+            } else {
+                let p = crate::gs::track::polish(&pool.system.unwrap(), x, 8);
+                std::hint::black_box(p);
+            }
+        }
+    }
+    eprintln!(
+        "iterations per cert {}",
+        iters as f64 / (reps * xs.len()) as f64
+    );
 }

@@ -34,6 +34,8 @@ pub struct TrackOptions {
     pub corrector_iterations: usize,
     /// Corrector convergence: `|dx|_inf <= tol (1 + |x|_inf)`.
     pub corrector_tolerance: f64,
+    /// A first Newton correction up to this size (relative) is accepted without a second one.
+    pub single_step: f64,
     /// Target size of the first correction relative to `1 + |x|` (step-length control).
     pub predictor_target: f64,
     /// Largest accepted `|x|_inf` (a path beyond it heads for infinity).
@@ -53,6 +55,7 @@ impl Default for TrackOptions {
             max_steps: 3000,
             corrector_iterations: 3,
             corrector_tolerance: 1e-6,
+            single_step: 1e-3,
             predictor_target: 1e-3,
             max_norm: 1e8,
             max_growth: 2.0,
@@ -99,38 +102,74 @@ pub struct PathEnd {
     pub failure: Option<PathFailure>,
 }
 
+/// The tracker's charts are coordinate charts `e_j = 1`: the chart row of `H_x` is the unit
+/// row `j` and every correction has `dx_j = 0`, so the 8 x 8 systems reduce to 7 x 7 ones
+/// (rows 1..8, the columns other than `j`).
+#[derive(Debug, Clone, Copy)]
+struct Factor {
+    lu: Lu<{ DIM - 1 }>,
+    j: usize,
+}
+
+impl Factor {
+    /// Factors the reduced Jacobian; `None` if it is singular.
+    fn new(hx: &[[C; DIM]; DIM], j: usize) -> Option<Self> {
+        let col = |k: usize| if k < j { k } else { k + 1 };
+        let m: [[C; DIM - 1]; DIM - 1] =
+            core::array::from_fn(|r| core::array::from_fn(|k| hx[r + 1][col(k)]));
+        Some(Self {
+            lu: Lu::factor(&m)?,
+            j,
+        })
+    }
+
+    /// Solves `H_x dx = b` for `b` with `b_0 = 0` (the chart equation is satisfied).
+    fn solve(&self, b: &Vec8) -> Vec8 {
+        let r: [C; DIM - 1] = core::array::from_fn(|i| b[i + 1]);
+        let y = self.lu.solve(&r);
+        core::array::from_fn(|k| match k.cmp(&self.j) {
+            std::cmp::Ordering::Less => y[k],
+            std::cmp::Ordering::Equal => C::new(0.0, 0.0),
+            std::cmp::Ordering::Greater => y[k - 1],
+        })
+    }
+}
+
 /// `dx/ds = -H_x^{-1} H_s` at `(x, s)`; `None` if `H_x` is singular.
-fn velocity(hom: &Homotopy, x: &Vec8, s: f64, chart: &[C; 4], evals: &mut usize) -> Option<Vec8> {
+fn velocity(hom: &Homotopy, x: &Vec8, s: f64, chart: &Chart, evals: &mut usize) -> Option<Vec8> {
     *evals += 1;
-    let v = hom.eval(x, s, chart);
-    let lu = Lu::factor(&v.hx)?;
-    Some(lu.solve(&v.hs).map(|z| -z))
+    let v = hom.eval(x, s, &chart.h);
+    let f = Factor::new(&v.hx, chart.j)?;
+    Some(f.solve(&v.hs).map(|z| -z))
+}
+
+/// A coordinate chart `e_j = 1`.
+#[derive(Debug, Clone, Copy)]
+struct Chart {
+    j: usize,
+    h: [C; 4],
 }
 
 fn axpy(x: &Vec8, h: f64, k: &Vec8) -> Vec8 {
     core::array::from_fn(|i| x[i] + k[i] * h)
 }
 
-/// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`: the predicted
-/// point and the factorisation of `H_x` at the last stage `(x + h k3, s + h)`, which the
-/// corrector reuses for its first (chord) iteration.
+/// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`.
 fn predict(
     hom: &Homotopy,
     x: &Vec8,
     s: f64,
     h: f64,
     k1: &Vec8,
-    chart: &[C; 4],
+    chart: &Chart,
     evals: &mut usize,
-) -> Option<(Vec8, Lu<DIM>)> {
+) -> Option<Vec8> {
     let k2 = velocity(hom, &axpy(x, 0.5 * h, k1), s + 0.5 * h, chart, evals)?;
     let k3 = velocity(hom, &axpy(x, 0.5 * h, &k2), s + 0.5 * h, chart, evals)?;
-    *evals += 1;
-    let v4 = hom.eval(&axpy(x, h, &k3), s + h, chart);
-    let lu4 = Lu::factor(&v4.hx)?;
-    let k4 = lu4.solve(&v4.hs).map(|z| -z);
-    let p = core::array::from_fn(|i| x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0));
-    Some((p, lu4))
+    let k4 = velocity(hom, &axpy(x, h, &k3), s + h, chart, evals)?;
+    Some(core::array::from_fn(|i| {
+        x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0)
+    }))
 }
 
 /// A converged corrector run.
@@ -144,35 +183,28 @@ struct Corrected {
     velocity: Vec8,
 }
 
-/// Corrector at `s` from the prediction `x`: a first chord iteration with the factorisation
-/// `lu0` of a nearby Jacobian at the same `s`, then Newton iterations. With
-/// `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon as
-/// `theta > 1/2` (not in the quadratic basin of a solution) and converges when the estimated
-/// remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. At least one Newton
-/// iteration is made, so that the returned velocity comes from a Jacobian near the point.
+/// Newton corrector at `s` from the prediction `x`. A first correction of relative size at
+/// most [`TrackOptions::single_step`] is accepted at once (the prediction was already that close
+/// to a solution, far inside its quadratic basin, and one Newton step squares the error);
+/// otherwise, with `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon
+/// as `theta > 1/2` (not in the quadratic basin of a solution) and converges when the
+/// estimated remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. The velocity
+/// for the next step comes from the last factorisation.
 fn correct(
     hom: &Homotopy,
     x: &Vec8,
     s: f64,
-    chart: &[C; 4],
-    lu0: &Lu<DIM>,
+    chart: &Chart,
     opts: &TrackOptions,
     evals: &mut usize,
 ) -> Option<Corrected> {
     let mut y = *x;
-    let d = lu0.solve(&hom.residual(&y, s, chart));
-    for i in 0..DIM {
-        y[i] -= d[i];
-    }
-    let first = norm_inf(&d) / (1.0 + norm_inf(&y));
-    if !first.is_finite() {
-        return None;
-    }
-    let mut last = first;
-    for _ in 0..opts.corrector_iterations {
+    let mut first = 0.0;
+    let mut last = 0.0;
+    for it in 0..opts.corrector_iterations {
         *evals += 1;
-        let v = hom.eval(&y, s, chart);
-        let lu = Lu::factor(&v.hx)?;
+        let v = hom.eval(&y, s, &chart.h);
+        let lu = Factor::new(&v.hx, chart.j)?;
         let d = lu.solve(&v.h);
         for i in 0..DIM {
             y[i] -= d[i];
@@ -181,14 +213,19 @@ fn correct(
         if !rel.is_finite() {
             return None;
         }
-        let theta = rel / last;
-        if theta > 0.5 {
-            return None;
-        }
+        let done = if it == 0 {
+            first = rel;
+            rel <= opts.single_step
+        } else {
+            let theta = rel / last;
+            if theta > 0.5 {
+                return None;
+            }
+            rel <= opts.corrector_tolerance
+                || rel * theta / (1.0 - theta) <= opts.corrector_tolerance
+        };
         last = rel;
-        if rel <= opts.corrector_tolerance
-            || rel * theta / (1.0 - theta) <= opts.corrector_tolerance
-        {
+        if done {
             let velocity = lu.solve(&v.hs).map(|z| -z);
             return Some(Corrected { y, first, velocity });
         }
@@ -196,35 +233,36 @@ fn correct(
     None
 }
 
-/// The unit-size representative of `x` (`|e| = 1`, Hermitian norm), the chart `h = conj(e)`
-/// of its tangent patch (`h.e = 1`) and the scale factor applied.
-fn renormalise(x: &Vec8) -> Option<(Vec8, [C; 4], f64)> {
-    let n = (0..4).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
-    if !(n > 0.0 && n.is_finite()) {
+/// The representative of `x` in the coordinate chart `e_j = 1` of its largest `e` component,
+/// with the factor applied.
+fn renormalise(x: &Vec8) -> Option<(Vec8, Chart, C)> {
+    let j = (0..4).max_by(|&a, &b| x[a].norm_sqr().total_cmp(&x[b].norm_sqr()))?;
+    let d = x[j];
+    if d.norm() == 0.0 || !d.is_finite() {
         return None;
     }
-    let y = x.map(|v| v / n);
-    Some((
-        y,
-        [y[0].conj(), y[1].conj(), y[2].conj(), y[3].conj()],
-        1.0 / n,
-    ))
+    let inv = d.inv();
+    let mut y = x.map(|v| v * inv);
+    y[j] = C::new(1.0, 0.0);
+    let mut h = [C::new(0.0, 0.0); 4];
+    h[j] = C::new(1.0, 0.0);
+    Some((y, Chart { j, h }, inv))
 }
 
-/// The velocity `v` of a path at `x` expressed in the chart `h.e = 1`: the component along `x`
-/// (a change of representative) is removed so that `h.e` stays 1 to first order,
-/// `v - (h.v_e) x` (`h.x_e = 1`).
-fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &[C; 4]) -> Vec8 {
-    let t = chart[0] * v[0] + chart[1] * v[1] + chart[2] * v[2] + chart[3] * v[3];
+/// The velocity `v` of a path at `x` (with `x_j = 1`) expressed in the chart `e_j = 1`: the
+/// component along `x` (a change of representative) is removed, `v - v_j x`.
+fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &Chart) -> Vec8 {
+    let t = v[chart.j];
     core::array::from_fn(|i| v[i] - x[i] * t)
 }
 
 /// Tracks the path of `H(x, s) = 0` from `x0` at `s = 0` to `s = 1` (see the
 /// [module docs](self)). The affine chart follows the path: after every accepted step the
-/// point is rescaled to `|e| = 1` and the chart is its tangent patch `conj(e).e = 1`, so the
-/// representative stays of unit size (projective tracking); the corrector's velocity,
-/// re-expressed in the new chart, is the next step's first Runge-Kutta stage. The end point is
-/// returned in its last chart (any representative of the projective solution).
+/// point is rescaled so that its largest `e` component is 1 and the chart is that coordinate
+/// chart `e_j = 1`, so the representative stays of unit size (projective tracking) and the
+/// linear systems are 7 x 7; the corrector's velocity, re-expressed in the new chart, is the
+/// next step's first Runge-Kutta stage. The end point is returned in its last chart (any
+/// representative of the projective solution).
 pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
     let mut evals = 0usize;
     let mut rejected = 0usize;
@@ -253,13 +291,13 @@ pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
         let step = h.min(1.0 - s);
         let s1 = if step >= 1.0 - s { 1.0 } else { s + step };
         let accepted = predict(hom, &x, s, s1 - s, &k1, &chart, &mut evals)
-            .and_then(|(p, lu)| correct(hom, &p, s1, &chart, &lu, opts, &mut evals));
+            .and_then(|p| correct(hom, &p, s1, &chart, opts, &mut evals));
         match accepted {
             Some(c) => {
                 let Some((yn, ch, scale)) = renormalise(&c.y) else {
                     return fail(c.y, s1, steps, evals, PathFailure::Diverged);
                 };
-                // With |e| = 1, a large |g| means a pose heading for infinity.
+                // With max |e_k| = 1, a large |g| means a pose heading for infinity.
                 if norm_inf(&yn) > opts.max_norm {
                     return fail(c.y, s1, steps, evals, PathFailure::Diverged);
                 }
