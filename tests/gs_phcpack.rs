@@ -199,7 +199,7 @@ fn phcpack_agrees_on_the_40_solutions() {
     let dietmaier = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
     let lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
     check(&phc, dir.path(), "dietmaier", &dietmaier, &lengths);
-    let mut rng = Lcg(0x5eed_0018_0bc);
+    let mut rng = Lcg(0x05ee_d001_80bc);
     let mut done = 0;
     while done < 2 {
         let Some(robot) = random_robot(&rng.array::<36>(), 1.0) else {

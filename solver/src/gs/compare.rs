@@ -119,3 +119,44 @@ pub fn compare_at_pose(robot: &Robot, pose: &Pose, options: &GsOptions) -> GsRes
         triples,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Section V of the paper: at the desired pose the hidden robot of legs {1,2,4} has a
+    /// second real assembly mode (x = -0.066, y = 0.090, z = 0.239) that is not a GS mode.
+    #[test]
+    fn section_v_second_mode_is_not_a_gs_mode() {
+        let robot = Robot::deltalab();
+        let pose = Pose::from_position(-0.1, 0.1, 0.3);
+        let c = compare_at_pose(&robot, &pose, &GsOptions::default()).unwrap();
+        assert_eq!(c.triples.len(), 20);
+        for t in &c.triples {
+            // The pose itself is a mode of every hidden robot, and a GS mode.
+            let given: Vec<_> = t.modes.iter().filter(|m| m.is_given_pose).collect();
+            assert_eq!(given.len(), 1, "legs {}", t.legs);
+            assert!(given[0].is_gs_mode && given[0].gs_mode.is_some());
+            for m in &t.modes {
+                assert_eq!(m.is_gs_mode, m.max_length_difference <= LENGTH_MATCH * 0.27);
+            }
+        }
+        let t124 = c
+            .triples
+            .iter()
+            .find(|t| t.legs.one_based() == [1, 2, 4])
+            .unwrap();
+        let second = t124
+            .modes
+            .iter()
+            .find(|m| !m.is_given_pose)
+            .expect("a second real mode");
+        let p = second.pose.position;
+        assert!(
+            (p.x + 0.066).abs() < 1e-3 && (p.y - 0.090).abs() < 1e-3 && (p.z - 0.239).abs() < 1e-3
+        );
+        assert!(!second.is_gs_mode);
+        assert!(second.max_length_difference > 0.1);
+        assert_eq!(t124.not_gs_modes(), 1);
+    }
+}

@@ -171,11 +171,9 @@ impl Homotopy {
         let mut hs = [ZERO; DIM];
         h[0] = dot4(chart, &e) - 1.0;
         h[1] = dot4(&e, &g);
-        for k in 0..4 {
-            hx[0][k] = chart[k];
-            hx[1][k] = g[k];
-            hx[1][4 + k] = e[k];
-        }
+        hx[0][..4].copy_from_slice(chart);
+        hx[1][..4].copy_from_slice(&g);
+        hx[1][4..].copy_from_slice(&e);
         let sh = Shared::new(e, g);
         for n in 0..6 {
             let v = self.leg(n, l, &sh, true);

@@ -58,6 +58,9 @@
 //! assert!(d < 1e-9);
 //! ```
 
+// Small fixed-size linear algebra reads best with explicit indices over several arrays.
+#![allow(clippy::needless_range_loop)]
+
 pub mod batch;
 pub mod certified;
 pub mod compare;
@@ -72,6 +75,7 @@ pub mod rng;
 pub mod singular;
 pub mod solve;
 pub mod start;
+#[rustfmt::skip]
 mod start_data;
 pub mod study;
 pub mod track;

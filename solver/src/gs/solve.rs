@@ -76,8 +76,8 @@ pub(crate) struct Pool {
     pub attempts: usize,
 }
 
-/// Candidate real charts: the axes, the 16 vectors `(+-1, +-1, +-1, +-1) / 2` up to sign, and
-/// the 24 vectors with two non-zero entries `(+-1, +-1) / sqrt(2)` up to sign.
+/// Candidate real charts (24): the 4 axes, the 8 vectors `(1, +-1, +-1, +-1) / 2` and the 12
+/// vectors with two non-zero entries `(1, +-1) / sqrt(2)` (each up to sign).
 fn real_charts() -> Vec<[f64; 4]> {
     let mut v = Vec::new();
     for k in 0..4 {
@@ -334,7 +334,8 @@ pub fn at_infinity(x: &Vec8) -> bool {
     let en = (0..4).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
     let gn = (4..8).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
     let ee = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]).norm();
-    !(gn <= AT_INFINITY * en) || !(ee >= 1e-10 * en * en)
+    let finite = gn <= AT_INFINITY * en && ee >= 1e-10 * en * en;
+    !finite
 }
 
 fn is_nearly_real(x: &Vec8) -> bool {
@@ -348,4 +349,71 @@ fn order_key(s: &GsSolution) -> (u8, f64, f64, f64) {
         .position_complex
         .unwrap_or([C::new(f64::INFINITY, 0.0); 3]);
     (u8::from(!s.real), p[0].re, p[1].re, p[2].re)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn far_and_isotropic_points_are_at_infinity() {
+        let c = |re: f64, im: f64| C::new(re, im);
+        let finite: Vec8 = [
+            c(1.0, 0.0),
+            c(0.1, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.1, 0.0),
+            c(0.2, 0.0),
+            c(0.05, 0.0),
+        ];
+        assert!(!at_infinity(&finite));
+        let mut far = finite;
+        far[5] = c(1e5, 0.0);
+        assert!(at_infinity(&far));
+        // e.e = 0 with e != 0: an isotropic Study point, no pose.
+        let iso: Vec8 = [
+            c(1.0, 0.0),
+            c(0.0, 1.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+        ];
+        assert!(at_infinity(&iso));
+        assert!(at_infinity(&[c(f64::NAN, 0.0); 8]));
+    }
+
+    #[test]
+    fn the_chart_keeps_every_point_away_from_its_hyperplane() {
+        let c = |re: f64| C::new(re, 0.0);
+        // Two points with e orthogonal to the first axis: the chart e0 = 1 is not chosen.
+        let a: Vec8 = [
+            c(0.0),
+            c(1.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+        ];
+        let b: Vec8 = [
+            c(0.0),
+            c(0.0),
+            c(1.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+        ];
+        let r = choose_chart(&[a, b]);
+        let rc = r.map(|v| C::new(v, 0.0));
+        assert!(chart_quality(&a, &rc) > 0.5 && chart_quality(&b, &rc) > 0.5);
+        assert_eq!(real_charts().len(), 24);
+    }
 }

@@ -89,16 +89,19 @@ mod tests {
         assert_eq!(seed(), crate::gs::start_data::SEED);
     }
 
-    /// Regenerates `start_data.rs` (run with `--ignored`; writes the source file).
+    /// Regenerates `start_data.rs` (run with `--ignored`; writes the source file, or the file
+    /// named by `GS_START_OUT`; the seed is `GS_START_SEED`, default the stored one).
     #[test]
     #[ignore]
     fn regenerate_start_data() {
         let seed = std::env::var("GS_START_SEED")
             .ok()
             .and_then(|s| s.parse().ok())
-            .unwrap_or(20_250_618u64);
+            .unwrap_or(SEED);
         let data = monodromy::generate(seed, 1.0, 60, 3).expect("monodromy");
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/gs/start_data.rs");
-        std::fs::write(path, monodromy::render(&data, seed)).expect("write start_data.rs");
+        let path = std::env::var("GS_START_OUT").unwrap_or_else(|_| {
+            concat!(env!("CARGO_MANIFEST_DIR"), "/src/gs/start_data.rs").to_string()
+        });
+        std::fs::write(&path, monodromy::render(&data, seed)).expect("write start_data.rs");
     }
 }

@@ -1,4 +1,4 @@
-//! Tests of the whole solve.
+//! Tests of the whole solve ([`super::solve`]) and its options.
 
 use super::*;
 use nalgebra::Vector3;
@@ -24,30 +24,6 @@ pub(crate) fn dietmaier() -> (GsPlatform, [f64; 6]) {
     let lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
     let p = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
     (p, lengths)
-}
-
-#[test]
-fn dietmaier_has_40_real_certified_solutions() {
-    let (p, l) = dietmaier();
-    let t = std::time::Instant::now();
-    let fk = solve(&p, &l, &GsOptions::certified()).unwrap();
-    eprintln!(
-        "dietmaier: {:?}, attempts {}, failed {}",
-        t.elapsed(),
-        fk.attempts,
-        fk.failed_paths
-    );
-    assert_eq!(fk.solutions.len(), 40);
-    assert_eq!(fk.n_real(), 40);
-    assert_eq!(fk.complete, Some(true));
-    for s in &fk.solutions {
-        assert_eq!(s.certified, Some(true));
-        let pose = s.pose.unwrap();
-        let q = p.lengths(&pose);
-        for n in 0..6 {
-            assert!((q[n] - l[n]).abs() < 1e-10, "{q:?}");
-        }
-    }
 }
 
 /// A random general platform (base points in a disc of radius 0.3 with |z| <= 0.03, platform
@@ -80,577 +56,109 @@ pub(crate) fn random_instance(rng: &mut rng::SplitMix) -> (GsPlatform, Pose) {
 }
 
 #[test]
-#[ignore]
-fn profile_scratch() {
-    use crate::gs::homotopy::Homotopy;
-    use crate::gs::track::track;
-    let (p, l) = if std::env::var("GS_RANDOM").is_ok() {
-        let (p, pose) = random_instance(&mut rng::SplitMix(3));
-        let l = p.lengths(&pose);
-        (p, l)
-    } else {
-        dietmaier()
-    };
-    let problem = Problem::new(&p, &l);
-    let data = start::data();
-    if std::env::var("GS_TRACE").is_ok() {
-        let hom = Homotopy::new(
-            &data.params,
-            &problem.params,
-            C::new(0.8f64.cos(), -0.8f64.sin()),
-        );
-        let o = TrackOptions {
-            predictor_target: 1e-3,
-            max_step: 0.5,
-            corrector_tolerance: 1e-8,
-            ..TrackOptions::default()
-        };
-        {
-            let x = data.solutions[3];
-            for sv in [0.99, 0.999999, 1.0] {
-                let r = hom.residual(&x, sv, &[C::new(1.0, 0.0); 4]);
-                eprintln!("s {sv}: {:?}", r.map(|z| (z.re * 1e6).round() / 1e6));
-            }
-        }
-        for k in [3, 17] {
-            let e = track(&hom, &data.solutions[k], &o);
-            eprintln!("{:?} {}", e.failure, e.steps);
-        }
-        return;
-    }
-    for th in [-1.5f64, -0.8, 0.0, 0.8, 1.5] {
-        let hom = Homotopy::new(&data.params, &problem.params, C::new(th.cos(), th.sin()));
-        for (pt, ms, ct, ci) in [
-            (1e-5, 0.2, 1e-9, 3),
-            (1e-4, 0.5, 1e-8, 3),
-            (1e-3, 0.5, 1e-8, 3),
-            (1e-3, 0.5, 1e-8, 2),
-        ] {
-            let o = TrackOptions {
-                predictor_target: pt,
-                max_step: ms,
-                corrector_tolerance: ct,
-                corrector_iterations: ci,
-                ..TrackOptions::default()
-            };
-            let mut st = vec![];
-            let mut fails = 0;
-            let mut es = vec![];
-            let t = std::time::Instant::now();
-            for x in &data.solutions {
-                let e = track(&hom, x, &o);
-                st.push(e.steps);
-                if e.failure.is_some() {
-                    fails += 1;
-                }
-                es.push(
-                    study::to_chart(
-                        &e.x,
-                        &[
-                            C::new(1.0, 0.0),
-                            C::new(0.0, 0.0),
-                            C::new(0.0, 0.0),
-                            C::new(0.0, 0.0),
-                        ],
-                    )
-                    .unwrap(),
-                );
-            }
-            let el = t.elapsed();
-            let mut dup = 0;
-            for i in 0..es.len() {
-                for j in 0..i {
-                    if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 {
-                        dup += 1;
-                    }
-                }
-            }
-            st.sort();
-            eprintln!(
-                "th {th} pt {pt} ms {ms} ct {ct} ci {ci}: {el:?} total {} median {} max {} fails {fails} dups {dup}",
-                st.iter().sum::<usize>(),
-                st[20],
-                st[39]
-            );
-        }
-    }
-    let t = std::time::Instant::now();
-    let fk = solve(&p, &l, &GsOptions::default()).unwrap();
-    eprintln!(
-        "uncertified solve {:?} n {}",
-        t.elapsed(),
-        fk.solutions.len()
-    );
-    let t = std::time::Instant::now();
+fn dietmaier_has_40_real_certified_solutions() {
+    let (p, l) = dietmaier();
     let fk = solve(&p, &l, &GsOptions::certified()).unwrap();
-    eprintln!("certified solve {:?} n {}", t.elapsed(), fk.solutions.len());
-}
-
-#[test]
-#[ignore]
-fn start_selection_scratch() {
-    use crate::gs::homotopy::Homotopy;
-    use crate::gs::track::track;
-    let mut targets = vec![];
-    let mut rng = rng::SplitMix(99);
-    for _ in 0..6 {
-        let (p, pose) = random_instance(&mut rng);
-        targets.push(Problem::new(&p, &p.lengths(&pose)).params);
+    assert_eq!(fk.solutions.len(), 40);
+    assert_eq!(fk.n_real(), 40);
+    assert_eq!(fk.complete, Some(true));
+    assert_eq!(fk.at_infinity, 0);
+    for s in &fk.solutions {
+        assert_eq!(s.certified, Some(true));
+        let q = p.lengths(&s.pose.unwrap());
+        for n in 0..6 {
+            assert!((q[n] - l[n]).abs() < 1e-10, "{q:?}");
+        }
     }
-    let (p, l) = dietmaier();
-    targets.push(Problem::new(&p, &l).params);
-    let kind = std::env::var("GS_START").unwrap_or_default();
-    let d = if kind == "real" {
-        let (p, pose) = random_instance(&mut rng::SplitMix(12345));
-        let pr = Problem::new(&p, &p.lengths(&pose));
-        let x0 = pr.study_of(&pose);
-        monodromy::generate_from(7, pr.params, x0, 80, 1).unwrap()
-    } else if kind == "cplx" {
-        let (p, pose) = random_instance(&mut rng::SplitMix(12345));
-        let mut pr = Problem::new(&p, &p.lengths(&pose));
-        let x0 = pr.study_of(&pose);
-        let mut r = rng::SplitMix(77);
-        for leg in pr.params.iter_mut() {
-            for v in leg.a.iter_mut().chain(leg.b.iter_mut()) {
-                *v += r.complex_gaussian() * 0.2;
-            }
-            let (e, g) = study::split(&x0);
-            let q = study::LegQuadric::new(&leg.a, &leg.b, study::ZERO, study::ZERO);
-            leg.c = -q.value(&e, &g) / quat::dot4(&e, &e);
-        }
-        monodromy::generate_from(7, pr.params, x0, 80, 1).unwrap()
-    } else {
-        start::data()
-    };
-    let ss: f64 = std::env::var("GS_SS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(1e-5);
-    for (pt, mg, sh, ct) in [
-        (1e-3, 2.0, 0.5, 1e-6),
-        (5e-4, 2.0, 0.5, 1e-6),
-        (2e-3, 2.0, 0.5, 1e-6),
-        (1e-3, 1.5, 0.5, 1e-6),
-        (1e-3, 2.5, 0.5, 1e-6),
-    ] {
-        {
-            let mut per = vec![];
-            let mut fails = 0;
-            for q in &targets {
-                let th: f64 = std::env::var("GS_THETA")
-                    .ok()
-                    .and_then(|v| v.parse().ok())
-                    .unwrap_or(0.0);
-                let hom = Homotopy::new(&d.params, q, C::new(th.cos(), th.sin()));
-                let o = TrackOptions {
-                    predictor_target: pt,
-                    max_step: 0.5,
-                    corrector_tolerance: ct,
-                    max_growth: mg,
-                    shrink: sh,
-                    single_step: ss,
-                    ..TrackOptions::default()
-                };
-                let mut st = 0;
-                let mut es = vec![];
-                let mut steps = 0;
-                let mut rej = 0;
-                for x in &d.solutions {
-                    let e = track(&hom, x, &o);
-                    st += e.evals;
-                    steps += e.steps;
-                    rej += e.rejected;
-                    if e.failure.is_some() {
-                        fails += 1;
-                    }
-                    es.push(
-                        study::to_chart(
-                            &e.x,
-                            &[
-                                C::new(1.0, 0.0),
-                                C::new(0.0, 0.0),
-                                C::new(0.0, 0.0),
-                                C::new(0.0, 0.0),
-                            ],
-                        )
-                        .unwrap(),
-                    );
-                }
-                for i in 0..es.len() {
-                    for j in 0..i {
-                        if crate::gs::track::distance(&es[i], &es[j]) < 1e-6 {
-                            fails += 100;
-                        }
-                    }
-                }
-                per.push((st, steps, rej));
-            }
-            eprintln!(
-                "pt {pt} mg {mg} sh {sh} ct {ct}: evals {per:?} total {} fails {fails}",
-                per.iter().map(|p| p.0).sum::<usize>()
-            );
-        }
+    // Uncertified: the same 40 poses, certified flags and completeness left open.
+    let un = solve(&p, &l, &GsOptions::default()).unwrap();
+    assert_eq!(un.complete, None);
+    assert!(un.solutions.iter().all(|s| s.certified.is_none()));
+    assert_eq!(un.n_real(), 40);
+    for s in un.real_solutions() {
+        let (_, d) = fk.nearest_to(&s.pose.unwrap(), p.scale()).unwrap();
+        assert!(d < 1e-10);
     }
 }
 
 #[test]
-#[ignore]
-fn micro_scratch() {
-    use crate::gs::homotopy::Homotopy;
-    let (p, l) = dietmaier();
-    let problem = Problem::new(&p, &l);
-    let d = start::data();
-    let hom = Homotopy::new(&d.params, &problem.params, C::new(1.0, 0.0));
-    let x = d.solutions[0];
-    let ch = [C::new(1.0, 0.0); 4];
-    let n = 200_000;
-    if let Ok(w) = std::env::var("GS_MICRO") {
-        let v = hom.eval(&x, 0.5, &ch);
-        let lu = lu::Lu::factor(&v.hx).unwrap();
-        for i in 0..1_000_000 {
-            match w.as_str() {
-                "eval" => {
-                    std::hint::black_box(hom.eval(
-                        std::hint::black_box(&x),
-                        0.3 + 1e-9 * i as f64,
-                        &ch,
-                    ));
-                }
-                "res" => {
-                    std::hint::black_box(hom.residual(
-                        std::hint::black_box(&x),
-                        0.3 + 1e-9 * i as f64,
-                        &ch,
-                    ));
-                }
-                "lu" => {
-                    std::hint::black_box(lu::Lu::factor(std::hint::black_box(&v.hx)));
-                }
-                _ => {
-                    std::hint::black_box(lu.solve(std::hint::black_box(&v.h)));
-                }
-            }
-        }
-        return;
-    }
-    for _ in 0..3 {
-        let t = std::time::Instant::now();
-        for i in 0..n {
-            std::hint::black_box(hom.eval(std::hint::black_box(&x), 0.3 + 1e-9 * i as f64, &ch));
-        }
-        let te = t.elapsed() / n;
-        let v = hom.eval(&x, 0.5, &ch);
-        let t = std::time::Instant::now();
-        for _ in 0..n {
-            std::hint::black_box(lu::Lu::factor(std::hint::black_box(&v.hx)));
-        }
-        let tl = t.elapsed() / n;
-        let lu = lu::Lu::factor(&v.hx).unwrap();
-        let t = std::time::Instant::now();
-        for _ in 0..n {
-            std::hint::black_box(lu.solve(std::hint::black_box(&v.h)));
-        }
-        eprintln!("eval {te:?} lu {tl:?} solve {:?}", t.elapsed() / n);
-    }
-    eprintln!("{}", std::fs::read_to_string("/proc/loadavg").unwrap());
-}
-
-#[test]
-#[ignore]
-fn timing_scratch() {
-    let n: usize = std::env::var("GS_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(20);
-    let certify = std::env::var("GS_CERT").is_ok();
-    let mut rng = rng::SplitMix(99);
-    let inst: Vec<_> = (0..5).map(|_| random_instance(&mut rng)).collect();
-    let o = if certify {
-        GsOptions::certified()
-    } else {
-        GsOptions::default()
-    };
-    let mut found = 0;
-    let t = std::time::Instant::now();
-    for i in 0..n {
-        let (p, pose) = &inst[i % 5];
-        let fk = solve_at_pose(p, pose, &o).unwrap();
-        found += fk.solutions.len();
-    }
-    eprintln!(
-        "{n} solves: {:?} per solve, found {found}",
-        t.elapsed() / n as u32
-    );
-}
-
-#[test]
-#[ignore]
-fn rate_scratch() {
-    let n: usize = std::env::var("GS_N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(200);
+fn random_platforms_give_back_their_pose() {
     let mut rng = rng::SplitMix(2024);
-    let (mut complete, mut found_pose, mut forty, mut attempts) = (0, 0, 0, 0);
-    let mut evals = 0usize;
-    let t = std::time::Instant::now();
-    for i in 0..n {
+    for _ in 0..5 {
         let (p, pose) = random_instance(&mut rng);
         let fk = solve_at_pose(&p, &pose, &GsOptions::certified()).unwrap();
-        attempts += fk.attempts;
-        if fk.complete == Some(true) {
-            complete += 1;
-        } else {
-            let nc = fk
-                .solutions
-                .iter()
-                .filter(|s| s.certified == Some(true))
-                .count();
-            eprintln!(
-                "instance {i}: {} solutions, {nc} certified, attempts {}, failed paths {}, min pivot {:.1e}",
-                fk.solutions.len(),
-                fk.attempts,
-                fk.failed_paths,
-                fk.solutions
-                    .iter()
-                    .map(|s| s.pivot_ratio)
-                    .fold(1.0, f64::min)
-            );
-        }
-        if fk.solutions.len() == 40 {
-            forty += 1;
-        }
-        if fk
-            .nearest_to(&pose, p.scale())
-            .is_some_and(|(_, d)| d < 1e-8)
-        {
-            found_pose += 1;
-        }
-        let _ = &mut evals;
-    }
-    eprintln!(
-        "{n}: complete {complete}, pose found {found_pose}, 40 found {forty}, attempts {attempts}, {:?} per solve",
-        t.elapsed() / n as u32
-    );
-}
-
-#[test]
-#[ignore]
-fn debug_scratch() {
-    let k: usize = std::env::var("GS_K")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(191);
-    let mut rng = rng::SplitMix(2024);
-    let mut inst = random_instance(&mut rng);
-    for _ in 0..k {
-        inst = random_instance(&mut rng);
-    }
-    let (p, pose) = inst;
-    let problem = Problem::new(&p, &p.lengths(&pose));
-    let mut pool = solve::Pool::new(problem);
-    pool.run(&GsOptions::certified());
-    for (i, c) in pool.candidates.iter().enumerate() {
-        if let Some(k) = &c.cert {
-            if !(k.status.is_unique() && k.realness != legsight_certify::Realness::Unknown) {
-                eprintln!(
-                    "{i}: {:?} {:?} pivot {:.2e} conv {} x {:?}",
-                    k.status,
-                    k.realness,
-                    c.pivot_ratio,
-                    c.converged,
-                    c.x.map(|z| (z.re * 1e6).round() / 1e6)
-                );
-                let nearest = pool
-                    .candidates
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .map(|(j, d)| (j, crate::gs::track::distance(&d.x, &c.x)))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-                    .unwrap();
-                eprintln!(
-                    "   nearest {nearest:?}, imag {:.2e}",
-                    c.x.iter().map(|z| z.im.abs()).fold(0.0, f64::max)
-                );
-                let r = pool.chart.unwrap();
-                for (ns, rf, mi) in [
-                    (1u32, 8.0, 8u32),
-                    (3, 8.0, 20),
-                    (1, 1000.0, 20),
-                    (1, 1e5, 30),
-                    (0, 1e6, 40),
-                ] {
-                    let sy = certified::IntervalStudySystem::new(&pool.problem.interval_legs, &r);
-                    let o = legsight_certify::CertifyOptions {
-                        newton_steps: ns,
-                        radius_factor: rf,
-                        max_iterations: mi,
-                        ..Default::default()
-                    };
-                    let cert = legsight_certify::certify_complex(&sy, &c.x, &o);
-                    eprintln!(
-                        "   opts {ns} {rf} {mi}: {:?} {:?} {}",
-                        cert.status, cert.realness, cert.iterations
-                    );
-                }
-                {
-                    let sys = pool.system.unwrap();
-                    let (_, j) = sys.eval_jacobian(&c.x);
-                    let m = nalgebra::DMatrix::<C>::from_fn(8, 8, |r, q| j[r][q]);
-                    let sv = m.singular_values();
-                    eprintln!(
-                        "   singular values {:?}",
-                        sv.iter().map(|v| format!("{v:.2e}")).collect::<Vec<_>>()
-                    );
-                    let sy = certified::IntervalStudySystem::new(&pool.problem.interval_legs, &r);
-                    use legsight_certify::ComplexIntervalSystem;
-                    let fe = sy.enclose_at(&c.x);
-                    eprintln!(
-                        "   enclosure widths {:?}",
-                        fe.iter()
-                            .map(|v| format!("{:.1e}", v.re.width().max(v.im.width())))
-                            .collect::<Vec<_>>()
-                    );
-                }
-                for sigma in [1.0, 64.0] {
-                    let sy = certified::IntervalStudySystem::with_g_scale(
-                        &pool.problem.interval_legs,
-                        &r,
-                        sigma,
-                    );
-                    let xs: study::Vec8 =
-                        core::array::from_fn(|q| if q < 4 { c.x[q] } else { c.x[q] / sigma });
-                    let cert = legsight_certify::certify_complex(
-                        &sy,
-                        &xs,
-                        &legsight_certify::CertifyOptions::default(),
-                    );
-                    eprintln!("   sigma {sigma}: {:?} {:?}", cert.status, cert.realness);
-                }
-                let sys = pool.system.unwrap();
-                let mut y = c.x;
-                for it in 0..8 {
-                    let (f, j) = sys.eval_jacobian(&y);
-                    let lu = lu::Lu::factor(&j).unwrap();
-                    let d = lu.solve(&f);
-                    eprintln!(
-                        "   it {it}: |f| {:.2e} rel res {:.2e} |d| {:.2e}",
-                        lu::norm_inf(&f),
-                        sys.relative_residual(&y),
-                        lu::norm_inf(&d)
-                    );
-                    for q in 0..8 {
-                        y[q] -= d[q];
-                    }
-                }
-            }
+        assert_eq!(fk.complete, Some(true));
+        assert_eq!(fk.solutions.len(), ROOT_COUNT);
+        let (_, d) = fk.nearest_to(&pose, p.scale()).unwrap();
+        assert!(d < 1e-10 * p.scale(), "pose lost ({d:e})");
+        // Real solutions first; complex ones come with their conjugates.
+        let n_real = fk.n_real();
+        assert!(fk.solutions[..n_real].iter().all(|s| s.real));
+        for s in &fk.solutions[n_real..] {
+            let c = s.position_complex.unwrap().map(|z| z.conj());
+            let partner = fk.solutions[n_real..].iter().any(|t| {
+                let q = t.position_complex.unwrap();
+                (0..3).all(|k| (q[k] - c[k]).norm() < 1e-8 * (1.0 + c[k].norm()))
+            });
+            assert!(partner, "a complex solution without its conjugate");
         }
     }
 }
 
 #[test]
-#[ignore]
-fn deltalab_scratch() {
+fn the_seed_changes_gamma_not_the_answer() {
+    let (p, l) = dietmaier();
+    let a = solve(&p, &l, &GsOptions::certified()).unwrap();
+    let b = solve(
+        &p,
+        &l,
+        &GsOptions {
+            seed: 99,
+            ..GsOptions::certified()
+        },
+    )
+    .unwrap();
+    assert_eq!(b.complete, Some(true));
+    for s in b.real_solutions() {
+        let (_, d) = a.nearest_to(&s.pose.unwrap(), p.scale()).unwrap();
+        assert!(d < 1e-10);
+    }
+}
+
+#[test]
+fn bad_lengths_are_refused_and_singular_platforms_reported() {
+    let (p, _) = dietmaier();
+    for bad in [
+        [1.0, 1.0, f64::NAN, 1.0, 1.0, 1.0],
+        [1.0, 1.0, 0.0, 1.0, 1.0, 1.0],
+        [1.0, -1.0, 1.0, 1.0, 1.0, 1.0],
+        [1.0, 1.0, 1.0, f64::INFINITY, 1.0, 1.0],
+    ] {
+        assert!(matches!(
+            solve(&p, &bad, &GsOptions::default()),
+            Err(GsError::InvalidLengths(_))
+        ));
+    }
+    // Similar planar hexagons with corresponding joints paired: architecturally singular.
+    let d = GsPlatform::deltalab();
+    let base: [Vector3<f64>; 6] = core::array::from_fn(|n| d.base_point(n));
+    let plat = base.map(|a| a * 0.5);
+    let sim = GsPlatform::new(base, plat).unwrap();
+    let fk = solve(&sim, &[0.3; 6], &GsOptions::certified()).unwrap();
+    assert!(fk.singular.unwrap().contains("architecturally singular"));
+    assert!(fk.solutions.is_empty());
+    assert_eq!(fk.complete, Some(false));
+}
+
+#[test]
+fn deltalab_loses_solutions_to_infinity_and_says_so() {
     let p = GsPlatform::deltalab();
     let pose = Pose::from_position(-0.1, 0.1, 0.3);
-    let problem = Problem::new(&p, &p.lengths(&pose));
-    let mut pool = solve::Pool::new(problem);
-    let o = GsOptions {
-        attempts: 1,
-        ..GsOptions::certified()
-    };
-    pool.run(&o);
-    for c in &pool.candidates {
-        let (e, _) = study::split(&c.x);
-        let n = quat::dot4(&e, &e).norm() / e.iter().map(|v| v.norm_sqr()).sum::<f64>();
-        eprintln!(
-            "N {n:.2e} pivot {:.1e} cert {:?} |x| {:.1e}",
-            c.pivot_ratio,
-            c.cert.map(|k| (k.status.is_unique(), k.realness)),
-            lu::norm_inf(&c.x)
-        );
-    }
-}
-
-#[test]
-#[ignore]
-fn bench_instances_scratch() {
-    let (dp, dl) = dietmaier();
-    for o in [GsOptions::default(), GsOptions::certified()] {
-        let fk = solve(&dp, &dl, &o).unwrap();
-        eprintln!(
-            "dietmaier certify {}: attempts {} n {} failed {} inf {}",
-            o.certify,
-            fk.attempts,
-            fk.solutions.len(),
-            fk.failed_paths,
-            fk.at_infinity
-        );
-    }
-    let base = [
-        [0.28, 0.03, 0.01],
-        [0.12, 0.25, -0.02],
-        [-0.16, 0.22, 0.02],
-        [-0.27, -0.05, 0.0],
-        [-0.06, -0.26, -0.01],
-        [0.19, -0.17, 0.03],
-    ];
-    let platform = [
-        [0.15, 0.09, 0.0],
-        [0.02, 0.18, 0.01],
-        [-0.12, 0.13, -0.01],
-        [-0.17, -0.03, 0.02],
-        [-0.02, -0.16, 0.0],
-        [0.14, -0.1, -0.02],
-    ];
-    let p = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
-    let pose = Pose::new(
-        Vector3::new(0.03, -0.02, 0.36),
-        nalgebra::UnitQuaternion::from_euler_angles(0.1, -0.15, 0.3),
-    );
-    for o in [GsOptions::default(), GsOptions::certified()] {
-        let fk = solve_at_pose(&p, &pose, &o).unwrap();
-        eprintln!(
-            "general certify {}: attempts {} n {} failed {} inf {} complete {:?}",
-            o.certify,
-            fk.attempts,
-            fk.solutions.len(),
-            fk.failed_paths,
-            fk.at_infinity,
-            fk.complete
-        );
-    }
-}
-
-#[test]
-#[ignore]
-fn cert_cost_scratch() {
-    let (dp, dl) = dietmaier();
-    let mut pool = solve::Pool::new(Problem::new(&dp, &dl));
-    pool.run(&GsOptions::certified());
-    let sys = pool.interval.clone().unwrap();
-    let xs: Vec<_> = pool.candidates.iter().map(|c| c.x).collect();
-    let what = std::env::var("GS_WHAT").unwrap_or_default();
-    let reps = 100;
-    let mut iters = 0;
-    for _ in 0..reps {
-        for x in &xs {
-            if what == "cert" {
-                let c = legsight_certify::certify_complex(
-                    &sys,
-                    x,
-                    &legsight_certify::CertifyOptions::default(),
-                );
-                iters += c.iterations;
-            } else {
-                let p = crate::gs::track::polish(&pool.system.unwrap(), x, 8);
-                std::hint::black_box(p);
-            }
-        }
-    }
-    eprintln!(
-        "iterations per cert {}",
-        iters as f64 / (reps * xs.len()) as f64
-    );
+    let fk = solve_at_pose(&p, &pose, &GsOptions::certified()).unwrap();
+    assert!(fk.at_infinity > 0);
+    assert!(fk.solutions.len() < ROOT_COUNT);
+    assert_eq!(fk.complete, Some(false));
+    assert!(fk.solutions.iter().all(|s| s.certified == Some(true)));
+    let (_, d) = fk.nearest_to(&pose, p.scale()).unwrap();
+    assert!(d < 1e-12);
 }

@@ -385,3 +385,53 @@ pub fn distance(x: &Vec8, y: &Vec8) -> f64 {
 pub fn unit(angle: f64) -> C {
     C::new(angle.cos(), angle.sin())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gs::homotopy::{Homotopy, system_of};
+    use crate::gs::monodromy::{random_params, random_problem_with_solution};
+    use crate::gs::rng::SplitMix;
+    use crate::gs::study::to_chart;
+
+    #[test]
+    fn a_tracked_path_ends_on_a_solution_of_the_target() {
+        let mut rng = SplitMix(5);
+        let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
+        let (q0, x0) = random_problem_with_solution(&mut rng, &chart, 1.0);
+        assert!(system_of(&q0, &chart).relative_residual(&x0) < 1e-14);
+        let q1 = random_params(&mut rng);
+        let end = track(
+            &Homotopy::new(&q0, &q1, C::new(1.0, 0.0)),
+            &x0,
+            &TrackOptions::default(),
+        );
+        assert!(end.failure.is_none(), "{:?}", end.failure);
+        assert_eq!(end.s, 1.0);
+        assert!(end.evals >= end.steps && end.rejected <= end.steps);
+        let target = system_of(&q1, &chart);
+        let y = to_chart(&end.x, &chart).unwrap();
+        assert!(target.relative_residual(&y) < 1e-6);
+        let p = polish(&target, &y, 10);
+        assert!(p.converged && target.relative_residual(&p.x) < 1e-14);
+        assert!(p.pivot_ratio > 0.0);
+        assert!(distance(&p.x, &y) < 1e-4);
+        // A step budget of one cannot reach the end.
+        let short = TrackOptions {
+            max_steps: 1,
+            ..TrackOptions::default()
+        };
+        let e = track(&Homotopy::new(&q0, &q1, C::new(1.0, 0.0)), &x0, &short);
+        assert_eq!(e.failure, Some(PathFailure::TooManySteps));
+    }
+
+    #[test]
+    fn chart_moves_keep_the_chart_equation() {
+        let x: Vec8 = core::array::from_fn(|k| C::new(0.3 * k as f64 - 0.5, 0.1 * k as f64));
+        let (y, chart, _) = renormalise(&x).unwrap();
+        assert_eq!(y[chart.j], C::new(1.0, 0.0));
+        let v: Vec8 = core::array::from_fn(|k| C::new(0.1 * k as f64, -0.2));
+        let t = tangent_in_chart(&v, &y, &chart);
+        assert_eq!(t[chart.j], C::new(0.0, 0.0));
+    }
+}
