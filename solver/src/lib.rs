@@ -12,6 +12,7 @@
 //! - [`poly`], [`laguerre`], [`companion`]: small polynomials and their roots, by Laguerre's
 //!   method with deflation (fast) and by a companion eigensolver (robust fallback);
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
+//! - [`gs`]: the GS platform's own forward geometry (all 40 assembly modes, certified);
 //! - [`rigid`]: rigid fits of platform points;
 //! - [`batch`]: the JSON-lines batch input format;
 //! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free

@@ -48,8 +48,15 @@
 //! ```
 //! use legsight_solver::gs::{self, GsOptions, GsPlatform};
 //! use legsight_solver::Pose;
-//! let robot = GsPlatform::deltalab();
-//! let pose = Pose::from_position(-0.1, 0.1, 0.3);
+//! use nalgebra::{UnitQuaternion, Vector3};
+//! // A general (non-planar, non-symmetric) platform.
+//! let base = [[0.28, 0.03, 0.01], [0.12, 0.25, -0.02], [-0.16, 0.22, 0.02],
+//!             [-0.27, -0.05, 0.0], [-0.06, -0.26, -0.01], [0.19, -0.17, 0.03]];
+//! let platform = [[0.15, 0.09, 0.0], [0.02, 0.18, 0.01], [-0.12, 0.13, -0.01],
+//!                 [-0.17, -0.03, 0.02], [-0.02, -0.16, 0.0], [0.14, -0.1, -0.02]];
+//! let robot = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
+//! let pose = Pose::new(Vector3::new(0.03, -0.02, 0.36),
+//!                      UnitQuaternion::from_euler_angles(0.1, -0.15, 0.3));
 //! let fk = gs::solve_at_pose(&robot, &pose, &GsOptions::certified()).unwrap();
 //! assert_eq!(fk.solutions.len(), 40);
 //! assert_eq!(fk.complete, Some(true));
