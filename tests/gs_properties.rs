@@ -2,7 +2,7 @@
 //! random general platforms the pose the lengths came from is found among 40 distinct
 //! solutions, proved complete; the results do not depend on the base and platform frames;
 //! DeltaLab at random poses; the 1,000-platform run behind docs/gs.md (ignored: run with
-//! `cargo test --release --test gs_properties -- --ignored --nocapture`).
+//! `cargo test --test gs_properties -- --ignored --nocapture`).
 
 mod common;
 
