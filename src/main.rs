@@ -2,8 +2,10 @@
 //! `legsight-solver`: it parses arguments, reads files and prints tables or JSON.
 
 mod args;
+mod atomic_file;
 mod commands;
 mod output;
+mod plot;
 
 use clap::Parser;
 use clap::error::ErrorKind;

@@ -18,12 +18,9 @@
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
-//! - [`plot`]: heatmaps and line plots (PNG/SVG) with a shipped font;
-//! - [`atomic_file`]: output files written to a temporary file and renamed on success.
 #![deny(missing_docs)]
 
 pub mod accuracy;
-pub mod atomic_file;
 pub mod batch;
 pub mod companion;
 pub mod error;
@@ -32,7 +29,6 @@ pub mod kinematics;
 pub mod laguerre;
 pub mod legs;
 pub mod map;
-pub mod plot;
 pub mod poly;
 pub mod pose;
 pub mod rigid;

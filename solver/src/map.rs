@@ -14,22 +14,15 @@
 use crate::accuracy::{ErrorBlocks, cone_radius, error_blocks, max_norm_over_discs};
 use crate::error::{Result, SolverError};
 use crate::legs::LegSet;
-use crate::plot::{ColourScale, Heatmap, draw_heatmap};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::singularity::analyse;
 use nalgebra::{UnitQuaternion, Vector3};
 use rayon::prelude::*;
 use std::io::Write;
-use std::path::Path;
 
 /// Singularity distance under which a grid point is drawn on the locus.
 pub const LOCUS_THRESHOLD: f64 = 1e-3;
-
-fn fmt_deg(v: f64) -> String {
-    let s = format!("{v:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
 
 /// A uniform grid axis `min:max:n` (`n` values from `min` to `max` inclusive).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -291,57 +284,6 @@ impl AccuracyMap {
         w.flush().map_err(io)
     }
 
-    /// The heatmap of the maximal position error in mm (log colour scale, saturated above 50
-    /// times the median error, grey where IK fails) with the singularity locus
-    /// ([`AccuracyMap::locus`] with [`LOCUS_THRESHOLD`]) drawn over it in red.
-    pub fn position_heatmap(&self) -> Heatmap {
-        let s = &self.spec;
-        let q = s.orientation.quaternion();
-        let orientation = if s.orientation.angle() == 0.0 {
-            String::new()
-        } else {
-            format!(", q = ({:.3}, {:.3}, {:.3}, {:.3})", q.w, q.i, q.j, q.k)
-        };
-        let locus = self.locus(LOCUS_THRESHOLD);
-        Heatmap {
-            title: format!(
-                "Max position error, legs {}, z = {} m, phi = {} deg{orientation}",
-                s.legs,
-                s.z,
-                fmt_deg(s.phi.to_degrees())
-            ),
-            x_label: "x (m)".into(),
-            y_label: "y (m)".into(),
-            value_label: "max position error in mm, log scale".into(),
-            bar_caption: "mm".into(),
-            xs: s.x.values(),
-            ys: s.y.values(),
-            values: self
-                .points
-                .iter()
-                .map(|p| p.max_position_error * 1e3)
-                .collect(),
-            scale: ColourScale::Log,
-            range: None,
-            overlay: locus
-                .iter()
-                .map(|&(ix, iy)| {
-                    let p = self.at(ix, iy);
-                    (p.x, p.y)
-                })
-                .collect(),
-            overlay_label: format!(
-                "Type 2 singularity locus (det H changes sign or distance < {LOCUS_THRESHOLD:.0e})"
-            ),
-            size: (760, 640),
-        }
-    }
-
-    /// Draws [`AccuracyMap::position_heatmap`] to `path` (PNG, or SVG for `.svg`).
-    pub fn draw_position_heatmap(&self, path: &Path) -> Result<()> {
-        draw_heatmap(&self.position_heatmap(), path)
-    }
-
     /// Grid cells on the singularity locus: for three legs, points where `det H` changes sign
     /// towards a right or upper neighbour (the locus passes between them) or is zero; for every
     /// set, points whose singularity distance is below `threshold` or where errors are infinite.
@@ -423,14 +365,6 @@ mod tests {
         };
         assert!(central(&ma) > 5, "{}", central(&ma));
         assert_eq!(central(&mb), 0);
-        let h = ma.position_heatmap();
-        assert!(h.title.contains("{1,2,5}") && h.title.contains("z = 0.4 m"));
-        assert!(h.title.contains("phi = 0.01 deg"), "{}", h.title);
-        let dir = std::env::temp_dir().join(format!("legsight-map-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        ma.draw_position_heatmap(&dir.join("m.png")).unwrap();
-        assert!(std::fs::metadata(dir.join("m.png")).unwrap().len() > 1000);
-        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

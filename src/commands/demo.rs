@@ -3,12 +3,12 @@
 //! style figures in `--out DIR`, and a short printed summary to check against the paper.
 
 use crate::args::Common;
+use crate::atomic_file::write_atomic;
 use crate::commands::{fk, select as select_cmd, simulate as simulate_cmd};
 use crate::output::emit;
+use crate::plot::servo::write_figures;
 use anyhow::{Context, Result};
-use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::map::{MapSpec, accuracy_map};
-use legsight_solver::plot::servo::write_figures;
 use legsight_solver::select::{self, SelectOptions};
 use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
 use legsight_solver::track::PathKind;
@@ -225,7 +225,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         let csv = dir.join(format!("{stem}.csv"));
         write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
             .with_context(|| format!("cannot write {}", csv.display()))?;
-        map.draw_position_heatmap(&dir.join(format!("{stem}.png")))?;
+        crate::plot::map::draw_position_heatmap(&map, &dir.join(format!("{stem}.png")))?;
     }
     let _ = writeln!(
         summary,

@@ -1,11 +1,11 @@
 //! `legsight map`: the accuracy map of Fig. 4 over an (x, y) grid, as CSV and PNG.
 
 use crate::args::{Common, check_output_path, parse_legs};
+use crate::atomic_file::write_atomic;
 use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use legsight_solver::Pose;
-use legsight_solver::atomic_file::write_atomic;
 use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -115,7 +115,7 @@ pub fn run(a: &MapArgs) -> Result<()> {
         write_atomic(path, |w| map.write_csv(w)).with_context(|| format!("cannot write {path}"))?;
     }
     if let Some(path) = &a.png {
-        map.draw_position_heatmap(Path::new(path))
+        crate::plot::map::draw_position_heatmap(&map, Path::new(path))
             .with_context(|| format!("cannot write heatmap {path}"))?;
     }
     let finite: Vec<f64> = map

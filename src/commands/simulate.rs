@@ -2,10 +2,10 @@
 //! series and Figs. 5-7 style PNGs.
 
 use crate::args::{Common, check_output_path, parse_legs, parse_pose};
+use crate::atomic_file::write_atomic;
 use crate::output::emit;
+use crate::plot::servo::{figure_paths, write_figures};
 use anyhow::{Context, Result};
-use legsight_solver::atomic_file::write_atomic;
-use legsight_solver::plot::servo::{figure_paths, write_figures};
 use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
 use serde::Serialize;
 use std::fmt::Write as _;

@@ -2,7 +2,7 @@
 
 use super::{FONT_FAMILY, draw_err, is_svg, register_font};
 use crate::atomic_file::with_temp_path;
-use crate::error::{Result, SolverError};
+use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -56,9 +56,7 @@ impl LinePlot {
     fn ranges(&self) -> Result<((f64, f64), (f64, f64))> {
         let pts: Vec<(f64, f64)> = self.series.iter().flat_map(|s| self.kept(s)).collect();
         if pts.is_empty() {
-            return Err(SolverError::InvalidParameter(
-                "line plot has no drawable point".into(),
-            ));
+            return Err(anyhow!("line plot has no drawable point"));
         }
         let fold = |f: fn(&(f64, f64)) -> f64| {
             pts.iter()
@@ -90,8 +88,8 @@ impl LinePlot {
 
 /// Draws `plot` to `path` (PNG, or SVG when the name ends in `.svg`).
 ///
-/// ```no_run
-/// use legsight_solver::plot::{LinePlot, Series, draw_line_plot};
+/// ```text
+/// use crate::plot::{LinePlot, Series, draw_line_plot};
 /// let plot = LinePlot {
 ///     title: "error".into(), x_label: "t (s)".into(), y_label: "e".into(), log_y: true,
 ///     series: vec![Series { label: "leg 1".into(), points: vec![(0.0, 1.0), (1.0, 0.1)] }],

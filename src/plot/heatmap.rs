@@ -2,7 +2,7 @@
 
 use super::{FONT_FAMILY, draw_err, is_svg, register_font};
 use crate::atomic_file::with_temp_path;
-use crate::error::{Result, SolverError};
+use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -64,9 +64,7 @@ impl Heatmap {
             Some(r) => r,
             None => {
                 if finite.is_empty() {
-                    return Err(SolverError::InvalidParameter(
-                        "heatmap has no finite value to colour".into(),
-                    ));
+                    return Err(anyhow!("heatmap has no finite value to colour"));
                 }
                 finite.sort_by(f64::total_cmp);
                 let (min, max) = (finite[0], finite[finite.len() - 1]);
@@ -83,9 +81,7 @@ impl Heatmap {
             (lo, lo + lo.abs().max(1e-300))
         };
         if self.scale == ColourScale::Log && (lo.is_nan() || lo <= 0.0) {
-            return Err(SolverError::InvalidParameter(
-                "a log colour scale needs a positive range".into(),
-            ));
+            return Err(anyhow!("a log colour scale needs a positive range"));
         }
         let below = self.values.iter().any(|v| *v < lo);
         let above = self.values.iter().any(|v| *v > hi);
@@ -124,11 +120,11 @@ pub fn draw_heatmap(map: &Heatmap, path: &Path) -> Result<()> {
     register_font()?;
     let (nx, ny) = (map.xs.len(), map.ys.len());
     if nx == 0 || ny == 0 || map.values.len() != nx * ny {
-        return Err(SolverError::InvalidParameter(format!(
+        return Err(anyhow!(
             "heatmap needs {nx} x {ny} = {} values, got {}",
             nx * ny,
             map.values.len()
-        )));
+        ));
     }
     // Drawn to a temporary file beside `path` (same extension), renamed on success: an
     // interrupted or failed drawing never leaves a partial picture at `path`.

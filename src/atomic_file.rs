@@ -13,12 +13,12 @@
 //!   plotters' `BitMapBackend::new(path, ..)` / `SVGBackend::new(path, ..)`: the temporary path
 //!   keeps the destination's extension, so format detection by extension still works.
 //!
-//! ```
+//! ```text
 //! use std::io::Write;
 //! let dir = std::env::temp_dir().join(format!("legsight-atomic-doc-{}", std::process::id()));
 //! std::fs::create_dir_all(&dir).unwrap();
 //! let dest = dir.join("map.csv");
-//! legsight_solver::atomic_file::write_atomic(&dest, |w| writeln!(w, "x,y")).unwrap();
+//! crate::atomic_file::write_atomic(&dest, |w| writeln!(w, "x,y")).unwrap();
 //! assert_eq!(std::fs::read_to_string(&dest).unwrap(), "x,y\n");
 //! std::fs::remove_dir_all(&dir).unwrap();
 //! ```
@@ -94,7 +94,7 @@ fn rename_into_place(tmp: &Path, dest: &Path) -> io::Result<()> {
 /// fails, the temporary file is removed, `dest` is left as it was, and the error is returned.
 ///
 /// The error type is the caller's (anything an [`io::Error`] converts into, e.g.
-/// `anyhow::Error`, `io::Error` or [`crate::SolverError`]).
+/// `anyhow::Error`, `io::Error` or `legsight_solver::SolverError`).
 ///
 /// # Errors
 /// The error of `write`, or an I/O error creating, flushing or renaming the temporary file.
@@ -266,10 +266,15 @@ mod tests {
     fn other_error_types_and_relative_paths() {
         let dir = scratch("rel");
         let dest = dir.join("plain");
-        let r: crate::Result<()> = write_atomic(&dest, |_| {
-            Err(crate::SolverError::InvalidParameter("bad grid".into()))
+        let r: legsight_solver::Result<()> = write_atomic(&dest, |_| {
+            Err(legsight_solver::SolverError::InvalidParameter(
+                "bad grid".into(),
+            ))
         });
-        assert!(matches!(r, Err(crate::SolverError::InvalidParameter(_))));
+        assert!(matches!(
+            r,
+            Err(legsight_solver::SolverError::InvalidParameter(_))
+        ));
         assert!(entries(&dir).is_empty());
         let tmp = temp_path_for(Path::new("out.csv")).unwrap();
         assert_eq!(tmp.parent(), Some(Path::new("")));

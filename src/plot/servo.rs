@@ -6,8 +6,8 @@
 
 use super::{FONT_FAMILY, LinePlot, Series, draw_err, draw_line_plot, is_svg, register_font};
 use crate::atomic_file::with_temp_path;
-use crate::error::Result;
-use crate::servo::Simulation;
+use anyhow::Result;
+use legsight_solver::servo::Simulation;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

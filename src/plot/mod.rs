@@ -1,4 +1,4 @@
-//! Plots without C libraries: plotters' bitmap and SVG backends with a shipped font.
+//! Plots of the CLI, without C libraries: plotters' bitmap and SVG backends with a shipped font.
 //!
 //! One module for every figure of the toolkit:
 //! - [`register_font`]: registers the shipped DejaVu Sans (`assets/DejaVuSans.ttf`, Bitstream
@@ -8,32 +8,30 @@
 //!   saturation at the ends stated in the bar's label), grey `NaN` cells and an overlay of
 //!   marked points (e.g. a singularity locus);
 //! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis;
+//! - [`map`]: the accuracy-map heatmap (the paper's Fig. 4);
 //! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7).
 //!
 //! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
 
 mod heatmap;
 mod lines;
+pub mod map;
 pub mod servo;
 
 pub use heatmap::{ColourScale, Heatmap, draw_heatmap};
 pub use lines::{LinePlot, Series, draw_line_plot};
 
-use crate::error::{Result, SolverError};
+use anyhow::{Result, anyhow};
 use plotters::style::FontStyle;
 use std::sync::OnceLock;
 
 /// The shipped font (DejaVu Sans).
-pub static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// Font family name used by all plots.
-pub const FONT_FAMILY: &str = "sans-serif";
+pub(crate) const FONT_FAMILY: &str = "sans-serif";
 
 /// Registers [`FONT_TTF`] as [`FONT_FAMILY`] (normal and bold styles). Safe to call often.
-///
-/// ```
-/// legsight_solver::plot::register_font().unwrap();
-/// ```
 pub fn register_font() -> Result<()> {
     static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
@@ -44,12 +42,12 @@ pub fn register_font() -> Result<()> {
         Ok(())
     })
     .clone()
-    .map_err(SolverError::Output)
+    .map_err(|e| anyhow!(e))
 }
 
-/// Converts any drawing error into [`SolverError::Output`].
-pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> SolverError {
-    SolverError::Output(format!("drawing failed: {e:?}"))
+/// Converts any drawing error into a one-line error.
+pub(crate) fn draw_err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
 }
 
 /// Whether the path asks for SVG.
