@@ -54,6 +54,8 @@ pub struct FkJson {
     pub at_infinity: usize,
     /// Coincident solutions remained (double root: Type 2 singularity of the hidden robot).
     pub clustered: bool,
+    /// Why the solution set is a curve rather than finitely many points (null otherwise).
+    pub degenerate: Option<String>,
 }
 
 fn solution_json(s: &HiddenSolution, certified: Option<bool>) -> SolutionJson {
@@ -81,7 +83,12 @@ impl FkJson {
             id,
             legs: fk.legs.one_based(),
             n_real: fk.n_real(),
-            complete,
+            // A curve of solutions is never complete as a list of points.
+            complete: if fk.degenerate.is_some() {
+                Some(false)
+            } else {
+                complete
+            },
             solutions: fk
                 .solutions
                 .iter()
@@ -90,6 +97,7 @@ impl FkJson {
                 .collect(),
             at_infinity: fk.at_infinity,
             clustered: fk.clustered,
+            degenerate: fk.degenerate.clone(),
         }
     }
 }

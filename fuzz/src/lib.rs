@@ -14,7 +14,8 @@ use legsight_certify::{
 };
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::legs::parse_directions;
-use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, companion, kinematics, laguerre};
+use legsight_solver::roots::{companion, laguerre};
+use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, kinematics};
 use nalgebra::{UnitQuaternion, Vector3};
 use num_complex::Complex64;
 

@@ -1,8 +1,8 @@
 //! Criterion bench: degree-8 polynomial roots by the companion eigensolver and by Laguerre's
 //! method with deflation (the hidden FK's fast path).
 use criterion::{Criterion, criterion_group, criterion_main};
-use legsight_solver::companion::{MAX_DEGREE, roots_into};
-use legsight_solver::laguerre;
+use legsight_solver::roots::companion::{MAX_DEGREE, roots_into};
+use legsight_solver::roots::laguerre;
 use num_complex::Complex64;
 use std::hint::black_box;
 

@@ -11,6 +11,7 @@ use crate::hidden::{self, HiddenFk};
 use crate::legs::LegTriple;
 use crate::pose::Pose;
 use crate::robot::{Robot, RobotFile};
+use crate::roots::RootFinder;
 use nalgebra::Vector3;
 use serde::Deserialize;
 
@@ -127,11 +128,20 @@ fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
 impl BatchProblem {
     /// Solves the problem on its own robot, or on `default` when the line gives none.
     pub fn solve(&self, default: &Robot) -> Result<HiddenFk> {
+        self.solve_with(default, RootFinder::default())
+    }
+
+    /// [`BatchProblem::solve`] with a chosen root finder ([`hidden::solve_with`]).
+    pub fn solve_with(&self, default: &Robot, finder: RootFinder) -> Result<HiddenFk> {
         let robot = self.robot.as_ref().unwrap_or(default);
-        match &self.observation {
-            Observation::Directions(d) => hidden::solve(robot, self.legs, d),
-            Observation::Pose(p) => hidden::solve_at_pose(robot, self.legs, p),
-        }
+        let directions = match &self.observation {
+            Observation::Directions(d) => *d,
+            Observation::Pose(p) => {
+                let u = crate::kinematics::inverse(robot, p)?.directions;
+                self.legs.0.map(|i| u[i])
+            }
+        };
+        hidden::solve_with(robot, self.legs, &directions, finder)
     }
 
     /// The robot the problem is posed on.

@@ -9,8 +9,8 @@
 //! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files;
 //! - [`pose`]: positions and unit quaternions;
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
-//! - [`poly`], [`laguerre`], [`companion`]: small polynomials and their roots, by Laguerre's
-//!   method with deflation (fast) and by a companion eigensolver (robust fallback);
+//! - [`roots`]: polynomial roots by Laguerre's method with deflation (fast) and by a companion
+//!   eigensolver (the reference method), and the [`RootFinder`] choice;
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
 //! - [`rigid`]: rigid fits of platform points;
 //! - [`batch`]: the JSON-lines batch input format;
@@ -22,17 +22,16 @@
 
 pub mod accuracy;
 pub mod batch;
-pub mod companion;
 pub mod error;
 pub mod hidden;
 pub mod kinematics;
-pub mod laguerre;
 pub mod legs;
 pub mod map;
 pub mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;
+pub mod roots;
 pub mod select;
 pub mod servo;
 pub mod singularity;
@@ -45,3 +44,4 @@ pub use error::{Result, SolverError};
 pub use legs::{LegSet, LegTriple};
 pub use pose::Pose;
 pub use robot::Robot;
+pub use roots::RootFinder;

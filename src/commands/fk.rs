@@ -4,7 +4,13 @@ use crate::args::{Common, parse_directions, parse_legs, parse_pose};
 use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
 use legsight_solver::hidden::{self, CertifiedFk, HiddenFk};
-use legsight_solver::{Robot, batch};
+use legsight_solver::{Robot, RootFinder, batch};
+
+/// Parses `--roots`.
+fn parse_root_finder(text: &str) -> std::result::Result<RootFinder, String> {
+    text.parse()
+        .map_err(|e: legsight_solver::SolverError| e.to_string())
+}
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -27,6 +33,10 @@ pub struct FkArgs {
     /// Prove each solution with an interval (Krawczyk) certificate and the solution set complete.
     #[arg(long)]
     pub certify: bool,
+    /// Root finder of the octic: `laguerre` (fast, companion eigensolver as fallback) or
+    /// `companion` (the companion-matrix eigenvalues from the start).
+    #[arg(long, default_value = "laguerre", value_parser = parse_root_finder)]
+    pub roots: RootFinder,
     /// Lines per parallel chunk in batch mode (bounds memory).
     #[arg(long, default_value_t = 4096, hide = true)]
     pub chunk: usize,
@@ -52,13 +62,13 @@ pub fn run(a: &FkArgs) -> Result<()> {
         )
     })?;
     let fk = match (&a.pose, &a.directions) {
-        (Some(p), None) => hidden::solve_at_pose(&robot, triple, &parse_pose(p)?)?,
+        (Some(p), None) => hidden::solve_at_pose_with(&robot, triple, &parse_pose(p)?, a.roots)?,
         (None, Some(d)) => {
             let dirs = parse_directions(d)?;
             if dirs.len() != 3 {
                 bail!("expected 3 directions (one per leg), got {}", dirs.len());
             }
-            hidden::solve(&robot, triple, &[dirs[0], dirs[1], dirs[2]])?
+            hidden::solve_with(&robot, triple, &[dirs[0], dirs[1], dirs[2]], a.roots)?
         }
         _ => bail!("give either --pose or --directions"),
     };
@@ -83,6 +93,14 @@ fn fk_json(id: serde_json::Value, fk: &HiddenFk, cert: Option<&CertifiedFk>) -> 
 /// The human-readable table of one solve.
 pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
     let mut o = String::new();
+    if let Some(why) = &fk.degenerate {
+        let _ = writeln!(
+            o,
+            "hidden 3-UPS robot, legs {}: degenerate observation: {why}",
+            fk.legs
+        );
+        return o;
+    }
     let _ = writeln!(
         o,
         "hidden 3-UPS robot, legs {}: {} solutions, {} real{}{}",
@@ -172,9 +190,9 @@ pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
 }
 
 /// One output line for one input line (`None`: the line was not UTF-8).
-fn render_line(line: &str, deltalab: &Robot, certify: bool) -> String {
+fn render_line(line: &str, deltalab: &Robot, certify: bool, finder: RootFinder) -> String {
     let (id, problem) = batch::parse_line(line);
-    match problem.and_then(|p| p.solve(deltalab)) {
+    match problem.and_then(|p| p.solve_with(deltalab, finder)) {
         Ok(fk) => {
             let cert = certify.then(|| hidden::certify(&fk));
             serde_json::to_string(&fk_json(id, &fk, cert.as_ref()))
@@ -279,7 +297,7 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
         let rendered: Vec<String> = chunk
             .par_iter()
             .map(|item| match item {
-                BatchItem::Text(l) => render_line(l, &deltalab, a.certify),
+                BatchItem::Text(l) => render_line(l, &deltalab, a.certify, a.roots),
                 BatchItem::Unreadable(why) => {
                     serde_json::json!({"id": null, "error": why}).to_string()
                 }

@@ -7,10 +7,10 @@
 //! ([`crate::rigid`]).
 //!
 //! **Root finders.** The roots come first from Laguerre's method with deflation
-//! ([`crate::laguerre`], about 6 times cheaper); when it fails or its solutions do not pass the
+//! ([`crate::roots::laguerre`], about 6 times cheaper); when it fails or its solutions do not pass the
 //! checks below (a lost or duplicated solution, a Newton run that does not converge), the same
 //! elimination is solved again with the eigenvalues of the balanced companion matrix
-//! ([`crate::companion`]), and every recovery step below uses the eigensolver. Measured on
+//! ([`crate::roots::companion`]), and every recovery step below uses the eigensolver. Measured on
 //! 20,000 random DeltaLab instances (positions within 0.1 m, heights 0.25-0.45 m, tilts up to
 //! 0.5 rad, the 20 triples in turn): the fast path is accepted on 19,939; 58 of the 61 others
 //! also fail with the eigensolver and go on to the recovery; no true pose is lost.
@@ -37,7 +37,7 @@ use crate::poly::{Mag, Poly};
 use crate::pose::Pose;
 use crate::rigid::TriangleFrame;
 use crate::robot::Robot;
-use crate::{companion, laguerre};
+use crate::roots::{RootFinder, companion, laguerre};
 pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
 use nalgebra::Vector3;
 use num_complex::Complex64;
@@ -110,6 +110,10 @@ pub struct HiddenFk {
     /// Whether coincident solutions remained after all eliminations (a double root: Type 2
     /// singularity of the hidden robot, or numerically indistinguishable solutions).
     pub clustered: bool,
+    /// `Some(reason)` when the three quadrics have a positive-dimensional solution set (e.g.
+    /// three parallel observed directions from a consistent geometry: the platform slides
+    /// along them); `solutions` is then empty and no solution count is meaningful.
+    pub degenerate: Option<String>,
     /// The problem that was solved (normalised units).
     pub system: HiddenSystem,
 }
@@ -156,15 +160,36 @@ impl HiddenFk {
 /// assert_eq!(fk.n_real(), 2);
 /// ```
 pub fn solve(robot: &Robot, legs: LegTriple, directions: &[Vector3<f64>; 3]) -> Result<HiddenFk> {
+    solve_with(robot, legs, directions, RootFinder::default())
+}
+
+/// [`solve`] with a chosen root finder for the octic ([`RootFinder::Companion`] skips the fast
+/// Laguerre attempt; both then share the same checks and recovery).
+pub fn solve_with(
+    robot: &Robot,
+    legs: LegTriple,
+    directions: &[Vector3<f64>; 3],
+    finder: RootFinder,
+) -> Result<HiddenFk> {
     let system = HiddenSystem::new(robot, legs, directions)?;
-    solve_system(robot, system)
+    solve_system(robot, system, finder)
 }
 
 /// Solves the hidden forward model for the leg directions that the real robot shows at `pose`
 /// (inverse kinematics, then [`solve`]).
 pub fn solve_at_pose(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<HiddenFk> {
+    solve_at_pose_with(robot, legs, pose, RootFinder::default())
+}
+
+/// [`solve_at_pose`] with a chosen root finder ([`solve_with`]).
+pub fn solve_at_pose_with(
+    robot: &Robot,
+    legs: LegTriple,
+    pose: &Pose,
+    finder: RootFinder,
+) -> Result<HiddenFk> {
     let state = inverse(robot, pose)?;
-    solve(robot, legs, &legs.0.map(|i| state.directions[i]))
+    solve_with(robot, legs, &legs.0.map(|i| state.directions[i]), finder)
 }
 
 /// Candidate solutions of one elimination: at most one per octic root, kept on the stack.
@@ -174,6 +199,9 @@ struct Attempt {
     n: usize,
     at_infinity: usize,
     ok: bool,
+    /// The octic vanished identically (every coefficient at its noise floor): the quadrics
+    /// have a curve of solutions.
+    vanishes: bool,
 }
 
 impl Attempt {
@@ -191,6 +219,7 @@ impl Attempt {
             n: 0,
             at_infinity,
             ok: false,
+            vanishes: false,
         }
     }
 
@@ -290,13 +319,15 @@ fn accurate_octic(
     )
 }
 
-/// The root finder of one elimination.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum RootFinder {
-    /// Laguerre's method with deflation ([`crate::laguerre`]): fast, tried first.
-    Laguerre,
-    /// Eigenvalues of the balanced companion matrix ([`crate::companion`]): the robust one.
-    Companion,
+/// The degree of the octic once the leading coefficients at their noise floor are taken as zero
+/// (those solutions are at infinity).
+fn degree_above_noise(octic: &Poly<f64>, noise: &[f64; 9]) -> usize {
+    let c = octic.coeffs();
+    let mut deg = 8;
+    while deg > 0 && c[deg].abs() <= noise[deg] {
+        deg -= 1;
+    }
+    deg
 }
 
 /// One elimination towards `t_e` with the given root finder, written to `out` (in place: the
@@ -309,19 +340,20 @@ fn attempt(
     out: &mut Attempt,
 ) -> Result<()> {
     let mut el = Elimination::new(sys, e);
-    let (octic, noise, _extended) = accurate_octic(sys, &mut el, extended);
-    let coeffs = octic.coeffs();
-    let max = octic.max_abs();
-    if !(max.is_finite()) || max == 0.0 {
+    let (mut octic, mut noise, extended) = accurate_octic(sys, &mut el, extended);
+    if !octic.max_abs().is_finite() {
         return Err(SolverError::Degenerate(
-            "the octic of the hidden robot vanishes identically (degenerate observation)".into(),
+            "the octic of the hidden robot is not finite (degenerate observation)".into(),
         ));
     }
-    // Leading coefficients at their noise floor are zero: those solutions are at infinity.
-    let mut deg = 8;
-    while deg > 0 && coeffs[deg].abs() <= noise[deg] {
-        deg -= 1;
+    let mut deg = degree_above_noise(&octic, &noise);
+    if deg == 0 && !extended {
+        // Every noise floor is needed to tell a constant from an octic that vanishes.
+        (octic, noise, _) = accurate_octic(sys, &mut el, true);
+        deg = degree_above_noise(&octic, &noise);
     }
+    out.vanishes = deg == 0 && octic.coeffs()[0].abs() <= noise[0];
+    let coeffs = octic.coeffs();
     let mut roots = [Complex64::new(0.0, 0.0); 8];
     let n = if deg == 0 {
         0
@@ -403,7 +435,7 @@ fn attempt(
     Ok(())
 }
 
-fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
+fn solve_system(robot: &Robot, system: HiddenSystem, finder: RootFinder) -> Result<HiddenFk> {
     // The result is built around the system from the start, so that the (large) system is
     // not moved again.
     let mut fk = HiddenFk {
@@ -413,11 +445,18 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
         elimination: 0,
         recovered: false,
         clustered: false,
+        degenerate: None,
         system,
     };
     let system = &fk.system;
     let mut fast = Attempt::empty(0);
-    attempt(system, 0, false, RootFinder::Laguerre, &mut fast)?;
+    if finder == RootFinder::Laguerre {
+        attempt(system, 0, false, RootFinder::Laguerre, &mut fast)?;
+        if fast.vanishes {
+            fk.degenerate = Some(degenerate_reason(system));
+            return Ok(fk);
+        }
+    }
     let mut first;
     let recovered;
     let (sols, at_infinity) = if fast.ok {
@@ -425,6 +464,10 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
     } else {
         first = Attempt::empty(0);
         attempt(system, 0, false, RootFinder::Companion, &mut first)?;
+        if first.vanishes {
+            fk.degenerate = Some(degenerate_reason(system));
+            return Ok(fk);
+        }
         if first.ok {
             (first.sols(), first.at_infinity)
         } else {
@@ -438,6 +481,25 @@ fn solve_system(robot: &Robot, system: HiddenSystem) -> Result<HiddenFk> {
     fk.solutions = finish(robot, system, sols);
     fk.at_infinity = at_infinity;
     Ok(fk)
+}
+
+/// Sine of the angle under which two observed directions count as parallel.
+const PARALLEL_SINE: f64 = 1e-9;
+
+/// The one-line statement of a positive-dimensional solution set: the octic vanishes
+/// identically, so every value of the eliminated unknown extends to a solution.
+fn degenerate_reason(system: &HiddenSystem) -> String {
+    let u = &system.directions;
+    let parallel = |a: usize, b: usize| u[a].cross(&u[b]).norm() <= PARALLEL_SINE;
+    if parallel(0, 1) && parallel(0, 2) {
+        "the three observed directions are parallel: the platform can slide along them \
+         (a curve of solutions, not finitely many)"
+            .into()
+    } else {
+        "the three quadrics have a curve of solutions (the octic vanishes identically): \
+         the observation does not fix the platform"
+            .into()
+    }
 }
 
 /// The solutions found by the recovery path.
@@ -455,6 +517,9 @@ fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
     for (e, extended) in [(1, false), (2, false), (0, true), (1, true), (2, true)] {
         let mut a = Attempt::empty(0);
         attempt(system, e, extended, RootFinder::Companion, &mut a)?;
+        if a.vanishes {
+            return Err(SolverError::Degenerate(degenerate_reason(system)));
+        }
         if a.ok {
             return Ok(Recovered {
                 sols: a.sols().to_vec(),
@@ -599,6 +664,70 @@ mod tests {
 
     fn random_pose(g: &mut Lcg) -> Pose {
         g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5)
+    }
+
+    /// A robot whose platform points equal its base points: with vertical directions the
+    /// platform slides along them (t_1 = t_2 = t_3 = s for every s).
+    fn prism() -> Robot {
+        let base: [Vector3<f64>; 6] = std::array::from_fn(|n| {
+            let a = std::f64::consts::TAU * n as f64 / 6.0 + 0.1 * n as f64;
+            Vector3::new(0.27 * a.cos(), 0.27 * a.sin(), 0.0)
+        });
+        Robot::new(base, base, None).unwrap()
+    }
+
+    #[test]
+    fn parallel_consistent_directions_are_a_curve() {
+        let robot = prism();
+        let z = Vector3::new(0.0, 0.0, 1.0);
+        for triple in LegSet::all_of_size(3).unwrap() {
+            let legs = triple.as_triple().unwrap();
+            for finder in [RootFinder::Laguerre, RootFinder::Companion] {
+                let fk = solve_with(&robot, legs, &[z, z, z], finder).unwrap();
+                let why = fk.degenerate.as_deref().expect("a curve of solutions");
+                assert!(why.contains("parallel"), "{why}");
+                assert!(fk.solutions.is_empty());
+            }
+            // The same from a pose: the real robot's legs are all vertical there.
+            let fk = solve_at_pose(&robot, legs, &Pose::from_position(0.0, 0.0, 0.3)).unwrap();
+            assert!(fk.degenerate.is_some());
+        }
+    }
+
+    #[test]
+    fn parallel_inconsistent_directions_have_no_finite_solution() {
+        // DeltaLab's platform triangle does not fit between three vertical lines through its
+        // base points (|P_a - P_b| < |A_a - A_b|): no finite solution, and no curve.
+        let z = Vector3::new(0.0, 0.0, 1.0);
+        let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+        let fk = solve(&Robot::deltalab(), legs, &[z, z, z]).unwrap();
+        assert_eq!(fk.degenerate, None);
+        assert!(fk.solutions.is_empty());
+        assert_eq!(fk.at_infinity, 8);
+    }
+
+    #[test]
+    fn both_root_finders_give_the_same_solutions() {
+        let robot = Robot::deltalab();
+        let mut g = Lcg(17);
+        for triple in LegSet::all_of_size(3).unwrap() {
+            let legs = triple.as_triple().unwrap();
+            for _ in 0..10 {
+                let pose = random_pose(&mut g);
+                let a = solve_at_pose_with(&robot, legs, &pose, RootFinder::Laguerre).unwrap();
+                let b = solve_at_pose_with(&robot, legs, &pose, RootFinder::Companion).unwrap();
+                assert_eq!(a.solutions.len(), b.solutions.len());
+                assert_eq!(a.n_real(), b.n_real());
+                for sa in &a.solutions {
+                    let size = 1.0 + sa.t.iter().fold(0.0f64, |m, v| m.max(l1(*v)));
+                    let near = b
+                        .solutions
+                        .iter()
+                        .any(|sb| (0..3).all(|m| l1(sa.t[m] - sb.t[m]) <= 1e-9 * size));
+                    assert!(near, "{legs} at {pose}: {:?} not found by companion", sa.t);
+                }
+            }
+        }
     }
 
     #[test]

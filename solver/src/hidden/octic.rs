@@ -700,7 +700,7 @@ mod tests {
             for e in 0..3 {
                 let el = Elimination::new(&sys, e);
                 let mut roots = [Complex64::new(0.0, 0.0); 8];
-                let n = crate::companion::roots_into(el.octic.coeffs(), &mut roots).unwrap();
+                let n = crate::roots::companion::roots_into(el.octic.coeffs(), &mut roots).unwrap();
                 for &z in &roots[..n] {
                     let t = el.back_substitute(z);
                     let want = horner_back_substitute(&sys, &el, z);

@@ -1,5 +1,5 @@
 //! Polynomial roots by Laguerre's method with deflation: the fast root finder of the hidden
-//! forward model, with the companion eigensolver ([`crate::companion`]) as its fallback.
+//! forward model, with the companion eigensolver ([`crate::roots::companion`]) as its fallback.
 //!
 //! # Laguerre's method
 //!
@@ -94,7 +94,7 @@
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
 
-use crate::companion::{self, CompanionError, MAX_DEGREE};
+use crate::roots::companion::{self, CompanionError, MAX_DEGREE};
 use num_complex::Complex64;
 
 /// Laguerre steps allowed per root.
