@@ -27,6 +27,7 @@
 pub mod certified;
 pub mod octic;
 pub mod polish;
+pub(crate) mod projective;
 pub mod redundant;
 pub mod system;
 

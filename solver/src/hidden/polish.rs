@@ -3,6 +3,7 @@
 //! `t <- t - J(t)^{-1} F(t)` over `C^3`, with `J^{-1}` by the adjugate (3x3), until the step is at
 //! the rounding level. Real starts stay real (all coefficients are real).
 
+use super::projective::{self, Stop, chart, lift};
 use super::system::{HiddenSystem, Unknown};
 use num_complex::Complex64;
 
@@ -167,88 +168,25 @@ fn newton<T: Unknown>(sys: &HiddenSystem, mut t: [T; 3], max_iter: usize) -> ([T
 /// Size (normalised units) above which a solution is polished in projective coordinates.
 pub const PROJECTIVE_THRESHOLD: f64 = 50.0;
 
-/// Solves the 4x4 complex system `a x = b` by Gaussian elimination with partial pivoting.
-fn solve4(mut a: [[Complex64; 4]; 4], mut b: [Complex64; 4]) -> Option<[Complex64; 4]> {
-    for col in 0..4 {
-        let piv = (col..4).max_by(|&i, &j| l1(a[i][col]).total_cmp(&l1(a[j][col])))?;
-        if l1(a[piv][col]) == 0.0 {
-            return None;
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        let inv = a[col][col].inv();
-        for r in col + 1..4 {
-            let f = a[r][col] * inv;
-            if f == Complex64::new(0.0, 0.0) {
-                continue;
-            }
-            let pivot_row = a[col];
-            for (dst, v) in a[r][col..].iter_mut().zip(&pivot_row[col..]) {
-                *dst -= f * v;
-            }
-            let v = b[col];
-            b[r] -= f * v;
-        }
-    }
-    let mut x = [Complex64::new(0.0, 0.0); 4];
-    for r in (0..4).rev() {
-        let mut s = b[r];
-        for c in r + 1..4 {
-            s -= a[r][c] * x[c];
-        }
-        x[r] = s / a[r][r];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
-}
-
 /// Newton polishing of a large solution in projective coordinates.
 ///
-/// With `t = T / s` the quadrics become homogeneous,
-/// `h(T, s) = T_m^2 + T_n^2 - 2 c T_m T_n + 2 g_m T_m s - 2 g_n T_n s + k s^2`, and a solution near
-/// infinity is a point near `s = 0`, where it is well conditioned. Newton runs on the three
-/// homogeneous quadrics plus the affine patch `conj(T_0) . T + conj(s_0) s = 1` through the start
-/// `(T_0, s_0) = (t, 1) / |(t, 1)|`, then maps back by `t = T / s`.
+/// With `t = (x_1, x_2, x_3) / x_0` the quadrics become homogeneous,
+/// `h(X) = x_m^2 + x_n^2 - 2 c x_m x_n + 2 g_m x_m x_0 - 2 g_n x_n x_0 + k x_0^2`, and a solution
+/// near infinity is a point near `x_0 = 0`, where it is well conditioned. Newton runs on the three
+/// homogeneous quadrics plus the chart through the start `X_0 = (1, t) / |(1, t)|`
+/// ([`super::projective::newton`], the corrector of the continuation with the polishing stop
+/// rule), then maps back by `t = (x_1, x_2, x_3) / x_0`.
 pub fn polish_projective(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize) -> Polished {
-    let one = Complex64::new(1.0, 0.0);
-    let n = (t.iter().map(|v| v.norm_sqr()).sum::<f64>() + 1.0).sqrt();
-    let mut x = [t[0] / n, t[1] / n, t[2] / n, one / n];
-    let patch = x.map(|v| v.conj());
-    let q = &sys.quadrics;
-    let pairs = super::system::PAIRS;
-    let mut converged = false;
-    let mut last_step = f64::INFINITY;
-    for _ in 0..max_iter {
-        let s = x[3];
-        let mut f = [Complex64::new(0.0, 0.0); 4];
-        let mut jac = [[Complex64::new(0.0, 0.0); 4]; 4];
-        for (row, (&(m, nn), quad)) in pairs.iter().zip(q.iter()).enumerate() {
-            let (tm, tn) = (x[m], x[nn]);
-            f[row] = tm * tm + tn * tn - tm * tn * (2.0 * quad.c) + tm * s * (2.0 * quad.gm)
-                - tn * s * (2.0 * quad.gn)
-                + s * s * quad.k;
-            jac[row][m] = (tm - tn * quad.c + s * quad.gm) * 2.0;
-            jac[row][nn] = (tn - tm * quad.c - s * quad.gn) * 2.0;
-            jac[row][3] = (tm * quad.gm - tn * quad.gn + s * quad.k) * 2.0;
-        }
-        f[3] = (0..4).map(|i| patch[i] * x[i]).sum::<Complex64>() - one;
-        jac[3] = patch;
-        let Some(d) = solve4(jac, f) else {
-            break;
+    let x0 = lift(&t);
+    let Some((x, _, converged)) = projective::newton(sys, x0, &chart(&x0), max_iter, Stop::Polish)
+    else {
+        return Polished {
+            t,
+            converged: false,
+            rcond: 0.0,
         };
-        let mut step = 0.0f64;
-        for i in 0..4 {
-            x[i] -= d[i];
-            step = step.max(l1(d[i]));
-        }
-        // At the rounding level, or a tiny step that stopped shrinking (rounding noise).
-        if step <= 8.0 * f64::EPSILON || (step <= 1e-12 && step >= 0.5 * last_step) {
-            converged = true;
-            break;
-        }
-        last_step = step;
-    }
-    let s = x[3];
-    let t = [x[0] / s, x[1] / s, x[2] / s];
+    };
+    let t = [x[1] / x[0], x[2] / x[0], x[3] / x[0]];
     if !t.iter().all(|v| v.is_finite()) {
         return Polished {
             t,

@@ -154,7 +154,7 @@ pub enum LaguerreError {
 /// quadrics.
 ///
 /// ```
-/// use legsight_solver::laguerre::roots_into;
+/// use legsight_solver::roots::laguerre::roots_into;
 /// use num_complex::Complex64;
 /// // (x - 1)(x - 2)(x^2 + 1) = x^4 - 3x^3 + 3x^2 - 3x + 2
 /// let mut out = [Complex64::new(0.0, 0.0); 4];
