@@ -1,4 +1,4 @@
-//! JSON documents of the CLI (SPEC 4: the keys are normative) and table helpers.
+//! JSON documents of the CLI (docs/cli.md; the keys are normative) and table helpers.
 
 use legsight_solver::hidden::{HiddenFk, HiddenSolution};
 use serde::Serialize;

@@ -1,4 +1,4 @@
-//! Accuracy of the platform pose under leg-observation errors (eq. 15, SPEC 2.6).
+//! Accuracy of the platform pose under leg-observation errors (the paper's eq. 15).
 //!
 //! To first order, an error `du` on the observed directions gives the pose error
 //! `dp = M^{T+} du` (eq. 15). Each `du_n` is tangent to the unit sphere at `u_n` (a direction
@@ -34,7 +34,7 @@ use crate::singularity::{ObservedJacobian, TYPE2_TOLERANCE, analyse};
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
 
 /// Most blocks [`max_norm_over_discs`] accepts (one per leg).
-pub const MAX_BLOCKS: usize = 6;
+pub(crate) const MAX_BLOCKS: usize = 6;
 
 /// Below this singularity distance the first-order figures are flagged as unreliable.
 pub const NEAR_SINGULAR_DISTANCE: f64 = 1e-6;
@@ -58,7 +58,8 @@ pub fn cone_radius(phi: f64) -> Result<f64> {
 }
 
 /// Spectral norm of a 3x2 block: `sqrt(lambda_max(B^T B))`, in closed form.
-pub fn spectral_norm(b: &Matrix3x2<f64>) -> f64 {
+#[cfg(test)]
+pub(crate) fn spectral_norm(b: &Matrix3x2<f64>) -> f64 {
     let s = b.transpose() * b;
     eig2(&s).0.max(0.0).sqrt()
 }
@@ -93,11 +94,13 @@ fn eig2(s: &Matrix2<f64>) -> Eig2 {
 /// `1/|c(s)| - 1/rho` (concave and increasing, so the iterates rise monotonically from the
 /// left end), safeguarded by bisection. The "hard case" (`gamma_1 = 0` and
 /// `|gamma_2|/(lambda_1 - lambda_2) <= rho`) is handled in closed form.
-pub fn maximise_on_circle(a: &Vector3<f64>, b: &Matrix3x2<f64>, rho: f64) -> Vector2<f64> {
+#[cfg(test)]
+pub(crate) fn maximise_on_circle(a: &Vector3<f64>, b: &Matrix3x2<f64>, rho: f64) -> Vector2<f64> {
     let s = b.transpose() * b;
     maximise_with_gram(&(b.transpose() * a), &s, rho)
 }
 
+#[cfg(test)]
 fn maximise_with_gram(g: &Vector2<f64>, s: &Matrix2<f64>, rho: f64) -> Vector2<f64> {
     maximise_with_eig(g, &eig2(s), rho, &mut 0.0)
 }

@@ -1,4 +1,4 @@
-//! The batch input format of `legsight fk --batch` (SPEC 4): one JSON object a line,
+//! The batch input format of `legsight fk --batch` (docs/cli.md): one JSON object a line,
 //!
 //! `{"id": any, "robot": {"base": [[x,y,z] x6], "platform": [[x,y,z] x6]} (optional),
 //!   "legs": [i,j,k], "directions": [[x,y,z] x3]}`, or `"pose": {"position": [..],

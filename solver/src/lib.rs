@@ -4,20 +4,37 @@
 //! observing three (or more) of its leg directions: a virtual 3-UPS robot whose forward
 //! geometric model is a univariate octic.
 //!
-//! Modules, in the order a reader meets them:
-//! - [`legs`]: leg numbering and observed leg sets;
-//! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files;
-//! - [`pose`]: positions and unit quaternions;
+//! The data flow reads top down: observations -> the hidden forward model -> tracking and
+//! accuracy -> selection -> simulation. Modules, in that order:
+//!
+//! - [`legs`]: leg numbering (1..6 to the user), observed leg sets and triples;
+//! - [`robot`]: the six-leg geometry, the DeltaLab preset, robot files (TOML / JSON);
+//! - [`pose`]: platform poses (position and unit quaternion);
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
-//! - [`roots`]: polynomial roots by Laguerre's method with deflation (fast) and by a companion
-//!   eigensolver (the reference method), and the [`RootFinder`] choice;
-//! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
-//! - [`rigid`]: rigid fits of platform points;
-//! - [`batch`]: the JSON-lines batch input format;
+//! - [`hidden`]: the hidden 3-UPS forward model (eq. 14): all 8 assembly modes, their
+//!   certificates ([`hidden::certified`]) and redundant (4-6 leg) observations;
+//! - [`roots`]: the two root finders of its octic and the [`RootFinder`] choice;
+//! - [`rigid`]: the pose that carries platform points onto measured points;
+//! - [`batch`]: the JSON-lines batch input of `legsight fk --batch`;
+//! - [`track`]: assembly modes followed along a motion (continuation, collisions);
 //! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
+//! - [`select`]: which legs to observe for a motion (Section IV.B);
+//! - [`servo`]: the visual servo simulated on the real robot (Sections II.C, V);
+//! - [`error`]: the error type of every fallible call.
+//!
+//! The user's path is re-exported at the root: [`Robot`], [`Pose`], [`LegSet`],
+//! [`LegTriple`], [`RootFinder`], [`SolverError`] and [`Result`].
+//!
+//! ```
+//! use legsight_solver::{LegTriple, Pose, Robot, hidden};
+//! let robot = Robot::deltalab();
+//! let legs = LegTriple::from_one_based([1, 2, 4]).unwrap();
+//! let fk = hidden::solve_at_pose(&robot, legs, &Pose::from_position(-0.1, 0.1, 0.3)).unwrap();
+//! assert_eq!((fk.solutions.len(), fk.n_real()), (8, 2));
+//! ```
 #![deny(missing_docs)]
 
 pub mod accuracy;
@@ -27,7 +44,7 @@ pub mod hidden;
 pub mod kinematics;
 pub mod legs;
 pub mod map;
-pub mod poly;
+pub(crate) mod poly;
 pub mod pose;
 pub mod rigid;
 pub mod robot;

@@ -269,7 +269,7 @@ impl<T: Scalar> Poly<T> {
     }
 
     /// The coefficients rounded to `f64`.
-    pub fn to_f64(&self) -> Poly<f64> {
+    pub fn to_f64(self) -> Poly<f64> {
         Poly {
             c: self.c.map(|v| v.to_f64()),
             deg: self.deg,
@@ -284,12 +284,14 @@ impl Poly<f64> {
     }
 
     /// `p(x)` by Horner's rule.
+    #[cfg(test)]
     pub fn eval(&self, x: f64) -> f64 {
         self.coeffs().iter().rev().fold(0.0, |acc, &c| acc * x + c)
     }
 
     /// `p(z)` by Horner's rule over the complex numbers.
     #[inline]
+    #[cfg(test)]
     pub fn eval_complex(&self, z: Complex64) -> Complex64 {
         self.coeffs()
             .iter()

@@ -93,7 +93,7 @@ impl Robot {
     /// A symmetric robot: for `k = 0, 1, 2` and 0-based `j = 2k, 2k+1`,
     /// `A_j = R_b (cos(2k pi/3 -/+ alpha), sin(2k pi/3 -/+ alpha), 0)` and platform point
     /// `P_j = R_e (cos((2k+1) pi/3 -/+ beta), sin((2k+1) pi/3 -/+ beta), 0)`;
-    /// leg `n` (1-based) joins `A_{n-1}` to `P_{(n-2) mod 6}` (the DeltaLab pairing of SPEC 1).
+    /// leg `n` (1-based) joins `A_{n-1}` to `P_{(n-2) mod 6}` (the DeltaLab pairing, docs/cli.md).
     pub fn symmetric(params: &SymmetricParams, leg_range: Option<(f64, f64)>) -> Result<Self> {
         let vals = [
             params.base_radius,
@@ -439,7 +439,7 @@ mod tests {
     #[test]
     fn deltalab_pairing() {
         let r = Robot::deltalab();
-        // leg 1 = A_0 - P_5 and leg 2 = A_1 - P_0 (SPEC 1).
+        // leg 1 = A_0 - P_5 and leg 2 = A_1 - P_0 (the DeltaLab pairing).
         let beta = 5.885f64.to_radians();
         let p5 = Vector3::new(
             (5.0 * std::f64::consts::PI / 3.0 + beta).cos(),

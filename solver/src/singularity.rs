@@ -1,4 +1,4 @@
-//! Singularities of the hidden robot of an observed leg set (SPEC 2.5, paper III.C).
+//! Singularities of the hidden robot of an observed leg set (the paper's Section III.C).
 //!
 //! For the observed legs `n` of a set of `k = 3..6` legs at a pose, the hidden robot maps the
 //! platform twist about its own origin, `tau = (v_C, w)` (velocity of the platform origin `C`

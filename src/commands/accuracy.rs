@@ -24,7 +24,7 @@ pub struct AccuracyArgs {
     pub common: Common,
 }
 
-/// The `accuracy --json` document (the first four keys are normative, SPEC 4).
+/// The `accuracy --json` document (the first four keys are normative, docs/cli.md).
 #[derive(Debug, Serialize)]
 pub struct AccuracyJson {
     /// True maximum of the position error of the platform origin (m).

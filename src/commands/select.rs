@@ -1,4 +1,4 @@
-//! `legsight select`: which legs to observe for a motion (SPEC 2.7, the paper's Section IV.B).
+//! `legsight select`: which legs to observe for a motion (the paper's Section IV.B).
 
 use crate::args::{Common, parse_path, parse_phi_deg, parse_pose};
 use crate::output::emit;

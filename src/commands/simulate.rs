@@ -1,4 +1,4 @@
-//! `legsight simulate`: the visual servo of the real robot (SPEC 2.8), JSON/summary, CSV time
+//! `legsight simulate`: the visual servo of the real robot, JSON/summary, CSV time
 //! series and Figs. 5-7 style PNGs.
 
 use crate::args::{Common, check_output_path, parse_legs, parse_pose};

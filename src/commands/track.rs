@@ -1,4 +1,4 @@
-//! `legsight track`: the 8 hidden-robot assembly modes followed along a motion (SPEC 2.4).
+//! `legsight track`: the 8 hidden-robot assembly modes followed along a motion (docs/solver.md).
 
 use crate::args::{Common, parse_legs, parse_path, parse_pose};
 use crate::output::{complex, emit};

@@ -1,4 +1,4 @@
-//! The forward geometric model of the hidden 3-UPS robot (SPEC 2.2, eq. 14).
+//! The forward geometric model of the hidden 3-UPS robot (the paper's eq. 14; docs/solver.md).
 //!
 //! Given three observed legs and their directions `u_m`, find every platform pose whose three
 //! platform points lie on the observed lines `A_m + t_m u_m` ([`system`]): eliminate to a
@@ -7,13 +7,18 @@
 //! ([`crate::rigid`]).
 //!
 //! **Root finders.** The roots come first from Laguerre's method with deflation
-//! ([`crate::roots::laguerre`], about 6 times cheaper); when it fails or its solutions do not pass the
+//! ([`crate::roots::laguerre`], the fast one); when it fails or its solutions do not pass the
 //! checks below (a lost or duplicated solution, a Newton run that does not converge), the same
 //! elimination is solved again with the eigenvalues of the balanced companion matrix
-//! ([`crate::roots::companion`]), and every recovery step below uses the eigensolver. Measured on
-//! 20,000 random DeltaLab instances (positions within 0.1 m, heights 0.25-0.45 m, tilts up to
-//! 0.5 rad, the 20 triples in turn): the fast path is accepted on 19,939; 58 of the 61 others
-//! also fail with the eigensolver and go on to the recovery; no true pose is lost.
+//! ([`crate::roots::companion`]), and every recovery step below uses the eigensolver.
+//! [`RootFinder::Companion`] ([`solve_with`]) skips the fast attempt. How often each path is
+//! taken on random instances is in docs/solver.md.
+//!
+//! **Degenerate observations.** When the octic vanishes identically (every coefficient at its
+//! rounding-noise floor), every value of the eliminated unknown extends to a solution: the
+//! three quadrics have a curve of solutions (e.g. three parallel directions from a geometry
+//! where the platform can slide along them). [`HiddenFk::degenerate`] says so, with no
+//! solution listed.
 //!
 //! **Clustered projections.** Distinct solutions can have nearly equal `t_e` while their other
 //! unknowns differ widely; the octic in double precision then cannot separate them, back
@@ -25,8 +30,8 @@
 //! hidden robot — and the result says so ([`HiddenFk::clustered`], small [`HiddenSolution::rcond`]).
 
 pub mod certified;
-pub mod octic;
-pub mod polish;
+pub(crate) mod octic;
+pub(crate) mod polish;
 pub(crate) mod projective;
 pub mod redundant;
 pub mod system;
@@ -42,9 +47,9 @@ use crate::roots::{RootFinder, companion, laguerre};
 pub use certified::{CertifiedFk, NotCertified, SolutionCertificate, certify};
 use nalgebra::Vector3;
 use num_complex::Complex64;
-pub use octic::Elimination;
+use octic::Elimination;
 use polish::l1;
-pub use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective, polish_real};
+use polish::{PROJECTIVE_THRESHOLD, Polished, polish, polish_projective, polish_real};
 pub use system::{HiddenInput, HiddenSystem, Quadric};
 
 /// Bezout bound of three quadrics: the number of solutions counted in complex projective space.
@@ -54,16 +59,16 @@ pub const BEZOUT_BOUND: usize = 8;
 pub const REAL_TOLERANCE: f64 = 1e-7;
 
 /// Distance (normalised units, relative) under which two polished solutions count as one.
-pub const COINCIDENCE_TOLERANCE: f64 = 1e-8;
+pub(crate) const COINCIDENCE_TOLERANCE: f64 = 1e-8;
 
 /// Bound factor `gamma` on the rounding error of an octic coefficient computed in `f64`,
 /// relative to its magnitude `sum |terms|` ([`crate::poly::Mag`]): `|err_k| <= gamma M_k`.
-pub const OCTIC_GAMMA: f64 = 64.0 * f64::EPSILON;
+pub(crate) const OCTIC_GAMMA: f64 = 64.0 * f64::EPSILON;
 
 /// Relative coefficient error `gamma M_k / |c_k|` above which the octic is recomputed in
 /// double-double arithmetic (cancellation, e.g. nearly coplanar directions, which push
 /// solutions towards infinity).
-pub const EXTENDED_THRESHOLD: f64 = 1e-4;
+pub(crate) const EXTENDED_THRESHOLD: f64 = 1e-4;
 
 /// Newton iterations allowed in polishing.
 const POLISH_ITERATIONS: usize = 20;

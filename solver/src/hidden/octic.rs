@@ -424,6 +424,7 @@ impl Elimination {
     /// The nine pieces are evaluated from shared powers of `t_e` (in real arithmetic, as is the
     /// rational formula, when `t_e` is real), or by complex double-double Horner after
     /// [`Elimination::extend`].
+    #[cfg(test)]
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
         let mut t = [Complex64::new(0.0, 0.0); 3];
         self.back_substitute_into(te, &mut t);
@@ -663,8 +664,8 @@ mod tests {
         }
     }
 
-    /// The back-substitution as it was before the shared powers: each piece by Horner's
-    /// rule on the generic `f64` pieces, the rational formula in complex arithmetic.
+    /// The textbook back-substitution, the reference for the shared-powers one: each piece by
+    /// Horner's rule on the generic `f64` pieces, the rational formula in complex arithmetic.
     fn horner_back_substitute(
         sys: &HiddenSystem,
         el: &Elimination,

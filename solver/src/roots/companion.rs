@@ -50,8 +50,7 @@
 //!    reversed polynomial in `1/x` for `|x| > 1`), accepted only if it lowers `|p|` and moves the
 //!    root by at most a quarter of its distance to the nearest other root, so two roots can never
 //!    be pulled onto one another (every pairwise distance stays at least half what it was). On
-//!    random octics this lowers the mean worst root error about five-fold (5e-14 to 8e-15); a
-//!    second step measured no further gain.
+//!    random octics this lowers the mean worst root error about five-fold (5e-14 to 8e-15).
 //!
 //! Everything runs on stack arrays of size [`MAX_DEGREE`]; [`roots_into`] never allocates.
 
@@ -1118,7 +1117,7 @@ mod tests {
 
     #[test]
     fn close_roots_stay_distinct() {
-        // Three real roots within 3e-4 (the trap of SPEC 2.2) plus others: polishing must not
+        // Three real roots within 3e-4 (the clustered-projection trap of docs/solver.md) plus others: polishing must not
         // merge them.
         let want = [
             c(0.5, 0.0),

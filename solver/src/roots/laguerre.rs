@@ -28,10 +28,7 @@
 //! by Horner's rule instead: where `E(w)` and `z O(w)` cancel, the split form carries more
 //! rounding error, and the last steps decide the accuracy of the root. The searches are
 //! compiled for each degree from 3 to 8 (the degree is a constant there and the evaluations
-//! are unrolled). Measured on 20,000 random DeltaLab octics (unpolished roots against the
-//! polished ones): median relative error 1.09e-12, 99th percentile 7.1e-8, against 1.05e-12 and
-//! 7.7e-8 with Horner's rule throughout; the root finder went from 0.91 to 0.85 us on the
-//! benchmark octic.
+//! are unrolled).
 //!
 //! Near a simple root, where `alpha = |p p''| / 2|p'|^2 <= 1e-2`, the step is Halley's instead,
 //! `z <- z - p p' / (p'^2 - p p''/2)` (equal to Laguerre's up to `O(alpha^2)`, also cubically
@@ -51,10 +48,8 @@
 //! `x^2 - 2 Re(z) x + |z|^2`, so the deflated polynomial stays real and conjugate pairs come out
 //! exactly conjugate. The first search starts at 0 and finds (almost always) a root of smallest
 //! modulus, the order in which forward deflation is stable; every later search starts at the
-//! real part of the root found last, which reaches the next root in fewer steps (measured on
-//! 20,000 random DeltaLab octics: 20.8 steps per octic against 25.7 when every search starts at
-//! 0, with the same 60 fallbacks to the eigensolver in the hidden forward model and every true
-//! pose found). The roots then come roughly by proximity rather than by modulus; the deflation
+//! real part of the root found last, which reaches the next root in fewer steps. The roots then
+//! come roughly by proximity rather than by modulus; the deflation
 //! error this admits stays far below what the subsequent polishing removes (the accuracy
 //! property tests against exact roots bound it). An iterate converged off the real line with
 //! `|Im z| <= 1e-5 |z|` may be a real root approached through the complex plane: it counts as
@@ -69,16 +64,9 @@
 //! terms, one Newton step on Vieta's four equations refines the factors, and each quadratic is
 //! solved in closed form (the function `quartic` has the formulas). The factorisation
 //! declines, and the searches go on, when Vieta's equations are not met to `1e-13` (relative)
-//! after that step, e.g. when the two factors share a root. The searches at degree 4 took
-//! about 4.9 of the 21 steps of a DeltaLab octic, each a dependent chain of an evaluation, a
-//! square root and a division; the factorisation is one shorter chain. Measured on 20,000
-//! DeltaLab octics of random poses (relative distance of each unpolished root to the nearest
-//! polished one): median
-//! 2.3e-16, 90th percentile 1.4e-11, 99th 8.0e-9, against 2.5e-16, 1.5e-11 and 7.9e-9 with the
-//! searches; the factorisation declined on none of the 19,119 quartics met there (the searches
-//! now take 15.7 steps per octic, 6.7 of them at degree 8); the root
-//! finder took 4,140 instead of 5,130 instructions (callgrind) and 11 % less time (paired
-//! alternating runs, median ratio) on the benchmark octic.
+//! after that step, e.g. when the two factors share a root. The factorisation is one short
+//! dependent chain where the searches would take several steps, each an evaluation, a square
+//! root and a division.
 //!
 //! # Polishing
 //!
@@ -87,10 +75,8 @@
 //! root each, so two roots are never pulled onto one another), which removes the deflation
 //! error.
 //!
-//! On a typical octic Laguerre's method is about 6 times cheaper than the QR iteration on the
-//! companion matrix (0.89 against 6.2 us, criterion, same run, Zen 1 host, before the quartic
-//! above), but it can fail where the QR
-//! does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
+//! On a typical octic Laguerre's method is several times cheaper than the QR iteration on the
+//! companion matrix (figures in docs/performance.md), but it can fail where the QR does not (e.g. on `x^8 - 1` from 0 every derivative vanishes):
 //! [`roots_into`] then returns [`LaguerreError::NoConvergence`] and the caller falls back to the
 //! eigensolver.
 
@@ -98,16 +84,13 @@ use crate::roots::companion::{self, CompanionError, MAX_DEGREE};
 use num_complex::Complex64;
 
 /// Laguerre steps allowed per root.
-pub const MAX_ITERATIONS: usize = 80;
+pub(crate) const MAX_ITERATIONS: usize = 80;
 
 /// Relative step size after which an iterate counts as converged. Near a simple root `r` the
 /// error after a step of relative size `delta` is about `C delta^3`, `C ~ (|r| / gap)^2` with
 /// `gap` the distance to the nearest other root: at `1e-6` that is below `1e-14` relative for
 /// `gap >= |r| / 100`, well within what the hidden forward model needs (about `1e-10` for its
-/// single Newton step on the quadrics). Measured against `1e-8`: the same worst error ratio to
-/// the eigensolver on 200,000 random octics with separated roots, and one evaluation less in 2
-/// of the 5 searches of the benchmark octic (they ended on the rounding-level test after a
-/// step of `1e-7`).
+/// single Newton step on the quadrics).
 const CONVERGED_STEP: f64 = 1e-6;
 
 /// Below this value of `alpha = |p p''/2| / |p'|^2` (Smale's `alpha` with `p''` alone: the
@@ -116,8 +99,7 @@ const CONVERGED_STEP: f64 = 1e-6;
 /// convergent, one product and one division after the evaluation instead of a (complex) square
 /// root and a division. With `a = p p''/2 / p'^2`, the root of the sign taken is
 /// `(n - 1) p' (1 - n a / (n - 1) + O(a^2))`, so Laguerre's step is
-/// `n p / (n p' (1 - a + O(a^2))) = (1 + O(a^2)) p p' / (p'^2 - p p''/2)`. Measured against
-/// `1e-3` (slower, as accurate) and `5e-2` (no faster, less accurate).
+/// `n p / (n p' (1 - a + O(a^2))) = (1 + O(a^2)) p p' / (p'^2 - p p''/2)`.
 const HALLEY: f64 = 1e-2;
 
 /// Ranges of `|p|` and of `|p'^2 - p p''/2|^2` in which the Halley quotient neither overflows
@@ -1059,7 +1041,7 @@ mod tests {
         );
     }
 
-    /// The octics on which nalgebra's eigensolver hangs (SPEC 2.2): Laguerre either finds every
+    /// The octics on which nalgebra's eigensolver hangs (docs/solver.md): Laguerre either finds every
     /// root or reports non-convergence (the caller then uses the companion eigensolver); it
     /// never returns wrong roots and never hangs.
     #[test]

@@ -1,4 +1,4 @@
-//! Assembly modes along a path of observations (SPEC 2.4): continuation of all 8 solutions of
+//! Assembly modes along a path of observations: continuation of all 8 solutions of
 //! the hidden forward model.
 //!
 //! A path `s in [0, 1] -> (u_i(s), u_j(s), u_k(s))` ([`ObservationPath`]: [`PoseLine`] or

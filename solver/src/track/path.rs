@@ -1,5 +1,5 @@
 //! Paths of observations `s in [0, 1] -> (u_i(s), u_j(s), u_k(s))` for the continuation of
-//! [`super::track`] (SPEC 2.4).
+//! [`super::track`].
 //!
 //! - [`PoseLine`]: the leg directions the real robot shows along the straight pose line
 //!   (position lerp, quaternion slerp, [`Pose::interpolate`]).
