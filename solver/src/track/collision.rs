@@ -144,123 +144,186 @@ pub(super) fn cross(
     iters: usize,
     fold_window: f64,
 ) -> Result<Option<Jump>> {
-    let n = x.len();
-    let distinct = |y: &[C4]| (0..n).all(|c| (c + 1..n).all(|e| pdist(&y[c], &y[e]) > 1e-12));
-    let advance = |dh: f64| -> Vec<C4> {
-        (0..n)
-            .map(|c| std::array::from_fn(|m| x[c][m] + xp[c][m] * dh))
-            .collect()
-    };
-    let correct_all = |sys: &HiddenSystem, pred: &[C4]| -> Option<Vec<C4>> {
-        (0..n)
-            .map(|c| newton(sys, pred[c], &chart(&x[c]), iters, Stop::Corrector).map(|(y, _, _)| y))
-            .collect()
-    };
-    let (Some((ta, pa)), Some((tb, pb))) = (views[a], views[b]) else {
+    let (Some(va), Some(vb)) = (views[a], views[b]) else {
         return Err(SolverError::NoConvergence(
             "tracking: collision at infinity".into(),
         ));
     };
-    // Transversal crossing of two real branches: closest approach of the linear motions.
-    if is_real(&ta) && is_real(&tb) {
-        let d: C3 = std::array::from_fn(|m| ta[m] - tb[m]);
-        let dp: C3 = std::array::from_fn(|m| pa[m] - pb[m]);
-        let dp2: f64 = dp.iter().map(|v| v.norm_sqr()).sum();
-        let dd: f64 = (0..3).map(|m| (d[m] * dp[m].conj()).re).sum();
-        let delta_c = -dd / dp2;
-        if delta_c > 0.0 && delta_c <= 4.0 * delta && s + delta_c < 1.0 {
-            let s_star = s + delta_c;
-            let s_after = (s_star + delta_c).min(1.0);
-            let sys = system_at(s_after)?;
-            let dh = s_after - s;
-            let mut pred = advance(dh);
-            let pa_t: C3 = std::array::from_fn(|m| ta[m] + pa[m] * dh);
-            let pb_t: C3 = std::array::from_fn(|m| tb[m] + pb[m] * dh);
-            pred[a] = lift(&pa_t);
-            pred[b] = lift(&pb_t);
-            if let Some(next) = correct_all(&sys, &pred) {
-                let gap = pdist(&next[a], &next[b]);
-                let on_own = pdist(&next[a], &pred[a]) < 0.25 * gap
-                    && pdist(&next[b], &pred[b]) < 0.25 * gap;
-                if on_own && real4(&next[a]) && real4(&next[b]) && distinct(&next) {
-                    return Ok(Some(Jump {
-                        x: next,
-                        s_star,
-                        s_after,
-                        sys,
-                        kind: CollisionKind::Crossing,
-                    }));
-                }
-            }
-        }
+    let pair = Pair {
+        x,
+        xp,
+        a,
+        b,
+        va,
+        vb,
+        s,
+        iters,
+    };
+    if is_real(&va.0)
+        && is_real(&vb.0)
+        && let Some(jump) = pair.transversal(delta, system_at)?
+    {
+        return Ok(Some(jump));
     }
     // Fold: the pair turns through the complex plane (only close to it: the square-root
     // model of the detour is first order).
     if delta > fold_window {
         return Ok(None);
     }
-    let s_star = s + delta;
-    let s_after = (s_star + delta).min(1.0);
-    let sys = system_at(s_after)?;
-    let dh = s_after - s;
-    let mut pred = advance(dh);
-    let scale = ((s_after - s_star) / delta).max(0.0).sqrt();
-    let minus_i = Complex64::new(0.0, -1.0);
-    let mut qa = [zero(); 3];
-    let mut qb = [zero(); 3];
-    for m in 0..3 {
-        let mid = (ta[m] + tb[m]) * 0.5 + (pa[m] + pb[m]) * (0.5 * dh);
-        let half = (ta[m] - tb[m]) * 0.5 * minus_i * scale;
-        qa[m] = mid + half;
-        qb[m] = mid - half;
+    pair.fold(delta, system_at).map(Some)
+}
+
+/// A pair `(a, b)` about to meet, with the state of all branches.
+struct Pair<'a> {
+    x: &'a [C4],
+    xp: &'a [C4],
+    a: usize,
+    b: usize,
+    /// `(t, dt/ds)` of `a` and of `b`.
+    va: (C3, C3),
+    vb: (C3, C3),
+    s: f64,
+    iters: usize,
+}
+
+impl Pair<'_> {
+    /// Whether no two branches of `y` coincide.
+    fn distinct(&self, y: &[C4]) -> bool {
+        let n = self.x.len();
+        (0..n).all(|c| (c + 1..n).all(|e| pdist(&y[c], &y[e]) > 1e-12))
     }
-    let was_real = is_real(&ta);
-    pred[a] = lift(&qa);
-    pred[b] = lift(&qb);
-    let mut next: Option<Vec<C4>> = (0..n)
-        .map(|c| {
-            let ch = if c == a || c == b {
-                chart(&pred[c])
-            } else {
-                chart(&x[c])
-            };
-            newton(&sys, pred[c], &ch, iters, Stop::Corrector).map(|(y, _, _)| y)
-        })
-        .collect();
-    if let Some(y) = next.as_mut()
-        && !was_real
-    {
-        // A conjugate pair became real: put it exactly on the reals.
-        for c in [a, b] {
-            match snap(&sys, y[c], iters) {
-                Some(r) => y[c] = r,
-                None => {
-                    next = None;
-                    break;
-                }
-            }
+
+    /// Every branch moved along its tangent by `dh`.
+    fn advance(&self, dh: f64) -> Vec<C4> {
+        (0..self.x.len())
+            .map(|c| std::array::from_fn(|m| self.x[c][m] + self.xp[c][m] * dh))
+            .collect()
+    }
+
+    /// Transversal crossing of two real branches: each goes on along its own tangent past the
+    /// closest approach of their linear motions; kept when real Newton lands both next to
+    /// their own predictions, real and distinct.
+    fn transversal(
+        &self,
+        delta: f64,
+        system_at: &dyn Fn(f64) -> Result<HiddenSystem>,
+    ) -> Result<Option<Jump>> {
+        let ((ta, pa), (tb, pb), s) = (self.va, self.vb, self.s);
+        let (a, b) = (self.a, self.b);
+        let d: C3 = std::array::from_fn(|m| ta[m] - tb[m]);
+        let dp: C3 = std::array::from_fn(|m| pa[m] - pb[m]);
+        let dp2: f64 = dp.iter().map(|v| v.norm_sqr()).sum();
+        let dd: f64 = (0..3).map(|m| (d[m] * dp[m].conj()).re).sum();
+        let delta_c = -dd / dp2;
+        if !(delta_c > 0.0 && delta_c <= 4.0 * delta && s + delta_c < 1.0) {
+            return Ok(None);
         }
-    }
-    // The pair must come out as far apart as it went in (the detour keeps |d|).
-    let separated = |y: &[C4]| pdist(&y[a], &y[b]) > 0.5 * pdist(&lift(&ta), &lift(&tb)) * scale;
-    match next {
-        Some(y) if distinct(&y) && separated(&y) => Ok(Some(Jump {
-            x: y,
+        let s_star = s + delta_c;
+        let s_after = (s_star + delta_c).min(1.0);
+        let sys = system_at(s_after)?;
+        let dh = s_after - s;
+        let mut pred = self.advance(dh);
+        let pa_t: C3 = std::array::from_fn(|m| ta[m] + pa[m] * dh);
+        let pb_t: C3 = std::array::from_fn(|m| tb[m] + pb[m] * dh);
+        pred[a] = lift(&pa_t);
+        pred[b] = lift(&pb_t);
+        let corrected: Option<Vec<C4>> = (0..self.x.len())
+            .map(|c| {
+                newton(
+                    &sys,
+                    pred[c],
+                    &chart(&self.x[c]),
+                    self.iters,
+                    Stop::Corrector,
+                )
+                .map(|(y, _, _)| y)
+            })
+            .collect();
+        let Some(next) = corrected else {
+            return Ok(None);
+        };
+        let gap = pdist(&next[a], &next[b]);
+        let on_own =
+            pdist(&next[a], &pred[a]) < 0.25 * gap && pdist(&next[b], &pred[b]) < 0.25 * gap;
+        let kept = on_own && real4(&next[a]) && real4(&next[b]) && self.distinct(&next);
+        Ok(kept.then_some(Jump {
+            x: next,
             s_star,
             s_after,
             sys,
-            kind: if was_real {
-                CollisionKind::RealToComplex
-            } else {
-                CollisionKind::ComplexToReal
-            },
-        })),
-        _ => Err(SolverError::NoConvergence(format!(
-            "tracking: could not continue branches {} and {} past their collision at \
-             s = {s_star:.9}",
-            a + 1,
-            b + 1
-        ))),
+            kind: CollisionKind::Crossing,
+        }))
+    }
+
+    /// Fold at `s + delta`: the pair is predicted along the upper-half-plane detour (to first
+    /// order the half separation `d` turns into `-i d`), all branches corrected, a pair that
+    /// became real snapped onto the reals; it must come out as far apart as it went in.
+    fn fold(&self, delta: f64, system_at: &dyn Fn(f64) -> Result<HiddenSystem>) -> Result<Jump> {
+        let ((ta, pa), (tb, pb), s) = (self.va, self.vb, self.s);
+        let (a, b, iters) = (self.a, self.b, self.iters);
+        let s_star = s + delta;
+        let s_after = (s_star + delta).min(1.0);
+        let sys = system_at(s_after)?;
+        let dh = s_after - s;
+        let mut pred = self.advance(dh);
+        let scale = ((s_after - s_star) / delta).max(0.0).sqrt();
+        let minus_i = Complex64::new(0.0, -1.0);
+        let mut qa = [zero(); 3];
+        let mut qb = [zero(); 3];
+        for m in 0..3 {
+            let mid = (ta[m] + tb[m]) * 0.5 + (pa[m] + pb[m]) * (0.5 * dh);
+            let half = (ta[m] - tb[m]) * 0.5 * minus_i * scale;
+            qa[m] = mid + half;
+            qb[m] = mid - half;
+        }
+        let was_real = is_real(&ta);
+        pred[a] = lift(&qa);
+        pred[b] = lift(&qb);
+        let mut next: Option<Vec<C4>> = (0..self.x.len())
+            .map(|c| {
+                let ch = if c == a || c == b {
+                    chart(&pred[c])
+                } else {
+                    chart(&self.x[c])
+                };
+                newton(&sys, pred[c], &ch, iters, Stop::Corrector).map(|(y, _, _)| y)
+            })
+            .collect();
+        if let Some(y) = next.as_mut()
+            && !was_real
+        {
+            // A conjugate pair became real: put it exactly on the reals.
+            for c in [a, b] {
+                match snap(&sys, y[c], iters) {
+                    Some(r) => y[c] = r,
+                    None => {
+                        next = None;
+                        break;
+                    }
+                }
+            }
+        }
+        let separated =
+            |y: &[C4]| pdist(&y[a], &y[b]) > 0.5 * pdist(&lift(&ta), &lift(&tb)) * scale;
+        match next {
+            Some(y) if self.distinct(&y) && separated(&y) => Ok(Jump {
+                x: y,
+                s_star,
+                s_after,
+                sys,
+                kind: if was_real {
+                    CollisionKind::RealToComplex
+                } else {
+                    CollisionKind::ComplexToReal
+                },
+            }),
+            _ => Err(SolverError::NoConvergence(format!(
+                "tracking: could not continue branches {} and {} past their collision at \
+                 s = {s_star:.9}",
+                a + 1,
+                b + 1
+            ))),
+        }
     }
 }
 
