@@ -24,7 +24,7 @@ use crate::accuracy::{Accuracy, accuracy};
 use crate::error::{Result, SolverError};
 use crate::hidden::{self, redundant};
 use crate::kinematics::inverse;
-use crate::legs::{LEG_COUNT, LegSet};
+use crate::legs::{LEG_COUNT, LegSet, LegTriple};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::servo::{SimOptions, Verdict, simulate};
@@ -152,6 +152,20 @@ fn pose_line_samples(from: &Pose, to: &Pose) -> Vec<Pose> {
         .collect()
 }
 
+/// The assembly-mode test of one leg set (steps 1 and 2).
+struct ModeTest {
+    /// Step 2: the start branch reaches the goal.
+    feasible: bool,
+    /// Why not.
+    reason: Option<String>,
+    /// Step 1: real solutions at the start and at the goal.
+    n_real: (usize, usize),
+    /// Poses of the start branch along the path (for the margins along the way).
+    samples: Vec<Pose>,
+    /// Where the start branch ends, when it ends real.
+    end_pose: Option<Pose>,
+}
+
 /// Steps 1-3 (and 4 when asked) for one leg set.
 pub fn assess(
     robot: &Robot,
@@ -161,131 +175,152 @@ pub fn assess(
     options: &SelectOptions,
 ) -> Result<SetReport> {
     let goal_accuracy = accuracy(robot, legs, to, options.phi).ok();
-    let (feasible, reason, n_real, samples, end_pose) = match legs.as_triple() {
-        Some(triple) => {
-            let prediction = predict_motion(
-                robot,
-                triple,
-                from,
-                to,
-                options.path,
-                &TrackOptions::default(),
-            );
-            let (feasible, reason) = match &prediction {
-                Ok(p) => match p.destination {
-                    Destination::Goal => (true, None),
-                    Destination::OtherAssemblyMode { pose, .. } => (
-                        false,
-                        Some(format!(
-                            "the start branch ends at another assembly mode of the hidden robot: {}",
-                            describe(&pose)
-                        )),
-                    ),
-                    Destination::Singularity { s } => (
-                        false,
-                        Some(format!(
-                            "the start branch meets a Type 2 singularity of the hidden robot at s = {s:.3}"
-                        )),
-                    ),
-                },
-                Err(e) => (false, Some(format!("path not followed: {e}"))),
-            };
-            let poses = match options.path {
-                PathKind::PoseLine => {
-                    let path = PoseLine::new(robot, triple, *from, *to)?;
-                    branch_poses(robot, &path, from)?
-                }
-                PathKind::Servo { lambda } => {
-                    match ServoPath::between_poses(robot, triple, from, to, lambda) {
-                        Ok(path) => branch_poses(robot, &path, from)?,
-                        Err(_) => vec![*from],
-                    }
-                }
-            };
-            let end_pose = prediction.as_ref().ok().and_then(|p| p.end_pose);
-            // Step 1: the forward model at both ends (the tracker solved it already).
-            let (n0, n1) = match &prediction {
-                Ok(p) => (p.track.start.n_real(), p.track.end.n_real()),
-                Err(_) => (
-                    hidden::solve_at_pose(robot, triple, from)?.n_real(),
-                    hidden::solve_at_pose(robot, triple, to)?.n_real(),
-                ),
-            };
-            (feasible, reason, (n0, n1), poses, end_pose)
-        }
-        None => {
-            let dirs_at = |pose: &Pose| -> Result<Vec<_>> {
-                let state = inverse(robot, pose)?;
-                Ok(legs
-                    .indices()
-                    .iter()
-                    .map(|&i| state.directions[i])
-                    .collect())
-            };
-            let tol = 1e-9 * robot.scale();
-            let r0 = redundant::solve_redundant(robot, legs, &dirs_at(from)?, tol)?;
-            let r1 = redundant::solve_redundant(robot, legs, &dirs_at(to)?, tol)?;
-            let poses = pose_line_samples(from, to);
-            let singular_at = poses.iter().enumerate().find(|(_, p)| {
-                singularity_distance(robot, legs, p)
-                    .map_or(true, |d| d <= crate::singularity::TYPE2_TOLERANCE)
-            });
-            let (feasible, reason) = if r1.solutions.len() != 1 {
-                (
-                    false,
-                    Some(format!(
-                        "{} poses are consistent with the observed legs at the goal",
-                        r1.solutions.len()
-                    )),
-                )
-            } else if let Some((i, _)) = singular_at {
-                (
-                    false,
-                    Some(format!(
-                        "the stacked Jacobian loses rank along the pose line at s = {:.3}",
-                        i as f64 / PATH_SAMPLES as f64
-                    )),
-                )
-            } else {
-                (true, None)
-            };
-            let end_pose = feasible.then_some(*to);
-            (
-                feasible,
-                reason,
-                (r0.solutions.len(), r1.solutions.len()),
-                poses,
-                end_pose,
-            )
-        }
+    let test = match legs.as_triple() {
+        Some(triple) => triple_test(robot, triple, from, to, options.path)?,
+        None => redundant_test(robot, legs, from, to)?,
     };
-    let (min_singularity_distance, within_leg_range) = along(robot, legs, &samples);
+    let (min_singularity_distance, within_leg_range) = along(robot, legs, &test.samples);
     let simulated = match &options.simulate {
-        Some(sim) => {
-            let run = simulate(robot, legs, from, to, sim)?;
-            let last = run.final_pose();
-            let converged_to_goal = run.verdict == Verdict::ConvergedToGoal;
-            Some(SimulationCheck {
-                final_position_error: last.distance_to(to),
-                final_orientation_error: last.angle_to(to),
-                agrees: converged_to_goal == feasible,
-                converged_to_goal,
-                final_pose: last,
-                verdict: run.verdict,
-            })
-        }
+        Some(sim) => Some(simulation_check(robot, legs, from, to, sim, test.feasible)?),
         None => None,
     };
     Ok(SetReport {
         legs: legs.clone(),
-        feasible,
-        reason,
-        end_pose,
-        n_real,
+        feasible: test.feasible,
+        reason: test.reason,
+        end_pose: test.end_pose,
+        n_real: test.n_real,
         goal_accuracy,
         min_singularity_distance,
         within_leg_range,
         simulated,
+    })
+}
+
+/// Steps 1 and 2 for three legs: where continuation takes the branch of the start pose.
+fn triple_test(
+    robot: &Robot,
+    triple: LegTriple,
+    from: &Pose,
+    to: &Pose,
+    path: PathKind,
+) -> Result<ModeTest> {
+    let prediction = predict_motion(robot, triple, from, to, path, &TrackOptions::default());
+    let (feasible, reason) = match &prediction {
+        Ok(p) => match p.destination {
+            Destination::Goal => (true, None),
+            Destination::OtherAssemblyMode { pose, .. } => (
+                false,
+                Some(format!(
+                    "the start branch ends at another assembly mode of the hidden robot: {}",
+                    describe(&pose)
+                )),
+            ),
+            Destination::Singularity { s } => (
+                false,
+                Some(format!(
+                    "the start branch meets a Type 2 singularity of the hidden robot at s = {s:.3}"
+                )),
+            ),
+        },
+        Err(e) => (false, Some(format!("path not followed: {e}"))),
+    };
+    let samples = match path {
+        PathKind::PoseLine => {
+            let path = PoseLine::new(robot, triple, *from, *to)?;
+            branch_poses(robot, &path, from)?
+        }
+        PathKind::Servo { lambda } => {
+            match ServoPath::between_poses(robot, triple, from, to, lambda) {
+                Ok(path) => branch_poses(robot, &path, from)?,
+                Err(_) => vec![*from],
+            }
+        }
+    };
+    let end_pose = prediction.as_ref().ok().and_then(|p| p.end_pose);
+    // Step 1: the forward model at both ends (the tracker solved it already).
+    let n_real = match &prediction {
+        Ok(p) => (p.track.start.n_real(), p.track.end.n_real()),
+        Err(_) => (
+            hidden::solve_at_pose(robot, triple, from)?.n_real(),
+            hidden::solve_at_pose(robot, triple, to)?.n_real(),
+        ),
+    };
+    Ok(ModeTest {
+        feasible,
+        reason,
+        n_real,
+        samples,
+        end_pose,
+    })
+}
+
+/// Steps 1 and 2 for 4 to 6 legs: a unique consistent pose at the goal and no rank loss of the
+/// stacked Jacobian along the pose line.
+fn redundant_test(robot: &Robot, legs: &LegSet, from: &Pose, to: &Pose) -> Result<ModeTest> {
+    let dirs_at = |pose: &Pose| -> Result<Vec<_>> {
+        let state = inverse(robot, pose)?;
+        Ok(legs
+            .indices()
+            .iter()
+            .map(|&i| state.directions[i])
+            .collect())
+    };
+    let tol = 1e-9 * robot.scale();
+    let r0 = redundant::solve_redundant(robot, legs, &dirs_at(from)?, tol)?;
+    let r1 = redundant::solve_redundant(robot, legs, &dirs_at(to)?, tol)?;
+    let samples = pose_line_samples(from, to);
+    let singular_at = samples.iter().enumerate().find(|(_, p)| {
+        singularity_distance(robot, legs, p)
+            .map_or(true, |d| d <= crate::singularity::TYPE2_TOLERANCE)
+    });
+    let (feasible, reason) = if r1.solutions.len() != 1 {
+        (
+            false,
+            Some(format!(
+                "{} poses are consistent with the observed legs at the goal",
+                r1.solutions.len()
+            )),
+        )
+    } else if let Some((i, _)) = singular_at {
+        (
+            false,
+            Some(format!(
+                "the stacked Jacobian loses rank along the pose line at s = {:.3}",
+                i as f64 / PATH_SAMPLES as f64
+            )),
+        )
+    } else {
+        (true, None)
+    };
+    Ok(ModeTest {
+        end_pose: feasible.then_some(*to),
+        feasible,
+        reason,
+        n_real: (r0.solutions.len(), r1.solutions.len()),
+        samples,
+    })
+}
+
+/// Step 4: the servo simulated on the real robot, and whether it agrees with step 2.
+fn simulation_check(
+    robot: &Robot,
+    legs: &LegSet,
+    from: &Pose,
+    to: &Pose,
+    sim: &SimOptions,
+    feasible: bool,
+) -> Result<SimulationCheck> {
+    let run = simulate(robot, legs, from, to, sim)?;
+    let last = run.final_pose();
+    let converged_to_goal = run.verdict == Verdict::ConvergedToGoal;
+    Ok(SimulationCheck {
+        final_position_error: last.distance_to(to),
+        final_orientation_error: last.angle_to(to),
+        agrees: converged_to_goal == feasible,
+        converged_to_goal,
+        final_pose: last,
+        verdict: run.verdict,
     })
 }
 
