@@ -6,7 +6,7 @@ use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use legsight_solver::Pose;
-use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
+use legsight_solver::map::{AccuracyMap, GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map};
 use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::Path;
@@ -45,9 +45,23 @@ pub struct MapArgs {
 /// Largest grid (points in all): beyond it a run would take hours.
 const MAX_POINTS: usize = 10_000_000;
 
-/// Runs `map`.
+/// Runs `map`: parse, compute with a progress bar, write the files, print the summary.
 pub fn run(a: &MapArgs) -> Result<()> {
     let robot = a.common.robot()?;
+    let spec = map_spec(a)?;
+    let map = compute(&robot, &spec)?;
+    write_files(a, &map)?;
+    let summary = Summary::of(&map);
+    if a.common.json {
+        emit(&serde_json::to_string_pretty(&summary.json(a))?)
+    } else {
+        emit(&summary.table(a))
+    }
+}
+
+/// The validated grid of `--legs`, `--z`, `--x`, `--y`, `--orientation`, `--phi-deg`; the
+/// output paths are checked before any work is done.
+fn map_spec(a: &MapArgs) -> Result<MapSpec> {
     let legs = parse_legs(&a.legs)?;
     if !a.phi_deg.is_finite() || a.phi_deg <= 0.0 {
         bail!("--phi-deg must be finite and positive, got {}", a.phi_deg);
@@ -70,33 +84,39 @@ pub fn run(a: &MapArgs) -> Result<()> {
     if let Some(path) = &a.png {
         check_output_path("--png", path, &["png", "svg"])?;
     }
-    let orientation = match &a.orientation {
-        None => nalgebra::UnitQuaternion::identity(),
-        Some(text) => {
-            let q: Vec<f64> = text
-                .split(',')
-                .map(|s| {
-                    s.trim().parse::<f64>().with_context(|| {
-                        format!("'{}' is not a number in --orientation '{text}'", s.trim())
-                    })
-                })
-                .collect::<Result<_>>()?;
-            if q.len() != 4 {
-                bail!("--orientation needs qw,qx,qy,qz, got {} numbers", q.len());
-            }
-            Pose::try_from_parts([0.0, 0.0, a.z], [q[0], q[1], q[2], q[3]])?.orientation
-        }
-    };
-    let spec = MapSpec {
+    Ok(MapSpec {
         legs,
         z: a.z,
-        orientation,
+        orientation: parse_orientation(a.orientation.as_deref(), a.z)?,
         x,
         y,
         phi: a.phi_deg.to_radians(),
+    })
+}
+
+/// `--orientation qw,qx,qy,qz` (identity when absent).
+fn parse_orientation(text: Option<&str>, z: f64) -> Result<nalgebra::UnitQuaternion<f64>> {
+    let Some(text) = text else {
+        return Ok(nalgebra::UnitQuaternion::identity());
     };
+    let q: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            s.trim().parse::<f64>().with_context(|| {
+                format!("'{}' is not a number in --orientation '{text}'", s.trim())
+            })
+        })
+        .collect::<Result<_>>()?;
+    if q.len() != 4 {
+        bail!("--orientation needs qw,qx,qy,qz, got {} numbers", q.len());
+    }
+    Ok(Pose::try_from_parts([0.0, 0.0, z], [q[0], q[1], q[2], q[3]])?.orientation)
+}
+
+/// The map, with a progress bar of rows on a terminal.
+fn compute(robot: &legsight_solver::Robot, spec: &MapSpec) -> Result<AccuracyMap> {
     let bar = ProgressBar::with_draw_target(
-        Some(y.n as u64),
+        Some(spec.y.n as u64),
         if std::io::stderr().is_terminal() {
             ProgressDrawTarget::stderr()
         } else {
@@ -108,80 +128,112 @@ pub fn run(a: &MapArgs) -> Result<()> {
             .expect("valid template"),
     );
     let inc = |n: usize| bar.inc(n as u64);
-    let map = accuracy_map(&robot, &spec, Some(&inc))?;
+    let map = accuracy_map(robot, spec, Some(&inc))?;
     bar.finish_and_clear();
+    Ok(map)
+}
+
+/// `--csv` and `--png`, each written to a temporary file renamed on success (Ctrl-C never
+/// leaves a partial file).
+fn write_files(a: &MapArgs, map: &AccuracyMap) -> Result<()> {
     if let Some(path) = &a.csv {
-        // Temporary file renamed on success: Ctrl-C never leaves a partial CSV.
         write_atomic(path, |w| map.write_csv(w)).with_context(|| format!("cannot write {path}"))?;
     }
     if let Some(path) = &a.png {
-        crate::plot::map::draw_position_heatmap(&map, Path::new(path))
+        crate::plot::map::draw_position_heatmap(map, Path::new(path))
             .with_context(|| format!("cannot write heatmap {path}"))?;
     }
-    let finite: Vec<f64> = map
-        .points
-        .iter()
-        .map(|p| p.max_position_error)
-        .filter(|v| v.is_finite())
-        .collect();
-    let (min, max) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(*v), b.max(*v))
-        });
-    let n_singular = map
-        .points
-        .iter()
-        .filter(|p| p.max_position_error.is_infinite())
-        .count();
-    let n_undefined = map
-        .points
-        .iter()
-        .filter(|p| p.max_position_error.is_nan())
-        .count();
-    let locus = map.locus(LOCUS_THRESHOLD).len();
-    if a.common.json {
-        let doc = serde_json::json!({
-            "legs": spec.legs.one_based(),
-            "z": spec.z,
+    Ok(())
+}
+
+/// What the summary reports of a map.
+struct Summary {
+    /// Legs, height and grid size.
+    legs: Vec<usize>,
+    legs_text: String,
+    z: f64,
+    nx: usize,
+    ny: usize,
+    points: usize,
+    /// Smallest and largest finite maximal position error (m), if any is finite.
+    range: Option<(f64, f64)>,
+    /// Points with an infinite error (singular) and with none (IK failed).
+    singular: usize,
+    undefined: usize,
+    /// Grid cells on the singularity locus.
+    locus: usize,
+}
+
+impl Summary {
+    fn of(map: &AccuracyMap) -> Self {
+        let errors = || map.points.iter().map(|p| p.max_position_error);
+        let range = errors()
+            .filter(|v| v.is_finite())
+            .fold(None, |r, v| match r {
+                None => Some((v, v)),
+                Some((a, b)) => Some((f64::min(a, v), f64::max(b, v))),
+            });
+        let spec = &map.spec;
+        Self {
+            legs: spec.legs.one_based(),
+            legs_text: spec.legs.to_string(),
+            z: spec.z,
+            nx: spec.x.n,
+            ny: spec.y.n,
+            points: map.points.len(),
+            range,
+            singular: errors().filter(|v| v.is_infinite()).count(),
+            undefined: errors().filter(|v| v.is_nan()).count(),
+            locus: map.locus(LOCUS_THRESHOLD).len(),
+        }
+    }
+
+    /// The `map --json` document.
+    fn json(&self, a: &MapArgs) -> serde_json::Value {
+        serde_json::json!({
+            "legs": self.legs,
+            "z": self.z,
             "phi_deg": a.phi_deg,
-            "nx": x.n,
-            "ny": y.n,
-            "points": map.points.len(),
-            "min_max_position_error_m": if finite.is_empty() { None } else { Some(min) },
-            "max_max_position_error_m": if finite.is_empty() { None } else { Some(max) },
-            "singular_points": n_singular,
-            "undefined_points": n_undefined,
-            "locus_cells": locus,
+            "nx": self.nx,
+            "ny": self.ny,
+            "points": self.points,
+            "min_max_position_error_m": self.range.map(|r| r.0),
+            "max_max_position_error_m": self.range.map(|r| r.1),
+            "singular_points": self.singular,
+            "undefined_points": self.undefined,
+            "locus_cells": self.locus,
             "csv": a.csv,
             "png": a.png,
-        });
-        emit(&serde_json::to_string_pretty(&doc)?)
-    } else {
+        })
+    }
+
+    /// The human-readable summary.
+    fn table(&self, a: &MapArgs) -> String {
         let mut o = String::new();
-        writeln!(
+        let _ = writeln!(
             o,
             "accuracy map of legs {} at z = {} m, phi = {} deg: {} x {} points",
-            spec.legs, spec.z, a.phi_deg, x.n, y.n
-        )?;
-        if !finite.is_empty() {
-            writeln!(
+            self.legs_text, self.z, a.phi_deg, self.nx, self.ny
+        );
+        if let Some((min, max)) = self.range {
+            let _ = writeln!(
                 o,
                 "max position error from {:.4} mm to {:.4} mm",
                 min * 1e3,
                 max * 1e3
-            )?;
+            );
         }
-        writeln!(
+        let _ = writeln!(
             o,
-            "{locus} grid points on the singularity locus, {n_singular} singular, {n_undefined} undefined (IK failed)"
-        )?;
+            "{} grid points on the singularity locus, {} singular, {} undefined (IK failed)",
+            self.locus, self.singular, self.undefined
+        );
         if let Some(p) = &a.csv {
-            writeln!(o, "CSV written to {p}")?;
+            let _ = writeln!(o, "CSV written to {p}");
         }
         if let Some(p) = &a.png {
-            writeln!(o, "heatmap written to {p}")?;
+            let _ = writeln!(o, "heatmap written to {p}");
         }
-        emit(&o)
+        o
     }
 }
