@@ -33,6 +33,47 @@ impl Common {
     }
 }
 
+/// A set-point motion: the start pose and the desired pose.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MotionArgs {
+    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: String,
+    /// Desired pose.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+}
+
+impl MotionArgs {
+    /// The two poses, each error naming its flag.
+    pub fn poses(&self) -> Result<(Pose, Pose)> {
+        use anyhow::Context;
+        Ok((
+            parse_pose(&self.from).context("--from")?,
+            parse_pose(&self.to).context("--to")?,
+        ))
+    }
+}
+
+/// The observation path a motion is judged on, and the controller gain.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PathArgs {
+    /// Observation path: `servo` (what the ideal controller does) or `pose-line`.
+    #[arg(long, default_value = "servo")]
+    pub path: String,
+    /// Controller gain (1/s): converts the path parameter into time on the servo path (and
+    /// drives the simulations).
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+    pub lambda: f64,
+}
+
+impl PathArgs {
+    /// The validated path.
+    pub fn kind(&self) -> Result<legsight_solver::track::PathKind> {
+        parse_path(&self.path, self.lambda)
+    }
+}
+
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {

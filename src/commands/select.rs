@@ -1,6 +1,6 @@
 //! `legsight select`: which legs to observe for a motion (the paper's Section IV.B).
 
-use crate::args::{Common, parse_path, parse_phi_deg, parse_pose};
+use crate::args::{Common, MotionArgs, PathArgs, parse_phi_deg};
 use crate::output::emit;
 use anyhow::{Context, Result};
 use legsight_solver::select::{self, SelectOptions, SetReport};
@@ -11,21 +11,13 @@ use std::fmt::Write as _;
 /// Arguments of `select`.
 #[derive(Debug, clap::Args)]
 pub struct SelectArgs {
-    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
-    #[arg(long, allow_hyphen_values = true)]
-    pub from: String,
-    /// Desired pose.
-    #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    #[command(flatten)]
+    pub motion: MotionArgs,
     /// Leg-set sizes to consider, e.g. `3,4,5,6`.
     #[arg(long, default_value = "3", allow_hyphen_values = true)]
     pub sizes: String,
-    /// Path of the assembly-mode test: `servo` (default) or `pose-line`.
-    #[arg(long, default_value = "servo")]
-    pub path: String,
-    /// Controller gain (1/s) of the servo path and of the simulations.
-    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
-    pub lambda: f64,
+    #[command(flatten)]
+    pub path: PathArgs,
     /// Observation cone half angle (deg) for the accuracy at the goal.
     #[arg(long = "phi-deg", default_value_t = 0.01, allow_hyphen_values = true)]
     pub phi_deg: f64,
@@ -176,14 +168,13 @@ fn parse_sizes(text: &str) -> Result<Vec<usize>> {
 /// Runs `select`.
 pub fn run(a: &SelectArgs) -> Result<()> {
     let robot = a.common.robot()?;
-    let from = parse_pose(&a.from).context("--from")?;
-    let to = parse_pose(&a.to).context("--to")?;
+    let (from, to) = a.motion.poses()?;
     let options = SelectOptions {
         sizes: parse_sizes(&a.sizes)?,
-        path: parse_path(&a.path, a.lambda)?,
+        path: a.path.kind()?,
         phi: parse_phi_deg(a.phi_deg)?,
         simulate: a.simulate.then(|| SimOptions {
-            lambda: a.lambda,
+            lambda: a.path.lambda,
             ignore_leg_range: true,
             ..SimOptions::default()
         }),
@@ -193,7 +184,7 @@ pub fn run(a: &SelectArgs) -> Result<()> {
         let doc = SelectJson {
             from: pose7(&from),
             to: pose7(&to),
-            path: a.path.clone(),
+            path: a.path.path.clone(),
             sets: reports.iter().map(set_json).collect(),
         };
         emit(&serde_json::to_string_pretty(&doc)?)
@@ -201,7 +192,7 @@ pub fn run(a: &SelectArgs) -> Result<()> {
         let n = reports.iter().filter(|r| r.feasible).count();
         emit(&format!(
             "leg sets for the motion {from} -> {to} along the {} path: {n} of {} feasible\n{}",
-            a.path,
+            a.path.path,
             reports.len(),
             table(&reports)
         ))

@@ -1,6 +1,6 @@
 //! `legsight track`: the 8 hidden-robot assembly modes followed along a motion (docs/solver.md).
 
-use crate::args::{Common, parse_legs, parse_path, parse_pose};
+use crate::args::{Common, MotionArgs, PathArgs, parse_legs};
 use crate::output::{complex, emit};
 use anyhow::{Context, Result};
 use legsight_solver::track::{self, CollisionKind, Destination, MotionPrediction, TrackOptions};
@@ -14,18 +14,10 @@ pub struct TrackArgs {
     /// Observed legs (exactly three), e.g. `1,2,4`.
     #[arg(long)]
     pub legs: String,
-    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
-    #[arg(long, allow_hyphen_values = true)]
-    pub from: String,
-    /// Desired pose.
-    #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
-    /// Observation path: `servo` (what the ideal controller does) or `pose-line`.
-    #[arg(long, default_value = "servo")]
-    pub path: String,
-    /// Controller gain (1/s): converts the path parameter into time on the servo path.
-    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
-    pub lambda: f64,
+    #[command(flatten)]
+    pub motion: MotionArgs,
+    #[command(flatten)]
+    pub path: PathArgs,
     #[command(flatten)]
     pub common: Common,
 }
@@ -134,11 +126,10 @@ pub fn run(a: &TrackArgs) -> Result<()> {
             set.len()
         )
     })?;
-    let from = parse_pose(&a.from).context("--from")?;
-    let to = parse_pose(&a.to).context("--to")?;
-    let kind = parse_path(&a.path, a.lambda)?;
+    let (from, to) = a.motion.poses()?;
+    let kind = a.path.kind()?;
     let p = track::predict_motion(&robot, legs, &from, &to, kind, &TrackOptions::default())?;
-    let doc = document(&p, &a.path);
+    let doc = document(&p, &a.path.path);
     if a.common.json {
         return emit(&serde_json::to_string_pretty(&doc)?);
     }
@@ -148,7 +139,7 @@ pub fn run(a: &TrackArgs) -> Result<()> {
         o,
         "legs {} along the {} path: {} steps ({} shortened), {} collision(s), end solve {}",
         tr.legs,
-        a.path,
+        a.path.path,
         tr.steps,
         tr.rejected_steps,
         tr.collisions.len(),
