@@ -84,7 +84,7 @@ fn sim_line(name: &str, sim: &Simulation) -> String {
     )
 }
 
-/// Runs `demo`.
+/// Runs `demo`: each section writes its files into `--out` and adds to the printed summary.
 pub fn run(a: &DemoArgs) -> Result<()> {
     let t0 = Instant::now();
     let robot = a.common.robot()?;
@@ -97,12 +97,26 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         a.common.robot,
         dir.display()
     );
+    fk_section(&robot, dir, &mut summary)?;
+    selection_section(&robot, dir, &mut summary)?;
+    simulation_section(&robot, dir, &mut summary)?;
+    map_section(&robot, dir)?;
+    let _ = writeln!(
+        summary,
+        "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
+         sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7); tables: \
+         fk-section-v.txt, select-motion1.txt, select-motion2.txt; done in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    emit(&summary)
+}
 
-    // 1. FK at the Section V poses.
+/// The forward model at the Section V poses (certified), and the paper's second assembly mode.
+fn fk_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
     let legs_124 = LegSet::parse("1,2,4")?.as_triple().expect("three legs");
-    let fk_goal = hidden::solve_at_pose(&robot, legs_124, &goal_1())?;
+    let fk_goal = hidden::solve_at_pose(robot, legs_124, &goal_1())?;
     let cert = hidden::certify(&fk_goal);
-    let fk_start = hidden::solve_at_pose(&robot, legs_124, &start())?;
+    let fk_start = hidden::solve_at_pose(robot, legs_124, &start())?;
     let mut fk_text = String::new();
     let _ = writeln!(fk_text, "Legs {{1,2,4}} at the desired pose {}:", goal_1());
     fk_text.push_str(&fk::table(&fk_goal, Some(&cert)));
@@ -135,10 +149,14 @@ pub fn run(a: &DemoArgs) -> Result<()> {
             let _ = writeln!(summary, "  real assembly mode {p}  ({note})");
         }
     }
+    Ok(())
+}
 
-    // 2. Selection for both motions.
+/// The leg selection for both motions, and the accuracy of {1,2,5} and {1,3,5} at the goal of
+/// motion 2.
+fn selection_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
     for (k, goal) in [(1, goal_1()), (2, goal_2())] {
-        let reports = select::select(&robot, &start(), &goal, &SelectOptions::default())?;
+        let reports = select::select(robot, &start(), &goal, &SelectOptions::default())?;
         let table = select_cmd::table(&reports);
         write_text(
             dir,
@@ -160,7 +178,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         );
     }
     let motion2_pose_line = select::select(
-        &robot,
+        robot,
         &start(),
         &goal_2(),
         &SelectOptions {
@@ -192,8 +210,11 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         acc("{1,3,5}"),
         rank("{1,3,5}")
     );
+    Ok(())
+}
 
-    // 3. Simulations (leg ranges ignored, as in the paper).
+/// The six simulations of Section V (leg ranges ignored, as in the paper).
+fn simulation_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
     let _ = writeln!(
         summary,
         "\nsimulations (lambda 5, dt 1 ms, 10 s, leg ranges ignored):"
@@ -213,26 +234,22 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         ),
     ];
     for (name, legs, goal, map, noise) in runs {
-        let sim = run_sim(&robot, dir, name, legs, &goal, map, noise)?;
+        let sim = run_sim(robot, dir, name, legs, &goal, map, noise)?;
         let _ = writeln!(summary, "{}", sim_line(name, &sim));
     }
+    Ok(())
+}
 
-    // 4. Fig. 4 maps.
+/// The Fig. 4 maps of {1,2,5} and {1,3,5}.
+fn map_section(robot: &Robot, dir: &Path) -> Result<()> {
     for legs in ["1,2,5", "1,3,5"] {
         let spec = MapSpec::fig4(LegSet::parse(legs)?);
-        let map = accuracy_map(&robot, &spec, None)?;
+        let map = accuracy_map(robot, &spec, None)?;
         let stem = format!("fig4-{}", legs.replace(',', ""));
         let csv = dir.join(format!("{stem}.csv"));
         write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
             .with_context(|| format!("cannot write {}", csv.display()))?;
         crate::plot::map::draw_position_heatmap(&map, &dir.join(format!("{stem}.png")))?;
     }
-    let _ = writeln!(
-        summary,
-        "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
-         sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7); tables: \
-         fk-section-v.txt, select-motion1.txt, select-motion2.txt; done in {:.1} s",
-        t0.elapsed().as_secs_f64()
-    );
-    emit(&summary)
+    Ok(())
 }
