@@ -143,10 +143,8 @@ pub fn draw_heatmap(map: &Heatmap, path: &Path) -> Result<()> {
 
 fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> Result<()> {
     let (lo, hi, below, above) = map.colour_range()?;
-    let (nx, ny) = (map.xs.len(), map.ys.len());
     let (w, h) = map.size;
     root.fill(&WHITE).map_err(draw_err)?;
-    let font = |s: u32| (FONT_FAMILY, s).into_font();
     let base = (h as f64 / 40.0).clamp(11.0, 20.0) as u32;
     let (title_area, body) = root.split_vertically(base * 2 + 10);
     title_area
@@ -164,10 +162,34 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
     let (body, legend) = body.split_vertically(h - (base * 2 + 10) - legend_h);
     let bar_w = (base * 9).max(110);
     let (plot_area, bar_area) = body.split_horizontally(w - bar_w);
+    draw_cells(map, &plot_area, (lo, hi), base)?;
+    match map.scale {
+        ColourScale::Linear => draw_linear_bar(map, &bar_area, (lo, hi), base)?,
+        ColourScale::Log => draw_log_bar(map, &bar_area, (lo, hi), base)?,
+    }
+    draw_legend(map, &legend, (lo, hi), (below, above), base)
+}
 
+/// The plot font at size `s`.
+fn font(s: u32) -> FontDesc<'static> {
+    (FONT_FAMILY, s).into_font()
+}
+
+/// Bar steps of the colour bar.
+const BAR_STEPS: usize = 200;
+
+/// The coloured cells (grey where undefined), the axes and the overlay points.
+fn draw_cells<DB: DrawingBackend>(
+    map: &Heatmap,
+    plot_area: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+    base: u32,
+) -> Result<()> {
+    let (nx, ny) = (map.xs.len(), map.ys.len());
+    let (w, h) = map.size;
     let xe = cell_edges(&map.xs);
     let ye = cell_edges(&map.ys);
-    let mut chart = ChartBuilder::on(&plot_area)
+    let mut chart = ChartBuilder::on(plot_area)
         .margin(8)
         .x_label_area_size(base * 3)
         .y_label_area_size(base * 4)
@@ -211,8 +233,111 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
         )
         .map_err(draw_err)?;
 
-    // Colour bar.
-    let bar_caption = map.bar_caption.clone();
+    Ok(())
+}
+
+/// The colour bar of a linear scale.
+fn draw_linear_bar<DB: DrawingBackend>(
+    map: &Heatmap,
+    bar_area: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+    base: u32,
+) -> Result<()> {
+    let steps = BAR_STEPS;
+    let mut bar = ChartBuilder::on(bar_area)
+        .caption(map.bar_caption.clone(), font(base))
+        .margin_top(8)
+        .margin_bottom(base * 3 + 8)
+        .margin_left(4)
+        .set_label_area_size(LabelAreaPosition::Right, base * 7)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(draw_err)?;
+    bar.draw_series((0..steps).map(|i| {
+        let (a, b) = (
+            lo + (hi - lo) * i as f64 / steps as f64,
+            lo + (hi - lo) * (i + 1) as f64 / steps as f64,
+        );
+        Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
+    }))
+    .map_err(draw_err)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .label_style(font(base))
+        .y_labels(8)
+        .y_label_formatter(&|v| fmt_tick(*v))
+        .draw()
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+/// The colour bar of a log scale: linear in log10 with 1-2-5 key points.
+fn draw_log_bar<DB: DrawingBackend>(
+    map: &Heatmap,
+    bar_area: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+    base: u32,
+) -> Result<()> {
+    let steps = BAR_STEPS;
+    // Linear coordinate in log10 space with 1-2-5 key points.
+    let (l0, l1) = (lo.log10(), hi.log10());
+    let mut ticks = Vec::new();
+    for e in (l0.floor() as i32 - 1)..=(l1.ceil() as i32 + 1) {
+        for m in [1.0, 2.0, 5.0] {
+            let t = (m * 10f64.powi(e)).log10();
+            if t >= l0 - 1e-12 && t <= l1 + 1e-12 {
+                ticks.push(t);
+            }
+        }
+    }
+    // The bar occupies x in 0..1 of a 0..3 chart; tick labels are drawn to its right.
+    let mut bar = ChartBuilder::on(bar_area)
+        .caption(map.bar_caption.clone(), font(base))
+        .margin_top(8)
+        .margin_bottom(base * 3 + 8)
+        .margin_left(4)
+        .build_cartesian_2d(0.0..3.0, l0..l1)
+        .map_err(draw_err)?;
+    bar.draw_series((0..steps).map(|i| {
+        let a = l0 + (l1 - l0) * i as f64 / steps as f64;
+        let b = l0 + (l1 - l0) * (i + 1) as f64 / steps as f64;
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            colour(map.unit(10f64.powf(a), lo, hi)).filled(),
+        )
+    }))
+    .map_err(draw_err)?;
+    bar.draw_series(std::iter::once(Rectangle::new(
+        [(0.0, l0), (1.0, l1)],
+        BLACK.stroke_width(1),
+    )))
+    .map_err(draw_err)?;
+    let style = font(base)
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    bar.draw_series(
+        ticks
+            .iter()
+            .map(|&t| PathElement::new(vec![(1.0, t), (1.25, t)], BLACK)),
+    )
+    .map_err(draw_err)?;
+    bar.draw_series(
+        ticks
+            .iter()
+            .map(|&t| Text::new(fmt_tick(10f64.powf(t)), (1.35, t), style.clone())),
+    )
+    .map_err(draw_err)?;
+    Ok(())
+}
+
+/// The legend under the plot: what the colours mean, where they saturate, and the overlay.
+fn draw_legend<DB: DrawingBackend>(
+    map: &Heatmap,
+    legend: &DrawingArea<DB, Shift>,
+    (lo, hi): (f64, f64),
+    (below, above): (bool, bool),
+    base: u32,
+) -> Result<()> {
     let label = format!(
         "colour: {}{}{}; grey: undefined",
         map.value_label,
@@ -227,86 +352,6 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
             String::new()
         }
     );
-    let steps = 200;
-    match map.scale {
-        ColourScale::Linear => {
-            let mut bar = ChartBuilder::on(&bar_area)
-                .caption(bar_caption, font(base))
-                .margin_top(8)
-                .margin_bottom(base * 3 + 8)
-                .margin_left(4)
-                .set_label_area_size(LabelAreaPosition::Right, base * 7)
-                .build_cartesian_2d(0.0..1.0, lo..hi)
-                .map_err(draw_err)?;
-            bar.draw_series((0..steps).map(|i| {
-                let (a, b) = (
-                    lo + (hi - lo) * i as f64 / steps as f64,
-                    lo + (hi - lo) * (i + 1) as f64 / steps as f64,
-                );
-                Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
-            }))
-            .map_err(draw_err)?;
-            bar.configure_mesh()
-                .disable_mesh()
-                .disable_x_axis()
-                .label_style(font(base))
-                .y_labels(8)
-                .y_label_formatter(&|v| fmt_tick(*v))
-                .draw()
-                .map_err(draw_err)?;
-        }
-        ColourScale::Log => {
-            // Linear coordinate in log10 space with 1-2-5 key points.
-            let (l0, l1) = (lo.log10(), hi.log10());
-            let mut ticks = Vec::new();
-            for e in (l0.floor() as i32 - 1)..=(l1.ceil() as i32 + 1) {
-                for m in [1.0, 2.0, 5.0] {
-                    let t = (m * 10f64.powi(e)).log10();
-                    if t >= l0 - 1e-12 && t <= l1 + 1e-12 {
-                        ticks.push(t);
-                    }
-                }
-            }
-            // The bar occupies x in 0..1 of a 0..3 chart; tick labels are drawn to its right.
-            let mut bar = ChartBuilder::on(&bar_area)
-                .caption(bar_caption, font(base))
-                .margin_top(8)
-                .margin_bottom(base * 3 + 8)
-                .margin_left(4)
-                .build_cartesian_2d(0.0..3.0, l0..l1)
-                .map_err(draw_err)?;
-            bar.draw_series((0..steps).map(|i| {
-                let a = l0 + (l1 - l0) * i as f64 / steps as f64;
-                let b = l0 + (l1 - l0) * (i + 1) as f64 / steps as f64;
-                Rectangle::new(
-                    [(0.0, a), (1.0, b)],
-                    colour(map.unit(10f64.powf(a), lo, hi)).filled(),
-                )
-            }))
-            .map_err(draw_err)?;
-            bar.draw_series(std::iter::once(Rectangle::new(
-                [(0.0, l0), (1.0, l1)],
-                BLACK.stroke_width(1),
-            )))
-            .map_err(draw_err)?;
-            let style = font(base)
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Left, VPos::Center));
-            bar.draw_series(
-                ticks
-                    .iter()
-                    .map(|&t| PathElement::new(vec![(1.0, t), (1.25, t)], BLACK)),
-            )
-            .map_err(draw_err)?;
-            bar.draw_series(
-                ticks
-                    .iter()
-                    .map(|&t| Text::new(fmt_tick(10f64.powf(t)), (1.35, t), style.clone())),
-            )
-            .map_err(draw_err)?;
-        }
-    }
-
     legend
         .draw(&Text::new(label, (12, 2), font(base).color(&BLACK)))
         .map_err(draw_err)?;
