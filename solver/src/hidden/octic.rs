@@ -177,6 +177,11 @@ fn mul<const A: usize, const B: usize, const C: usize>(a: &[f64; A], b: &[f64; B
 /// `Q = 2 beta_j - 2 c_jk beta_k + 2 g_j`, `R = 2 beta_k - 2 c_jk beta_j - 2 g_k`,
 /// `X = P^2 + S^2 D_j D_k - Q^2 D_j - R^2 D_k`, `Y = 2 S P - 2 Q R`, `N = X^2 - Y^2 D_j D_k`
 /// (`g_j`, `g_k`, `k`, `c_jk` of the quadric `(j, k)`, `S = -2 c_jk`).
+///
+/// Why twice: the generic [`parts`] serves the double-double and magnitude arithmetics (the
+/// extended octic and its error bound); this fixed-degree copy is the `f64` hot path of every
+/// solve, where the generic `Poly` loops over capacity-sized arrays do not unroll. The test
+/// `fixed_degree_pieces_are_bit_identical_to_the_generic_ones` pins the two bit for bit.
 fn parts_f64(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> (Pieces, [f64; 9]) {
     let line = |q: &Quadric| -> ([f64; 2], [f64; 3]) {
         let beta = [q.gn, q.c];
