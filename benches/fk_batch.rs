@@ -5,6 +5,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use legsight_solver::{LegSet, Pose, Robot, kinematics};
+use legsight_testkit::Lcg;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::io::Write;
 use std::path::Path;
@@ -17,13 +18,8 @@ const BIN: &str = env!("CARGO_BIN_EXE_legsight");
 fn write_batch(path: &Path) {
     let robot = Robot::deltalab();
     let triples = LegSet::all_of_size(3).unwrap();
-    let mut state = 0x0123_4567_89ab_cdefu64;
-    let mut next = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 11) as f64) / ((1u64 << 53) as f64)
-    };
+    let mut g = Lcg(0x0123_4567_89ab_cdef);
+    let mut next = move || g.next_f64();
     let d = std::f64::consts::PI / 180.0;
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
     for n in 0..LINES {

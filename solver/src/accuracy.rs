@@ -542,6 +542,7 @@ pub fn accuracy(robot: &Robot, legs: &LegSet, pose: &Pose, phi: f64) -> Result<A
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testutil::Lcg;
     use nalgebra::UnitQuaternion;
     use proptest::prelude::*;
 
@@ -562,13 +563,8 @@ mod tests {
     fn circle_step_is_global() {
         // Compare the exact step with a dense scan of the circle on random instances,
         // including hard and near-hard cases.
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut g = Lcg(12345);
+        let mut rnd = || g.range(-1.0, 1.0);
         for case in 0..400 {
             let b = block([rnd(), rnd(), rnd(), rnd(), rnd(), rnd()]);
             let mut a = Vector3::new(rnd(), rnd(), rnd()) * [0.0, 0.1, 1.0, 10.0][case % 4];
@@ -792,15 +788,10 @@ mod tests {
         }
     }
 
-    /// Uniform numbers in `[0, 1)` from a fixed-seed LCG.
+    /// Uniform numbers in `[0, 1)` from the test generator seeded with `seed`.
     fn uniform(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
+        let mut g = Lcg(seed);
+        move || g.next_f64()
     }
 
     /// `count` random poses of the workspace (every fifth with a larger rotation).

@@ -368,7 +368,7 @@ pub fn select(
 mod tests {
     use super::*;
 
-    use crate::testutil::Lcg;
+    use crate::testutil::{Lcg, RandomPose};
 
     #[test]
     fn section_v_first_motion() {

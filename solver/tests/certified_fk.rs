@@ -4,23 +4,9 @@
 use legsight_certify::{ComplexInterval, Realness, complex_boxes_disjoint};
 use legsight_solver::hidden::{self, CertifiedFk, HiddenFk, NotCertified};
 use legsight_solver::{LegSet, LegTriple, Pose, Robot, kinematics};
+use legsight_testkit::Lcg;
 use nalgebra::{UnitQuaternion, Vector3};
 use num_complex::Complex64;
-
-/// Small deterministic generator (LCG, top 53 bits).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
 
 fn random_pose(g: &mut Lcg, z: (f64, f64)) -> Pose {
     Pose::new(

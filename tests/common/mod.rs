@@ -67,25 +67,6 @@ pub fn deltalab_pose(u: &[f64; 6]) -> Pose {
     )
 }
 
-/// A small deterministic generator (64-bit LCG, high bits) for reproducible instances.
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    /// The next number in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-
-    /// `N` numbers in `[0, 1)`.
-    pub fn array<const N: usize>(&mut self) -> [f64; N] {
-        std::array::from_fn(|_| self.next_f64())
-    }
-}
-
 /// Distance between two solutions' `t` (normalised units, relative to their size).
 pub fn t_distance(fk: &HiddenFk, a: usize, b: usize) -> f64 {
     let (sa, sb) = (&fk.solutions[a], &fk.solutions[b]);

@@ -595,7 +595,7 @@ mod tests {
     use super::*;
     use crate::legs::LegSet;
 
-    use crate::testutil::Lcg;
+    use crate::testutil::{Lcg, RandomPose};
 
     fn random_pose(g: &mut Lcg) -> Pose {
         g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5)

@@ -490,13 +490,14 @@ impl Elimination {
 mod tests {
     use super::*;
     use crate::kinematics::inverse;
+    use crate::testutil::{Lcg, RandomPose};
     use crate::{LegTriple, Pose, Robot};
 
     #[test]
     fn leading_coefficient_matches_the_whole_octic() {
         use crate::poly::Mag;
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(11);
+        let mut g = Lcg(11);
         for case in 0..200 {
             let pose = g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5);
             let legs = LegTriple::from_one_based([1 + case % 2, 3, 4 + case % 3]).unwrap();
@@ -557,7 +558,7 @@ mod tests {
     #[test]
     fn fixed_degree_pieces_are_bit_identical_to_the_generic_ones() {
         use crate::robot::SymmetricParams;
-        let mut g = crate::testutil::Lcg(2024);
+        let mut g = Lcg(2024);
         let mut checked = 0;
         for case in 0..400 {
             // A random symmetric robot, pose and leg triple.
@@ -573,8 +574,8 @@ mod tests {
             let scale = robot.scale();
             let pose = g.pose_within(0.3 * scale, (0.4 * scale, 2.0 * scale), 0.5, 1.0);
             let mut legs = [0i64; 3];
-            legs[0] = 1 + (g.next() * 6.0) as i64;
-            legs[1] = 1 + (legs[0] + (g.next() * 5.0) as i64) % 6;
+            legs[0] = 1 + (g.next_f64() * 6.0) as i64;
+            legs[1] = 1 + (legs[0] + (g.next_f64() * 5.0) as i64) % 6;
             legs[2] = (1..=6).find(|l| !legs[..2].contains(l)).unwrap();
             let Ok(legs) = LegTriple::from_one_based(legs) else {
                 continue;
@@ -591,7 +592,7 @@ mod tests {
             // The same system with random quadric coefficients, some of them exactly
             // 0, +-1 or -0.0 (signed zeros and exact cancellations must agree too).
             for m in 0..3 {
-                let mut pick = |v: f64| match (g.next() * 10.0) as u32 {
+                let mut pick = |v: f64| match (g.next_f64() * 10.0) as u32 {
                     0 => 0.0,
                     1 => -0.0,
                     2 => 1.0,
@@ -613,7 +614,7 @@ mod tests {
     #[test]
     fn shared_power_evaluation_matches_horner() {
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(77);
+        let mut g = Lcg(77);
         for case in 0..200 {
             let pose = g.pose();
             let legs = LegTriple::from_one_based([1 + case % 3, 4, 5 + case % 2]).unwrap();
@@ -688,7 +689,7 @@ mod tests {
     #[test]
     fn back_substitution_agrees_with_horner_at_every_root() {
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(99);
+        let mut g = Lcg(99);
         let (mut worst, mut reals, mut complexes) = (0.0f64, 0, 0);
         for case in 0..300 {
             let pose = g.pose();

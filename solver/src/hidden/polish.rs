@@ -268,7 +268,7 @@ pub fn polish_projective(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::Lcg;
+    use crate::testutil::{Lcg, RandomPose};
 
     #[test]
     fn real_polish_agrees_with_complex_polish_from_a_real_start() {

@@ -307,7 +307,7 @@ impl HiddenSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::Lcg;
+    use crate::testutil::{Lcg, RandomPose};
 
     #[test]
     fn residual_with_one_square_root_is_the_largest_quadric_residual() {

@@ -1,4 +1,5 @@
 use super::*;
+use crate::testutil::{Lcg, RandomPose};
 use crate::track::{self, Destination, PathKind, TrackOptions};
 use crate::{LegTriple, hidden};
 
@@ -246,7 +247,7 @@ fn noise_is_inside_the_cone_and_seeded() {
 fn track_servo_predicts_simulation() {
     let robot = Robot::deltalab();
     let triples = LegSet::all_of_size(3).unwrap();
-    let mut g = crate::track::tests_support::Lcg(31);
+    let mut g = Lcg(31);
     let (mut compared, mut elsewhere, mut lost) = (0, 0, 0);
     for case in 0..30 {
         let set = &triples[(7 * case) % 20];

@@ -1227,8 +1227,3 @@ pub fn predict_motion(
 
 #[cfg(test)]
 mod tests;
-
-#[cfg(test)]
-pub(crate) mod tests_support {
-    pub(crate) use super::tests::Lcg;
-}

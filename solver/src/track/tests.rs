@@ -2,7 +2,7 @@ use super::*;
 use crate::kinematics::inverse;
 use crate::legs::LegSet;
 
-pub(crate) use crate::testutil::Lcg;
+use crate::testutil::{Lcg, RandomPose};
 
 fn triple(l: [i64; 3]) -> LegTriple {
     LegTriple::from_one_based(l).unwrap()

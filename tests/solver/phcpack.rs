@@ -1,5 +1,5 @@
 //! Cross-check of the hidden forward model against PHCpack (`phc -b`, the blackbox solver by
-//! homotopy continuation), an independent solver of the same three quadrics (SPEC 5, issue 2).
+//! homotopy continuation), an independent solver of the same three quadrics (the paper's eq. 14).
 //!
 //! For a few hundred random instances (DeltaLab at workspace poses and random general robots,
 //! random triples) the three normalised quadrics of [`HiddenFk::system`] are written as a PHCpack
@@ -12,11 +12,10 @@
 //! the instances may be skipped, and the count is printed. Skipped with a message when `phc` is
 //! not on `PATH` (`apt-get install -y phcpack`).
 
-mod common;
-
-use common::{Lcg, deltalab_pose, random_pose, random_robot, triples};
+use crate::common::{deltalab_pose, random_pose, random_robot, triples};
 use legsight_solver::hidden::{self, HiddenFk, system::PAIRS};
 use legsight_solver::{LegTriple, Pose, Robot};
+use legsight_testkit::Lcg;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

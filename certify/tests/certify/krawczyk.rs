@@ -7,6 +7,7 @@ use legsight_certify::{
     Interval, IntervalSystem, NotProvedReason, RealForm, Realness, boxes_disjoint, certify,
     certify_complex, check_solution_set, linalg,
 };
+use legsight_testkit::Lcg;
 use num_complex::Complex64;
 use proptest::prelude::*;
 
@@ -228,13 +229,8 @@ fn real_form_adaptor_certifies_too() {
 
 /// A product system fᵢ = (aᵢ·z + bᵢ)(cᵢ·z + dᵢ) in ℂ³ with all 8 zeros known.
 fn product_system(seed: u64, real: bool) -> (ComplexQuadraticSystem<3>, Vec<[Complex64; 3]>) {
-    let mut state = seed;
-    let mut next = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
+    let mut g = Lcg(seed);
+    let mut next = move || g.range(-1.0, 1.0);
     let mut cx = || c(next(), if real { 0.0 } else { next() });
     let zero = c(0.0, 0.0);
     let forms: Vec<[([Complex64; 3], Complex64); 2]> = (0..3)
