@@ -1,5 +1,6 @@
-//! Properties of the hidden 3-UPS forward model (SPEC 2.2, 5; issue 2) over random robots, poses
-//! and leg triples, and over the DeltaLab robot in its workspace:
+//! Properties of the hidden 3-UPS forward model (the paper's eq. 14; the `fk` section of
+//! docs/cli.md) over random robots, poses and leg triples, and over the DeltaLab robot in its
+//! workspace:
 //!
 //! (a) inverse kinematics then hidden FK contains the original pose;
 //! (b) every solution satisfies the three quadrics to 1e-10 (relative residual);
@@ -20,12 +21,10 @@
 //! DeltaLab instance of its 3000 is flagged. The reproducer that once lost solutions near
 //! infinity and duplicated real ones is kept as `near_coplanar_directions_regression`.
 //!
-//! Case counts are moderate by default (debug builds); set `PROPTEST_CASES` to run more (it
-//! replaces both counts, e.g. `PROPTEST_CASES=20000 cargo test --release --test fk_properties`).
+//! Case counts are moderate by default; set `PROPTEST_CASES` to run more (it replaces both
+//! counts, e.g. `PROPTEST_CASES=20000 cargo test --test solver properties`).
 
-mod common;
-
-use common::{deltalab_pose, random_pose, random_robot, t_distance, triples};
+use crate::common::{deltalab_pose, random_pose, random_robot, t_distance, triples};
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::{LegTriple, Pose, Robot, kinematics};
 use proptest::prelude::*;
@@ -177,7 +176,8 @@ fn check_solution_set(fk: &HiddenFk, robot: &Robot) -> Result<(), String> {
         }
     }
     // Real solutions: imaginary parts exactly zero, a pose that puts the platform points on
-    // the observed lines at the reported t, and `physical` as defined in SPEC 2.2.
+    // the observed lines at the reported t, and `physical` as defined in docs/cli.md (real, every
+    // t > 0, within the leg range).
     let l = fk.system.scale;
     for (i, s) in fk.solutions.iter().enumerate() {
         if !s.real {
@@ -266,13 +266,14 @@ fn section_v_passes_the_checks() {
     check(&robot, legs, &Pose::from_position(-0.1, 0.1, 0.3)).unwrap();
 }
 
-/// Known defect (issue 2), reproducer: DeltaLab, legs {1,3,4}, observed at a workspace pose where
-/// the three directions are nearly coplanar (`|det u| = 6.3e-5`). PHCpack finds 4 real solutions
+/// A hard instance: DeltaLab, legs {1,3,4}, observed at a workspace pose where the three
+/// directions are nearly coplanar (`|det u| = 6.3e-5`). PHCpack finds 4 real solutions
 /// (t_1 = 0.4692, 0.4745, 0.4986, 0.5031 m) and 4 complex ones near infinity (|t| ~ 6e3 m). The
-/// octic's top coefficients are at the rounding level (3e-16, 9e-12, 5e-8 next to 1e2), so its
-/// large roots are noise; back-substituted and polished they fall into the basin of a finite
-/// solution: we report 6 "real" solutions (one of them three times) and an unconverged complex
-/// pair with residual 4e-6, flagged `clustered`, and lose the 4 solutions near infinity.
+/// octic's top coefficients are at the rounding level (3e-16, 9e-12, 5e-8 next to 1e2), so in
+/// plain double precision its large roots are noise, and back-substituted and polished they fall
+/// into the basin of a finite solution (duplicating real solutions and losing those near
+/// infinity); the double-double octic and the projective polish (module docs) must recover the
+/// full set.
 #[test]
 fn near_coplanar_directions_regression() {
     let robot = Robot::deltalab();
