@@ -1,14 +1,14 @@
-//! The bad-input contract of SPEC 4 across every command and flag, one test per row of
+//! The bad-input contract across every command and flag, one test per row of
 //! `docs/bad-input.md`: a non-zero exit with exactly one stderr line `error: ...` that names the
 //! problem (a batch line instead gets an `{"id", "error"}` output line and the batch goes on), no
 //! panic, no `NaN` or `inf` on stdout. Also: a closed stdout pipe ends every command quietly.
 //!
-//! `cargo test --release --test cli_bad_input -- --ignored --nocapture print_table` prints the
-//! table of `docs/bad-input.md` from the messages as actually printed.
+//! `cargo test --test cli bad_input::print_table -- --ignored --nocapture` prints the table of
+//! `docs/bad-input.md` from the messages as actually printed.
 
+use crate::runner::{Run, legsight, legsight_closed_stdout, legsight_in};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
 
 /// What a row expects.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,18 +34,16 @@ struct Row {
     key: &'static str,
 }
 
-fn run(row: &Row) -> Output {
+/// Runs a row's command in a fresh temporary directory holding its files.
+fn run(row: &Row) -> Run {
     let dir = tempfile::tempdir().unwrap();
     for (name, content) in row.files {
         std::fs::write(dir.path().join(name), content).unwrap();
     }
     let d = dir.path().to_str().unwrap();
     let args: Vec<String> = row.args.iter().map(|a| a.replace("{dir}", d)).collect();
-    Command::new(env!("CARGO_BIN_EXE_legsight"))
-        .args(&args)
-        .current_dir(dir.path())
-        .output()
-        .unwrap()
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    legsight_in(dir.path(), &args)
 }
 
 /// `NaN`, `inf` or `infinity` as a word (not inside `at_infinity`).
@@ -55,10 +53,10 @@ fn has_non_finite(text: &str) -> bool {
 }
 
 /// The message a row's user sees: the stderr line, or the batch line's `error`.
-fn message(row: &Row, out: &Output) -> String {
-    let stdout = String::from_utf8_lossy(&out.stdout);
+fn message(row: &Row, out: &Run) -> String {
+    let stdout = &out.stdout;
     match row.kind {
-        Kind::Fail => String::from_utf8_lossy(&out.stderr).trim_end().to_string(),
+        Kind::Fail => out.stderr.trim_end().to_string(),
         Kind::Batch => {
             let first: Value = serde_json::from_str(stdout.lines().next().unwrap_or("null"))
                 .unwrap_or(Value::Null);
@@ -74,24 +72,23 @@ fn message(row: &Row, out: &Output) -> String {
 
 fn check(row: &Row) {
     let out = run(row);
-    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    let (stdout, stderr) = (&out.stdout, &out.stderr);
     let ctx = format!(
         "{}: {:?}\nstdout: {stdout}\nstderr: {stderr}",
         row.name, row.args
     );
     assert!(!stderr.contains("panicked"), "{ctx}");
-    assert!(!has_non_finite(&stdout), "non-finite number printed: {ctx}");
+    assert!(!has_non_finite(stdout), "non-finite number printed: {ctx}");
     match row.kind {
         Kind::Fail => {
-            assert!(!out.status.success(), "exit 0: {ctx}");
-            assert_eq!(out.status.code(), Some(2), "{ctx}");
+            assert!(!out.success(), "exit 0: {ctx}");
+            assert_eq!(out.code, Some(2), "{ctx}");
             assert_eq!(stderr.lines().count(), 1, "not one line: {ctx}");
             assert!(stderr.starts_with("error: "), "{ctx}");
             assert!(stderr.contains(row.key), "'{}' not named: {ctx}", row.key);
         }
         Kind::Batch => {
-            assert!(out.status.success(), "{ctx}");
+            assert!(out.success(), "{ctx}");
             assert!(stderr.is_empty(), "{ctx}");
             let lines: Vec<Value> = stdout
                 .lines()
@@ -108,7 +105,7 @@ fn check(row: &Row) {
             assert_eq!(lines[1]["n_real"], 2, "{ctx}");
         }
         Kind::Report => {
-            assert!(out.status.success(), "{ctx}");
+            assert!(out.success(), "{ctx}");
             assert!(stdout.contains(row.key), "{ctx}");
         }
     }
@@ -326,7 +323,7 @@ fn print_table() {
             row.flag,
             row.bad,
             msg,
-            out.status.code().unwrap_or(-1),
+            out.code.unwrap_or(-1),
             row.name
         );
     }
@@ -335,19 +332,11 @@ fn print_table() {
 /// Spawns the command with stdout piped, closes the reading end at once and waits: the command
 /// must end quietly (exit 0, nothing on stderr), not panic on the closed pipe.
 fn closed_pipe(args: &[&str], dir: &Path) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_legsight"))
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let out = legsight_closed_stdout(dir, args);
+    let stderr = &out.stderr;
     assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     assert!(stderr.is_empty(), "{args:?}: {stderr}");
-    assert!(out.status.success(), "{args:?}: {:?}", out.status);
+    assert!(out.success(), "{args:?}: {:?}", out.code);
 }
 
 #[test]
@@ -386,11 +375,8 @@ fn closed_pipe_is_quiet_for_every_command() {
 #[test]
 fn help_and_version_still_exit_zero() {
     for args in [&["--help"][..], &["--version"], &["fk", "--help"]] {
-        let out = Command::new(env!("CARGO_BIN_EXE_legsight"))
-            .args(args)
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{args:?}");
+        let out = legsight(args);
+        assert!(out.success(), "{args:?}");
         assert!(!out.stdout.is_empty(), "{args:?}");
     }
 }

@@ -1,31 +1,24 @@
-//! `fk --batch` streams (issue 7, part 3): bounded line length, unreadable lines answered with an
-//! error line while the batch goes on, output in input order across chunks; and `map` writes its
-//! CSV and PNG through temporary files (no temporary file left behind on success).
+//! `legsight fk --batch` (docs/cli.md, `fk`, batch input): good and bad lines answered in input
+//! order whatever the chunk size, stdin as input, bounded line length, unreadable lines answered
+//! with an error line while the batch goes on.
 
+use crate::fk::{
+    SECTION_V, assert_same_solutions, check_doc_shape, deltalab_robot_json, keys, sorted,
+};
+use crate::runner::{json, json_lines, legsight, legsight_with_stdin, ok};
+use legsight_solver::{Pose, Robot, kinematics};
 use serde_json::Value;
-use std::process::Command;
 
-const BIN: &str = env!("CARGO_BIN_EXE_legsight");
-
+/// Runs `fk --batch` on `input` (written to a file) with `extra` flags; returns the output lines.
 fn batch(input: &[u8], extra: &[&str]) -> Vec<Value> {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("in.jsonl");
     std::fs::write(&path, input).unwrap();
-    let out = Command::new(BIN)
-        .args(["fk", "--batch", path.to_str().unwrap()])
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
+    let mut args = vec!["fk", "--batch", path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let r = legsight(&args);
+    assert!(r.success(), "{}", r.stderr);
+    json_lines(&r)
 }
 
 const GOOD: &str = r#"{"id": 1, "legs": [1, 2, 4], "pose": {"position": [-0.1, 0.1, 0.3]}}"#;
@@ -84,59 +77,139 @@ fn output_keeps_input_order_across_chunks() {
 }
 
 #[test]
-fn map_writes_its_files_without_leaving_temporary_files() {
+fn batch_good_and_bad_lines_in_order() {
     let dir = tempfile::tempdir().unwrap();
-    let csv = dir.path().join("map.csv");
-    let png = dir.path().join("map.png");
-    let out = Command::new(BIN)
-        .args([
-            "map",
-            "--legs",
-            "1,2,4",
-            "--z",
-            "0.3",
-            "--x=-0.05:0.05:3",
-            "--y=-0.05:0.05:3",
-            "--csv",
-            csv.to_str().unwrap(),
-            "--png",
-            png.to_str().unwrap(),
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+    let mut collinear = deltalab_robot_json();
+    collinear["platform"][2] = serde_json::json!([0.0, 0.0, 0.0]);
+    collinear["platform"][0] = serde_json::json!([0.1, 0.0, 0.0]);
+    collinear["platform"][1] = serde_json::json!([-0.1, 0.0, 0.0]);
+    let u = kinematics::inverse(&Robot::deltalab(), &Pose::from_position(-0.1, 0.1, 0.3))
         .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, vec!["map.csv", "map.png"]);
-    let text = std::fs::read_to_string(&csv).unwrap();
-    assert_eq!(text.lines().count(), 1 + 9);
-    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
-    // A failed write (the CSV's directory does not exist) leaves nothing and fails in one line.
-    let missing = dir.path().join("no-such-dir").join("map.csv");
-    let out = Command::new(BIN)
-        .args([
-            "map",
-            "--legs",
-            "1,2,4",
-            "--z",
-            "0.3",
-            "--x=-0.05:0.05:2",
-            "--y=-0.05:0.05:2",
-            "--csv",
-            missing.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("map.csv"), "{err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        .directions;
+    let d = |n: usize| [u[n - 1].x, u[n - 1].y, u[n - 1].z];
+    let pose =
+        serde_json::json!({"position": [-0.1, 0.1, 0.3], "quaternion": [1.0, 0.0, 0.0, 0.0]});
+    let mut deltalab_with_range = deltalab_robot_json();
+    deltalab_with_range["leg_range"] = serde_json::json!([0.345, 0.485]);
+    let lines: Vec<(Value, String, Option<&str>)> = vec![
+        (
+            serde_json::json!(1),
+            serde_json::json!({"id": 1, "legs": [1, 2, 4], "pose": pose}).to_string(),
+            None,
+        ),
+        (
+            Value::Null,
+            "{\"id\": 2, \"legs\": [1, 2, 4], \"pose\": ".into(),
+            Some("malformed JSON"),
+        ),
+        (
+            serde_json::json!("dirs"),
+            serde_json::json!({"id": "dirs", "legs": [1, 2, 4], "directions": [d(1), d(2), d(4)]})
+                .to_string(),
+            None,
+        ),
+        (
+            serde_json::json!(3),
+            serde_json::json!({"id": 3, "legs": [1, 2, 7], "pose": pose}).to_string(),
+            Some("unknown leg 7"),
+        ),
+        (
+            serde_json::json!(4),
+            serde_json::json!({"id": 4, "legs": [1, 1, 2], "pose": pose}).to_string(),
+            Some("repeated"),
+        ),
+        (
+            serde_json::json!(5),
+            serde_json::json!({"id": 5, "legs": [1, 2], "pose": pose}).to_string(),
+            Some("3 legs"),
+        ),
+        (
+            serde_json::json!(6),
+            serde_json::json!({"id": 6, "legs": [1, 2, 4], "directions": [[0.0, 0.0, 2.0], d(2), d(4)]})
+                .to_string(),
+            Some("not a unit vector"),
+        ),
+        (
+            serde_json::json!(7),
+            serde_json::json!({"id": 7, "legs": [1, 2, 4], "directions": [d(1), [0.0, 0.0, 0.0], d(4)]})
+                .to_string(),
+            Some("zero"),
+        ),
+        (
+            serde_json::json!(8),
+            serde_json::json!({"id": 8, "legs": [1, 2, 4]}).to_string(),
+            Some("directions"),
+        ),
+        (
+            serde_json::json!({"k": [9]}),
+            serde_json::json!({"id": {"k": [9]}, "robot": collinear, "legs": [1, 2, 4], "pose": pose})
+                .to_string(),
+            Some("collinear"),
+        ),
+        (
+            serde_json::json!("robot"),
+            serde_json::json!({"id": "robot", "robot": deltalab_with_range, "legs": [1, 2, 4], "pose": pose})
+                .to_string(),
+            None,
+        ),
+        (
+            serde_json::json!(10),
+            serde_json::json!({"id": 10, "legs": [1, 2, 4], "pose": {"position": [-0.1, 0.1, 0.3], "quaternion": [1.0, 1.0, 0.0, 0.0]}})
+                .to_string(),
+            Some("not unit"),
+        ),
+        (
+            serde_json::json!(11),
+            serde_json::json!({"id": 11, "legs": [1, 2, 4], "pose": pose}).to_string(),
+            None,
+        ),
+    ];
+    let path = dir.path().join("batch.jsonl");
+    let mut text: String = lines.iter().map(|l| format!("{}\n", l.1)).collect();
+    text.push('\n'); // a blank line is no input
+    std::fs::write(&path, text).unwrap();
+    let reference = json(&SECTION_V);
+    for chunk in ["4096", "1", "3"] {
+        let out = ok(&["fk", "--batch", path.to_str().unwrap(), "--chunk", chunk]);
+        let got: Vec<Value> = out
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("each output line is JSON"))
+            .collect();
+        assert_eq!(got.len(), lines.len(), "one output line per input line");
+        for ((id, input, err), g) in lines.iter().zip(&got) {
+            assert_eq!(&g["id"], id, "order or id of {input}");
+            match err {
+                Some(needle) => {
+                    assert_eq!(keys(g), sorted(&["id", "error"]), "{g}");
+                    let e = g["error"].as_str().unwrap();
+                    assert!(
+                        e.to_lowercase().contains(&needle.to_lowercase()),
+                        "error {e:?} for {input} does not name {needle:?}"
+                    );
+                    assert!(!e.contains('\n'));
+                }
+                None => {
+                    check_doc_shape(g);
+                    assert_same_solutions(g, &reference, 1e-12);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn batch_reads_stdin() {
+    let line =
+        serde_json::json!({"id": "s", "legs": [1, 2, 4], "pose": {"position": [-0.1, 0.1, 0.3]}});
+    let r = legsight_with_stdin(
+        &["fk", "--batch", "/dev/stdin"],
+        format!("{line}\n{line}\n").as_bytes(),
+    );
+    assert!(r.success(), "{}", r.stderr);
+    let out = json_lines(&r);
+    assert_eq!(out.len(), 2);
+    for v in out {
+        assert_eq!(v["n_real"], 2);
+        assert_eq!(v["id"], "s");
+    }
 }

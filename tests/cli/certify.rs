@@ -1,26 +1,13 @@
-//! `legsight fk --certify`: certificates and completeness in the JSON output (SPEC 4).
+//! `legsight fk --certify` (docs/cli.md, `fk`; docs/certify.md): certificates and completeness
+//! in the JSON output, the table's certificate column, and batch mode.
 
+use crate::runner::{json, json_lines, legsight, ok};
 use serde_json::Value;
-use std::process::Command;
-
-fn legsight(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_legsight"))
-        .args(args)
-        .output()
-        .expect("run legsight");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn section_v(extra: &[&str]) -> Value {
     let mut args = vec!["fk", "--legs", "1,2,4", "--pose", "-0.1,0.1,0.3", "--json"];
     args.extend_from_slice(extra);
-    let (ok, out, err) = legsight(&args);
-    assert!(ok, "{err}");
-    serde_json::from_str(&out).expect("one JSON document")
+    json(&args)
 }
 
 #[test]
@@ -43,7 +30,7 @@ fn without_certify_fields_are_null() {
 
 #[test]
 fn human_table_has_cert_column_and_completeness_line() {
-    let (ok, out, err) = legsight(&[
+    let out = ok(&[
         "fk",
         "--legs",
         "1,2,4",
@@ -51,18 +38,16 @@ fn human_table_has_cert_column_and_completeness_line() {
         "-0.1,0.1,0.3",
         "--certify",
     ]);
-    assert!(ok, "{err}");
     assert!(out.contains("cert"), "{out}");
     assert!(out.contains("solution set proved complete"), "{out}");
-    let (ok, out, _) = legsight(&["fk", "--legs", "1,2,4", "--pose", "-0.1,0.1,0.3"]);
-    assert!(ok);
-    assert!(!out.contains("proved complete"));
+    let out = ok(&["fk", "--legs", "1,2,4", "--pose", "-0.1,0.1,0.3"]);
+    assert!(!out.contains("proved complete"), "{out}");
 }
 
 #[test]
 fn batch_with_certify() {
-    let path =
-        std::env::temp_dir().join(format!("legsight_cli_certify_{}.jsonl", std::process::id()));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("certify.jsonl");
     let lines = [
         r#"{"id": 1, "legs": [1,2,4], "pose": {"position": [-0.1, 0.1, 0.3], "quaternion": [1, 0, 0, 0]}}"#,
         r#"{"id": "bad", "legs": [1,2,9], "pose": {"position": [0, 0, 0.3], "quaternion": [1, 0, 0, 0]}}"#,
@@ -70,14 +55,11 @@ fn batch_with_certify() {
     ];
     std::fs::write(&path, lines.join("\n")).unwrap();
     let p = path.to_str().unwrap();
-    let (ok, out, err) = legsight(&["fk", "--batch", p, "--certify"]);
-    let (ok2, out2, _) = legsight(&["fk", "--batch", p]);
-    std::fs::remove_file(&path).ok();
-    assert!(ok && ok2, "{err}");
-    let docs: Vec<Value> = out
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let certified = legsight(&["fk", "--batch", p, "--certify"]);
+    let uncertified = legsight(&["fk", "--batch", p]);
+    assert!(certified.success(), "{}", certified.stderr);
+    assert!(uncertified.success(), "{}", uncertified.stderr);
+    let docs = json_lines(&certified);
     assert_eq!(docs.len(), 3);
     assert_eq!(docs[0]["id"], 1);
     assert_eq!(docs[0]["complete"], Value::Bool(true));
@@ -91,10 +73,7 @@ fn batch_with_certify() {
             assert!(sols.iter().all(|s| s["certified"] == Value::Bool(true)));
         }
     }
-    let plain: Vec<Value> = out2
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let plain = json_lines(&uncertified);
     assert!(plain[0]["complete"].is_null());
     assert!(plain[0]["solutions"][0]["certified"].is_null());
 }

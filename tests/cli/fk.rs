@@ -1,69 +1,17 @@
-//! Integration tests of `legsight fk` (SPEC 4, issue 2): the Section V table in JSON and as a
-//! table, the `--directions` form, batch mode with good and bad lines, robot files in every form,
-//! and one-line errors (non-zero exit, no panic) for every kind of bad input.
+//! `legsight fk` (docs/cli.md, `fk`): the Section V table in JSON and as a table, the
+//! `--directions` form, robot files in every form, and one-line errors (exit 2, no panic) for
+//! every kind of bad single input. The `--batch` mode is in [`crate::batch`], `--certify` in
+//! [`crate::certify`].
 
+use crate::runner::{fails, json, ok};
 use legsight_solver::{Pose, Robot, kinematics};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_legsight");
+/// The Section V problem (legs {1,2,4} at the desired pose of the first motion), as JSON.
+pub(crate) const SECTION_V: [&str; 5] = ["fk", "--legs", "1,2,4", "--pose=-0.1,0.1,0.3", "--json"];
 
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .stdin(std::process::Stdio::null())
-        .output()
-        .expect("cannot run legsight")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
-}
-
-/// Runs a command that must succeed and returns its stdout.
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?} failed: {}\n{}",
-        o.status,
-        stderr(&o)
-    );
-    stdout(&o)
-}
-
-fn ok_json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
-}
-
-/// Runs a command that must fail with a one-line error naming `needle`.
-fn fails(args: &[&str], needle: &str) {
-    let o = run(args);
-    let err = stderr(&o);
-    assert!(!o.status.success(), "{args:?} succeeded: {}", stdout(&o));
-    assert_ne!(o.status.code(), Some(101), "{args:?} panicked: {err}");
-    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{args:?}: error is not one line: {err:?}"
-    );
-    assert!(err.starts_with("error"), "{args:?}: {err:?}");
-    assert!(
-        err.to_lowercase().contains(&needle.to_lowercase()),
-        "{args:?}: error {err:?} does not name {needle:?}"
-    );
-    assert!(stdout(&o).is_empty(), "{args:?} printed to stdout");
-}
-
-const SECTION_V: [&str; 5] = ["fk", "--legs", "1,2,4", "--pose=-0.1,0.1,0.3", "--json"];
-
-fn keys(v: &Value) -> Vec<String> {
+pub(crate) fn keys(v: &Value) -> Vec<String> {
     let mut k: Vec<String> = v
         .as_object()
         .expect("a JSON object")
@@ -74,7 +22,7 @@ fn keys(v: &Value) -> Vec<String> {
     k
 }
 
-fn sorted(v: &[&str]) -> Vec<String> {
+pub(crate) fn sorted(v: &[&str]) -> Vec<String> {
     let mut k: Vec<String> = v.iter().map(|s| s.to_string()).collect();
     k.sort();
     k
@@ -84,8 +32,8 @@ fn f(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
 }
 
-/// The SPEC 4 keys of the document and of each solution; the CLI adds documented diagnostics
-/// (`at_infinity`, `clustered`; per solution `rcond`), and nothing else.
+/// The keys of the document and of each solution (docs/cli.md, `fk`): the core keys plus the
+/// documented diagnostics (`at_infinity`, `clustered`; per solution `rcond`), and nothing else.
 const DOC_KEYS: [&str; 5] = ["id", "legs", "n_real", "complete", "solutions"];
 const DOC_EXTRA: [&str; 2] = ["at_infinity", "clustered"];
 const SOL_KEYS: [&str; 7] = [
@@ -99,8 +47,8 @@ const SOL_KEYS: [&str; 7] = [
 ];
 const SOL_EXTRA: [&str; 1] = ["rcond"];
 
-/// Checks the shape of one `fk` document (SPEC 4).
-fn check_doc_shape(doc: &Value) {
+/// Checks the shape of one `fk` document (docs/cli.md, `fk`).
+pub(crate) fn check_doc_shape(doc: &Value) {
     let all: Vec<&str> = DOC_KEYS.iter().chain(DOC_EXTRA.iter()).copied().collect();
     assert_eq!(keys(doc), sorted(&all), "document keys");
     assert!(
@@ -169,7 +117,9 @@ fn all_t(doc: &Value) -> Vec<f64> {
         .collect()
 }
 
-fn assert_same_solutions(a: &Value, b: &Value, tol: f64) {
+/// Asserts that two `fk` documents have the same solutions (line parameters within `tol`) and
+/// flags.
+pub(crate) fn assert_same_solutions(a: &Value, b: &Value, tol: f64) {
     assert_eq!(a["n_real"], b["n_real"]);
     let (ta, tb) = (all_t(a), all_t(b));
     assert_eq!(ta.len(), tb.len());
@@ -189,7 +139,7 @@ fn assert_same_solutions(a: &Value, b: &Value, tol: f64) {
 
 #[test]
 fn section_v_json() {
-    let doc = ok_json(&SECTION_V);
+    let doc = json(&SECTION_V);
     check_doc_shape(&doc);
     assert!(doc["id"].is_null());
     assert_eq!(doc["legs"], serde_json::json!([1, 2, 4]));
@@ -248,7 +198,8 @@ fn section_v_table() {
     );
 }
 
-fn directions_arg(pose: &Pose, legs: [usize; 3]) -> String {
+/// The `--directions` argument that observes `legs` of DeltaLab at `pose`.
+pub(crate) fn directions_arg(pose: &Pose, legs: [usize; 3]) -> String {
     let u = kinematics::inverse(&Robot::deltalab(), pose)
         .unwrap()
         .directions;
@@ -263,9 +214,9 @@ fn directions_arg(pose: &Pose, legs: [usize; 3]) -> String {
 
 #[test]
 fn directions_form_agrees_with_pose_form() {
-    let by_pose = ok_json(&SECTION_V);
+    let by_pose = json(&SECTION_V);
     let dirs = directions_arg(&Pose::from_position(-0.1, 0.1, 0.3), [1, 2, 4]);
-    let by_dirs = ok_json(&[
+    let by_dirs = json(&[
         "fk",
         "--legs",
         "1,2,4",
@@ -281,9 +232,9 @@ fn directions_form_agrees_with_pose_form() {
         "--pose=0.03,-0.04,0.38,{:e},{:e},{:e},{:e}",
         q[0], q[1], q[2], q[3]
     );
-    let a = ok_json(&["fk", "--legs", "1,3,5", &pose_arg, "--json"]);
+    let a = json(&["fk", "--legs", "1,3,5", &pose_arg, "--json"]);
     let dirs = directions_arg(&pose, [1, 3, 5]);
-    let b = ok_json(&[
+    let b = json(&[
         "fk",
         "--legs",
         "1,3,5",
@@ -293,159 +244,13 @@ fn directions_form_agrees_with_pose_form() {
     assert_same_solutions(&a, &b, 1e-12);
 }
 
-fn deltalab_robot_json() -> Value {
+/// DeltaLab as a robot object (`base`, `platform` arrays).
+pub(crate) fn deltalab_robot_json() -> Value {
     let r = Robot::deltalab();
     serde_json::json!({
         "base": (0..6).map(|i| { let a = r.base_point(i); [a.x, a.y, a.z] }).collect::<Vec<_>>(),
         "platform": (0..6).map(|i| { let p = r.platform_point(i); [p.x, p.y, p.z] }).collect::<Vec<_>>(),
     })
-}
-
-#[test]
-fn batch_good_and_bad_lines_in_order() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut collinear = deltalab_robot_json();
-    collinear["platform"][2] = serde_json::json!([0.0, 0.0, 0.0]);
-    collinear["platform"][0] = serde_json::json!([0.1, 0.0, 0.0]);
-    collinear["platform"][1] = serde_json::json!([-0.1, 0.0, 0.0]);
-    let u = kinematics::inverse(&Robot::deltalab(), &Pose::from_position(-0.1, 0.1, 0.3))
-        .unwrap()
-        .directions;
-    let d = |n: usize| [u[n - 1].x, u[n - 1].y, u[n - 1].z];
-    let pose =
-        serde_json::json!({"position": [-0.1, 0.1, 0.3], "quaternion": [1.0, 0.0, 0.0, 0.0]});
-    let mut deltalab_with_range = deltalab_robot_json();
-    deltalab_with_range["leg_range"] = serde_json::json!([0.345, 0.485]);
-    let lines: Vec<(Value, String, Option<&str>)> = vec![
-        (
-            serde_json::json!(1),
-            serde_json::json!({"id": 1, "legs": [1, 2, 4], "pose": pose}).to_string(),
-            None,
-        ),
-        (
-            Value::Null,
-            "{\"id\": 2, \"legs\": [1, 2, 4], \"pose\": ".into(),
-            Some("malformed JSON"),
-        ),
-        (
-            serde_json::json!("dirs"),
-            serde_json::json!({"id": "dirs", "legs": [1, 2, 4], "directions": [d(1), d(2), d(4)]})
-                .to_string(),
-            None,
-        ),
-        (
-            serde_json::json!(3),
-            serde_json::json!({"id": 3, "legs": [1, 2, 7], "pose": pose}).to_string(),
-            Some("unknown leg 7"),
-        ),
-        (
-            serde_json::json!(4),
-            serde_json::json!({"id": 4, "legs": [1, 1, 2], "pose": pose}).to_string(),
-            Some("repeated"),
-        ),
-        (
-            serde_json::json!(5),
-            serde_json::json!({"id": 5, "legs": [1, 2], "pose": pose}).to_string(),
-            Some("3 legs"),
-        ),
-        (
-            serde_json::json!(6),
-            serde_json::json!({"id": 6, "legs": [1, 2, 4], "directions": [[0.0, 0.0, 2.0], d(2), d(4)]})
-                .to_string(),
-            Some("not a unit vector"),
-        ),
-        (
-            serde_json::json!(7),
-            serde_json::json!({"id": 7, "legs": [1, 2, 4], "directions": [d(1), [0.0, 0.0, 0.0], d(4)]})
-                .to_string(),
-            Some("zero"),
-        ),
-        (
-            serde_json::json!(8),
-            serde_json::json!({"id": 8, "legs": [1, 2, 4]}).to_string(),
-            Some("directions"),
-        ),
-        (
-            serde_json::json!({"k": [9]}),
-            serde_json::json!({"id": {"k": [9]}, "robot": collinear, "legs": [1, 2, 4], "pose": pose})
-                .to_string(),
-            Some("collinear"),
-        ),
-        (
-            serde_json::json!("robot"),
-            serde_json::json!({"id": "robot", "robot": deltalab_with_range, "legs": [1, 2, 4], "pose": pose})
-                .to_string(),
-            None,
-        ),
-        (
-            serde_json::json!(10),
-            serde_json::json!({"id": 10, "legs": [1, 2, 4], "pose": {"position": [-0.1, 0.1, 0.3], "quaternion": [1.0, 1.0, 0.0, 0.0]}})
-                .to_string(),
-            Some("not unit"),
-        ),
-        (
-            serde_json::json!(11),
-            serde_json::json!({"id": 11, "legs": [1, 2, 4], "pose": pose}).to_string(),
-            None,
-        ),
-    ];
-    let path = dir.path().join("batch.jsonl");
-    let mut text: String = lines.iter().map(|l| format!("{}\n", l.1)).collect();
-    text.push('\n'); // a blank line is no input
-    std::fs::write(&path, text).unwrap();
-    let reference = ok_json(&SECTION_V);
-    for chunk in ["4096", "1", "3"] {
-        let out = ok(&["fk", "--batch", path.to_str().unwrap(), "--chunk", chunk]);
-        let got: Vec<Value> = out
-            .lines()
-            .map(|l| serde_json::from_str(l).expect("each output line is JSON"))
-            .collect();
-        assert_eq!(got.len(), lines.len(), "one output line per input line");
-        for ((id, input, err), g) in lines.iter().zip(&got) {
-            assert_eq!(&g["id"], id, "order or id of {input}");
-            match err {
-                Some(needle) => {
-                    assert_eq!(keys(g), sorted(&["id", "error"]), "{g}");
-                    let e = g["error"].as_str().unwrap();
-                    assert!(
-                        e.to_lowercase().contains(&needle.to_lowercase()),
-                        "error {e:?} for {input} does not name {needle:?}"
-                    );
-                    assert!(!e.contains('\n'));
-                }
-                None => {
-                    check_doc_shape(g);
-                    assert_same_solutions(g, &reference, 1e-12);
-                }
-            }
-        }
-    }
-}
-
-#[test]
-fn batch_reads_stdin() {
-    let line =
-        serde_json::json!({"id": "s", "legs": [1, 2, 4], "pose": {"position": [-0.1, 0.1, 0.3]}});
-    let mut child = Command::new(BIN)
-        .args(["fk", "--batch", "/dev/stdin"])
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    {
-        use std::io::Write;
-        let mut stdin = child.stdin.take().unwrap();
-        writeln!(stdin, "{line}\n{line}").unwrap();
-    }
-    let o = child.wait_with_output().unwrap();
-    assert!(o.status.success());
-    let out = stdout(&o);
-    assert_eq!(out.lines().count(), 2);
-    for l in out.lines() {
-        let v: Value = serde_json::from_str(l).unwrap();
-        assert_eq!(v["n_real"], 2);
-        assert_eq!(v["id"], "s");
-    }
 }
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
@@ -494,8 +299,8 @@ fn robot_files_match_the_preset() {
         // JSON without the extension: recognised by its content.
         write(dir.path(), "symmetric.robot", &sym_json.to_string()),
     ];
-    let reference = ok_json(&SECTION_V);
-    let preset = ok_json(&[
+    let reference = json(&SECTION_V);
+    let preset = json(&[
         "fk",
         "--legs",
         "1,2,4",
@@ -506,7 +311,7 @@ fn robot_files_match_the_preset() {
     ]);
     assert_eq!(preset, reference);
     for file in &files {
-        let doc = ok_json(&[
+        let doc = json(&[
             "fk",
             "--robot",
             file,
@@ -524,7 +329,7 @@ fn robot_files_match_the_preset() {
         "norange.toml",
         &sym_toml.replace("leg_range = [0.345, 0.485]\n", ""),
     );
-    let doc = ok_json(&[
+    let doc = json(&[
         "fk",
         "--robot",
         &no_range,

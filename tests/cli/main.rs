@@ -1,9 +1,16 @@
-//! End-to-end tests of the `legsight` binary, one test binary (one link for `cargo test`).
+//! End-to-end tests of the `legsight` binary, one module per command (docs/cli.md), all run
+//! through the one process runner of [`runner`]. One test binary, so that `cargo test` links it
+//! once: `cargo test --test cli` runs them all, `cargo test --test cli fk::` one command's.
+
+mod runner;
 
 mod accuracy;
 mod bad_input;
 mod batch;
 mod certify;
+mod demo;
 mod fk;
+mod map;
 mod select;
+mod simulate;
 mod track;

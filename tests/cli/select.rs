@@ -1,25 +1,11 @@
-//! CLI integration tests of `select` and `demo`.
+//! `legsight select` (docs/cli.md, `select`; the paper's Section IV.B): which leg sets can do a
+//! motion, best first, with the reason for each discarded one.
 
-use std::process::Command;
-
-fn legsight(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_legsight"))
-        .args(args)
-        .output()
-        .expect("run legsight");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use crate::runner::{fails, json, ok};
 
 #[test]
 fn select_json_section_v_first_motion() {
-    let (code, out, err) =
-        legsight(&["select", "--from", "0,0,0.3", "--to=-0.1,0.1,0.3", "--json"]);
-    assert_eq!(code, 0, "{err}");
-    let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let doc = json(&["select", "--from", "0,0,0.3", "--to=-0.1,0.1,0.3", "--json"]);
     let sets = doc["sets"].as_array().unwrap();
     assert_eq!(sets.len(), 20);
     for key in [
@@ -55,7 +41,7 @@ fn select_json_section_v_first_motion() {
 
 #[test]
 fn select_table_sizes_and_simulation() {
-    let (code, out, err) = legsight(&[
+    let out = ok(&[
         "select",
         "--from",
         "0,0,0.4",
@@ -64,69 +50,45 @@ fn select_table_sizes_and_simulation() {
         "6",
         "--simulate",
     ]);
-    assert_eq!(code, 0, "{err}");
     assert!(out.contains("{1,2,3,4,5,6}"), "{out}");
     assert!(out.contains("simulated: converged_to_goal"), "{out}");
 }
 
 #[test]
 fn select_bad_input() {
-    for args in [
-        vec!["select", "--from", "0,0,0.3", "--to", "1,2"],
-        vec![
-            "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--sizes", "2",
-        ],
-        vec![
-            "select",
-            "--from",
-            "0,0,0.3",
-            "--to",
-            "0,0,0.35",
+    for (args, needle) in [
+        (vec!["select", "--from", "0,0,0.3", "--to", "1,2"], "--to"),
+        (
+            vec![
+                "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--sizes", "2",
+            ],
+            "3 to 6",
+        ),
+        (
+            vec![
+                "select",
+                "--from",
+                "0,0,0.3",
+                "--to",
+                "0,0,0.35",
+                "--phi-deg",
+                "0",
+            ],
             "--phi-deg",
-            "0",
-        ],
-        vec![
-            "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--path", "zigzag",
-        ],
-        vec![
-            "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--lambda", "-1",
-        ],
+        ),
+        (
+            vec![
+                "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--path", "zigzag",
+            ],
+            "zigzag",
+        ),
+        (
+            vec![
+                "select", "--from", "0,0,0.3", "--to", "0,0,0.35", "--lambda", "-1",
+            ],
+            "--lambda",
+        ),
     ] {
-        let (code, _, err) = legsight(&args);
-        assert_ne!(code, 0, "{args:?}");
-        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
-        assert!(
-            err.starts_with("error:") && !err.contains("panicked"),
-            "{err}"
-        );
+        fails(&args, needle);
     }
-}
-
-#[test]
-fn demo_writes_its_figures_and_summary() {
-    let dir = std::env::temp_dir().join(format!("legsight-demo-test-{}", std::process::id()));
-    let (code, out, err) = legsight(&["demo", "--out", dir.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    assert!(
-        out.contains("8 solutions, 2 real, certified complete: true"),
-        "{out}"
-    );
-    assert!(out.contains("the paper's second mode"), "{out}");
-    assert!(
-        out.contains("sim-124-centre           converged_elsewhere"),
-        "{out}"
-    );
-    for f in [
-        "fig4-125.png",
-        "fig4-135.png",
-        "sim-124-base.png",
-        "sim-124-centre-trajectory.png",
-        "sim-125-noise-pose-error.png",
-        "select-motion1.txt",
-        "fk-section-v.txt",
-    ] {
-        let meta = std::fs::metadata(dir.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
-        assert!(meta.len() > 0, "{f} empty");
-    }
-    std::fs::remove_dir_all(&dir).ok();
 }

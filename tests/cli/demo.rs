@@ -1,0 +1,32 @@
+//! `legsight demo` (docs/cli.md, `demo`): the paper's Section V in one run, its summary and the
+//! files it writes.
+
+use crate::runner::ok;
+
+#[test]
+fn demo_writes_its_figures_and_summary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("demo");
+    let out = ok(&["demo", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.contains("8 solutions, 2 real, certified complete: true"),
+        "{out}"
+    );
+    assert!(out.contains("the paper's second mode"), "{out}");
+    assert!(
+        out.contains("sim-124-centre           converged_elsewhere"),
+        "{out}"
+    );
+    for f in [
+        "fig4-125.png",
+        "fig4-135.png",
+        "sim-124-base.png",
+        "sim-124-centre-trajectory.png",
+        "sim-125-noise-pose-error.png",
+        "select-motion1.txt",
+        "fk-section-v.txt",
+    ] {
+        let meta = std::fs::metadata(dir.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert!(meta.len() > 0, "{f} empty");
+    }
+}
