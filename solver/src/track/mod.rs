@@ -300,8 +300,3 @@ fn start_solutions(robot: &Robot, path: &dyn ObservationPath) -> Result<HiddenFk
 
 #[cfg(test)]
 mod tests;
-
-#[cfg(test)]
-pub(crate) mod tests_support {
-    pub(crate) use super::tests::Lcg;
-}
