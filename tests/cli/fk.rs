@@ -33,9 +33,10 @@ fn f(v: &Value) -> f64 {
 }
 
 /// The keys of the document and of each solution (docs/cli.md, `fk`): the core keys plus the
-/// documented diagnostics (`at_infinity`, `clustered`; per solution `rcond`), and nothing else.
+/// documented diagnostics (`at_infinity`, `clustered`, `degenerate`; per solution `rcond`), and
+/// nothing else.
 const DOC_KEYS: [&str; 5] = ["id", "legs", "n_real", "complete", "solutions"];
-const DOC_EXTRA: [&str; 2] = ["at_infinity", "clustered"];
+const DOC_EXTRA: [&str; 3] = ["at_infinity", "clustered", "degenerate"];
 const SOL_KEYS: [&str; 7] = [
     "t",
     "real",
@@ -469,4 +470,80 @@ fn bad_single_inputs_give_one_line_errors() {
         ],
         "cannot open batch file",
     );
+}
+
+#[test]
+fn companion_root_finder_gives_the_same_solutions() {
+    for pose in [
+        "-0.1,0.1,0.3",
+        "0,-0.06,0.4",
+        "0.05,0.02,0.35,0.98,0.1,-0.1,0.1",
+    ] {
+        for legs in ["1,2,4", "1,3,5", "2,4,6"] {
+            let p = format!("--pose={pose}");
+            let base = ["fk", "--legs", legs, p.as_str(), "--json"];
+            let a = json(&base);
+            let b = json(&[&base[..], &["--roots", "companion"]].concat());
+            check_doc_shape(&b);
+            assert_same_solutions(&a, &b, 1e-9);
+        }
+    }
+    fails(
+        &[
+            "fk",
+            "--legs",
+            "1,2,4",
+            "--pose=-0.1,0.1,0.3",
+            "--roots",
+            "qr",
+        ],
+        "root finder",
+    );
+}
+
+#[test]
+fn parallel_directions_are_reported_honestly() {
+    let vertical = "0,0,1;0,0,1;0,0,1";
+    // DeltaLab's platform triangle does not fit between three vertical lines through its
+    // base points: no finite solution, and the observation is not degenerate.
+    let doc = json(&["fk", "--legs", "1,2,4", "--directions", vertical, "--json"]);
+    assert!(doc["degenerate"].is_null());
+    assert_eq!(doc["at_infinity"], 8);
+    // A platform equal to its base slides along three vertical lines: a curve of solutions.
+    let dir = tempfile::tempdir().unwrap();
+    let legs: Vec<String> = (0..6)
+        .map(|n| {
+            let a = std::f64::consts::TAU * n as f64 / 6.0 + 0.1 * n as f64;
+            let p = format!("[{}, {}, 0.0]", 0.27 * a.cos(), 0.27 * a.sin());
+            format!("{{ base = {p}, platform = {p} }}")
+        })
+        .collect();
+    let robot = write(
+        dir.path(),
+        "prism.toml",
+        &format!("legs = [{}]\n", legs.join(", ")),
+    );
+    for extra in [&[][..], &["--certify"][..], &["--roots", "companion"][..]] {
+        let args = [
+            &[
+                "fk",
+                "--robot",
+                robot.as_str(),
+                "--legs",
+                "1,3,5",
+                "--directions",
+                vertical,
+            ][..],
+            extra,
+        ]
+        .concat();
+        let doc = json(&[&args[..], &["--json"]].concat());
+        let why = doc["degenerate"].as_str().expect("degenerate reason");
+        assert!(why.contains("parallel") && why.contains("curve"), "{why}");
+        assert_eq!(doc["complete"], false);
+        assert_eq!(doc["solutions"].as_array().unwrap().len(), 0);
+        let table = ok(&args);
+        assert_eq!(table.lines().count(), 1, "{table}");
+        assert!(table.contains("degenerate observation"), "{table}");
+    }
 }

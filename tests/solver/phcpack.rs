@@ -14,7 +14,7 @@
 
 use crate::common::{deltalab_pose, random_pose, random_robot, triples};
 use legsight_solver::hidden::{self, HiddenFk, system::PAIRS};
-use legsight_solver::{LegTriple, Pose, Robot};
+use legsight_solver::{LegTriple, Pose, Robot, RootFinder};
 use legsight_testkit::Lcg;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -40,7 +40,7 @@ struct PhcSolution {
     tag: String,
 }
 
-#[derive(Debug, Default)]
+#[derive(Debug, Default, Clone)]
 struct PhcRun {
     solutions: Vec<PhcSolution>,
     failures: usize,
@@ -234,6 +234,15 @@ fn check_instance(
         Ok(fk) => fk,
         Err(e) => return Outcome::Mismatch(format!("our solver failed: {e}")),
     };
+    // The companion eigensolver from the start (`fk --roots companion`) must agree too.
+    let fk_companion = match hidden::solve_at_pose_with(robot, legs, pose, RootFinder::Companion) {
+        Ok(fk) => fk,
+        Err(e) => return Outcome::Mismatch(format!("our solver (companion) failed: {e}")),
+    };
+    let compare_both = |run: &PhcRun| {
+        compare(&fk, run)?;
+        compare(&fk_companion, run).map_err(|e| format!("--roots companion: {e}"))
+    };
     let det = nalgebra::Matrix3::from_columns(&fk.system.directions)
         .determinant()
         .abs();
@@ -270,12 +279,15 @@ fn check_instance(
                 solutions: usable(&run).into_iter().cloned().collect(),
                 ..PhcRun::default()
             };
-            if let Err(e) = compare_subset(&fk, &mut partial) {
+            if let Err(e) = compare_subset(&fk, &mut partial.clone()) {
                 return mismatch(format!("{e} ({last})"));
+            }
+            if let Err(e) = compare_subset(&fk_companion, &mut partial) {
+                return mismatch(format!("--roots companion: {e} ({last})"));
             }
             continue;
         }
-        return match compare(&fk, &run) {
+        return match compare_both(&run) {
             Ok(()) => Outcome::Matched,
             Err(e) => mismatch(e),
         };
