@@ -478,6 +478,10 @@ fn solve_system(robot: &Robot, system: HiddenSystem, finder: RootFinder) -> Resu
             (first.sols(), first.at_infinity)
         } else {
             recovered = recover(system, first)?;
+            if recovered.degenerate {
+                fk.degenerate = Some(degenerate_reason(system));
+                return Ok(fk);
+            }
             fk.elimination = recovered.elimination;
             fk.recovered = true;
             fk.clustered = recovered.clustered;
@@ -514,6 +518,8 @@ struct Recovered {
     at_infinity: usize,
     elimination: usize,
     clustered: bool,
+    /// The octic towards another unknown vanished identically: a curve of solutions.
+    degenerate: bool,
 }
 
 /// The recovery path: eliminate towards the two other unknowns, then all three again with the
@@ -524,7 +530,13 @@ fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
         let mut a = Attempt::empty(0);
         attempt(system, e, extended, RootFinder::Companion, &mut a)?;
         if a.vanishes {
-            return Err(SolverError::Degenerate(degenerate_reason(system)));
+            return Ok(Recovered {
+                sols: Vec::new(),
+                at_infinity: 0,
+                elimination: e,
+                clustered: false,
+                degenerate: true,
+            });
         }
         if a.ok {
             return Ok(Recovered {
@@ -532,6 +544,7 @@ fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
                 at_infinity: a.at_infinity,
                 elimination: e,
                 clustered: false,
+                degenerate: false,
             });
         }
         attempts.push(a);
@@ -552,6 +565,7 @@ fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
             at_infinity: 8 - expected,
             elimination: 0,
             clustered: false,
+            degenerate: false,
         });
     }
     // No separation: keep the elimination with the most distinct converged solutions, with its
@@ -574,6 +588,7 @@ fn recover(system: &HiddenSystem, first: Attempt) -> Result<Recovered> {
         at_infinity: best.1.at_infinity,
         elimination: best.0 % 3,
         clustered: true,
+        degenerate: false,
     })
 }
 
