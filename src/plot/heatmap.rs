@@ -236,6 +236,20 @@ fn draw_cells<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The chart of a colour bar: its caption and margins (the scale's own axes come after).
+fn bar_builder<'a, 'b, DB: DrawingBackend>(
+    map: &Heatmap,
+    bar_area: &'a DrawingArea<DB, Shift>,
+    base: u32,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(bar_area);
+    b.caption(map.bar_caption.clone(), font(base))
+        .margin_top(8)
+        .margin_bottom(base * 3 + 8)
+        .margin_left(4);
+    b
+}
+
 /// The colour bar of a linear scale.
 fn draw_linear_bar<DB: DrawingBackend>(
     map: &Heatmap,
@@ -244,11 +258,7 @@ fn draw_linear_bar<DB: DrawingBackend>(
     base: u32,
 ) -> Result<()> {
     let steps = BAR_STEPS;
-    let mut bar = ChartBuilder::on(bar_area)
-        .caption(map.bar_caption.clone(), font(base))
-        .margin_top(8)
-        .margin_bottom(base * 3 + 8)
-        .margin_left(4)
+    let mut bar = bar_builder(map, bar_area, base)
         .set_label_area_size(LabelAreaPosition::Right, base * 7)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(draw_err)?;
@@ -291,11 +301,7 @@ fn draw_log_bar<DB: DrawingBackend>(
         }
     }
     // The bar occupies x in 0..1 of a 0..3 chart; tick labels are drawn to its right.
-    let mut bar = ChartBuilder::on(bar_area)
-        .caption(map.bar_caption.clone(), font(base))
-        .margin_top(8)
-        .margin_bottom(base * 3 + 8)
-        .margin_left(4)
+    let mut bar = bar_builder(map, bar_area, base)
         .build_cartesian_2d(0.0..3.0, l0..l1)
         .map_err(draw_err)?;
     bar.draw_series((0..steps).map(|i| {
