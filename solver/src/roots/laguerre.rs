@@ -609,7 +609,9 @@ where
 /// [`split`] of a polynomial of degree `n >= 1` with a running rounding-error bound: returns
 /// `(p, mu)`, `mu = mu_E + |z| mu_O + |z O|` with `mu_X = sum_j |x_j| |w|^j` over the partial
 /// values `x_j` of each chain (the bound of Horner's rule applied to each chain; the rounding of
-/// `w` itself is left out: it only decides when the iteration stops).
+/// `w` itself is left out: it only decides when the iteration stops). The same chains as
+/// [`split`], kept as a separate copy: the bound adds two chains of absolute values that the
+/// derivative evaluations, which call [`split`], do not need.
 #[inline(always)]
 fn split_bounded<T>(c: &[f64], z: T, w: T, abs: impl Fn(T) -> f64) -> (T, f64)
 where
