@@ -17,7 +17,7 @@
 //! - the **true maximum** `max |sum_n G_n c_n|` over the product of discs. The norm is convex, so
 //!   the maximum lies on the product of circles `|c_n| = rho`; it is found by coordinate ascent in
 //!   which each per-leg step is the *exact global* maximiser over its circle given the others
-//!   ([`maximise_on_circle`]), from several starts (each block's top right singular vector, and
+//!   (`maximise_on_circle`), from several starts (each block's top right singular vector, and
 //!   alignments with the three left singular directions of the whole row block), iterated to
 //!   convergence ([`max_norm_over_discs`]). Starts usually end on the same maximiser (up to the
 //!   sign of `c`); an ascent that is visibly converging to a maximiser already found is stopped

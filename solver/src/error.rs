@@ -42,7 +42,7 @@ pub enum SolverError {
 }
 
 impl From<std::io::Error> for SolverError {
-    /// An I/O error while writing an output file (see [`crate::atomic_file`]).
+    /// An I/O error while writing an output file.
     fn from(e: std::io::Error) -> Self {
         SolverError::Output(e.to_string())
     }

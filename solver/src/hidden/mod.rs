@@ -2,8 +2,8 @@
 //!
 //! Given three observed legs and their directions `u_m`, find every platform pose whose three
 //! platform points lie on the observed lines `A_m + t_m u_m` ([`system`]): eliminate to a
-//! univariate octic ([`octic`]), find its 8 complex roots, back-substitute rationally, polish by
-//! Newton on the three quadrics ([`mod@polish`]) and rebuild the pose of each real solution
+//! univariate octic (`octic`), find its 8 complex roots, back-substitute rationally, polish by
+//! Newton on the three quadrics (`polish`) and rebuild the pose of each real solution
 //! ([`crate::rigid`]).
 //!
 //! **Root finders.** The roots come first from Laguerre's method with deflation

@@ -116,7 +116,7 @@ pub enum LaguerreError {
     /// The coefficients were rejected (same checks as the companion eigensolver).
     #[error(transparent)]
     Input(#[from] CompanionError),
-    /// A root search did not converge within [`MAX_ITERATIONS`] steps.
+    /// A root search did not converge within 80 steps.
     #[error("Laguerre's method did not converge on the deflated polynomial of degree {degree}")]
     NoConvergence {
         /// Degree of the (deflated) polynomial on which the search failed.
