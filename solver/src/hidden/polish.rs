@@ -3,7 +3,7 @@
 //! `t <- t - J(t)^{-1} F(t)` over `C^3`, with `J^{-1}` by the adjugate (3x3), until the step is at
 //! the rounding level. Real starts stay real (all coefficients are real).
 
-use super::projective::{self, Stop, chart, lift};
+use super::projective::{chart, lift, newton_polish};
 use super::system::{HiddenSystem, Unknown};
 use num_complex::Complex64;
 
@@ -174,12 +174,11 @@ pub const PROJECTIVE_THRESHOLD: f64 = 50.0;
 /// `h(X) = x_m^2 + x_n^2 - 2 c x_m x_n + 2 g_m x_m x_0 - 2 g_n x_n x_0 + k x_0^2`, and a solution
 /// near infinity is a point near `x_0 = 0`, where it is well conditioned. Newton runs on the three
 /// homogeneous quadrics plus the chart through the start `X_0 = (1, t) / |(1, t)|`
-/// ([`super::projective::newton`], the corrector of the continuation with the polishing stop
+/// (`projective::newton_polish`: the corrector of the continuation with the polishing stop
 /// rule), then maps back by `t = (x_1, x_2, x_3) / x_0`.
 pub fn polish_projective(sys: &HiddenSystem, t: [Complex64; 3], max_iter: usize) -> Polished {
     let x0 = lift(&t);
-    let Some((x, _, converged)) = projective::newton(sys, x0, &chart(&x0), max_iter, Stop::Polish)
-    else {
+    let Some((x, converged)) = newton_polish(sys, x0, &chart(&x0), max_iter) else {
         return Polished {
             t,
             converged: false,

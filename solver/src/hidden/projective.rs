@@ -7,7 +7,7 @@
 //! solving a 4x4 complex system per step. Polishing a large solution
 //! ([`crate::hidden::polish_projective`]) and the corrector of the continuation
 //! ([`crate::track`]) are both this method; they differ only in the stopping rule
-//! ([`Stop`]).
+//! (the rules of `Stop`).
 
 use super::system::{HiddenSystem, PAIRS};
 use num_complex::Complex64;
@@ -191,9 +191,9 @@ pub(crate) fn chart(x: &C4) -> C4 {
     x.map(|v| v.conj() / n2)
 }
 
-/// When [`newton`] stops.
+/// When [`newton_with`] stops.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Stop {
+enum Stop {
     /// Corrector of the continuation: converged once quadratic convergence is evident with
     /// the next step predicted at the rounding level (`step <= 1e-5 |X|` and
     /// `step^2 <= 1e-13 |X| last step`), or the step is at `1e-13 |X|`; a step that does not
@@ -205,12 +205,31 @@ pub(crate) enum Stop {
     Polish,
 }
 
+/// The corrector of the continuation: [`newton_with`] and [`Stop::Corrector`]. Returns the
+/// point and the iterations used.
+pub(crate) fn newton(sys: &HiddenSystem, x: C4, a: &C4, max_iter: usize) -> Option<(C4, usize)> {
+    newton_with(sys, x, a, max_iter, Stop::Corrector).map(|(y, k, _)| (y, k))
+}
+
+/// Polishing: [`newton_with`] and [`Stop::Polish`]. Returns the point and whether it
+/// converged.
+pub(crate) fn newton_polish(
+    sys: &HiddenSystem,
+    x: C4,
+    a: &C4,
+    max_iter: usize,
+) -> Option<(C4, bool)> {
+    newton_with(sys, x, a, max_iter, Stop::Polish).map(|(y, _, c)| (y, c))
+}
+
 /// Newton on the homogenised quadrics plus the chart equation `a . X = 1`:
 /// `X <- X - [J(X); a]^{-1} [F(X); a . X - 1]`. Returns the point (normalised, `|X| = 1`),
 /// the iterations used and whether it converged by the rule `stop`; `None` when a linear
 /// system is singular, a value is not finite, or (for [`Stop::Corrector`]) the iteration does
-/// not contract or hits the cap.
-pub(crate) fn newton(
+/// not contract or hits the cap. Inlined into [`newton`] and [`newton_polish`], so that the
+/// rule is a constant in each.
+#[inline(always)]
+fn newton_with(
     sys: &HiddenSystem,
     mut x: C4,
     a: &C4,

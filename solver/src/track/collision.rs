@@ -5,7 +5,7 @@
 use super::{Collision, CollisionKind};
 use crate::error::{Result, SolverError};
 use crate::hidden::HiddenSystem;
-use crate::hidden::projective::{C3, C4, Stop, chart, lift, newton, norm4, pdist, real4, zero};
+use crate::hidden::projective::{C3, C4, chart, lift, newton, norm4, pdist, real4, zero};
 use num_complex::Complex64;
 
 /// `sum |a_m - b_m|^2`, square root.
@@ -113,7 +113,7 @@ pub(super) fn snap(sys: &HiddenSystem, x: C4, max_iter: usize) -> Option<C4> {
         });
         let ph = p.conj() / p.norm_sqr().sqrt();
         let r = x.map(|v| Complex64::new((v * ph).re, 0.0));
-        newton(sys, r, &chart(&r), max_iter, Stop::Corrector).map(|(x, _, _)| x)
+        newton(sys, r, &chart(&r), max_iter).map(|(x, _)| x)
     } else {
         None
     }
@@ -228,16 +228,7 @@ impl Pair<'_> {
         pred[a] = lift(&pa_t);
         pred[b] = lift(&pb_t);
         let corrected: Option<Vec<C4>> = (0..self.x.len())
-            .map(|c| {
-                newton(
-                    &sys,
-                    pred[c],
-                    &chart(&self.x[c]),
-                    self.iters,
-                    Stop::Corrector,
-                )
-                .map(|(y, _, _)| y)
-            })
+            .map(|c| newton(&sys, pred[c], &chart(&self.x[c]), self.iters).map(|(y, _)| y))
             .collect();
         let Some(next) = corrected else {
             return Ok(None);
@@ -286,7 +277,7 @@ impl Pair<'_> {
                 } else {
                     chart(&self.x[c])
                 };
-                newton(&sys, pred[c], &ch, iters, Stop::Corrector).map(|(y, _, _)| y)
+                newton(&sys, pred[c], &ch, iters).map(|(y, _)| y)
             })
             .collect();
         if let Some(y) = next.as_mut()
@@ -417,9 +408,7 @@ pub(super) fn cross_any(
             .map(|c| std::array::from_fn(|m| x[c][m] + xp[c][m] * dh))
             .collect();
         let Some(next): Option<Vec<C4>> = (0..n)
-            .map(|c| {
-                newton(&sys, pred[c], &chart(&x[c]), iters, Stop::Corrector).map(|(y, _, _)| y)
-            })
+            .map(|c| newton(&sys, pred[c], &chart(&x[c]), iters).map(|(y, _)| y))
             .collect()
         else {
             continue;

@@ -9,8 +9,8 @@ use crate::hidden::projective::{C3, affine};
 use num_complex::Complex64;
 
 /// One [`Branch`] per start solution, from the tracker's end state.
-pub(super) fn branches(
-    tracker: &Tracker<'_>,
+pub(super) fn branches<F: Fn(f64) -> crate::error::Result<crate::hidden::HiddenSystem>>(
+    tracker: &Tracker<'_, F>,
     start: &HiddenFk,
     end: &HiddenFk,
     start_real: &[bool],

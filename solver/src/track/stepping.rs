@@ -12,16 +12,14 @@ use super::{CROSSING_WINDOW, DERIVATIVE_STEP, TrackOptions};
 use crate::error::{Result, SolverError};
 use crate::hidden::HiddenSystem;
 use crate::hidden::projective::{
-    C4, Stop, affine, affine_rate, chart, coefficient_rates, conj4, newton, norm4, pdist,
-    pdist_scaled, ptangent, real4, zero,
+    C4, affine, affine_rate, chart, coefficient_rates, conj4, newton, norm4, pdist, pdist_scaled,
+    ptangent, real4, zero,
 };
 
-/// The system of the path at `s`.
-pub(super) type SystemAt<'a> = dyn Fn(f64) -> Result<HiddenSystem> + 'a;
-
 /// The state of the continuation between steps.
-pub(super) struct Tracker<'a> {
-    system_at: &'a SystemAt<'a>,
+pub(super) struct Tracker<'a, F: Fn(f64) -> Result<HiddenSystem>> {
+    /// The system of the path at `s`.
+    system_at: &'a F,
     options: &'a TrackOptions,
     /// The followed branches (projective points), in positions.
     pub(super) x: Vec<C4>,
@@ -54,12 +52,12 @@ struct Frame {
     views: Views,
 }
 
-impl<'a> Tracker<'a> {
+impl<'a, F: Fn(f64) -> Result<HiddenSystem>> Tracker<'a, F> {
     /// Starts from the projective points `x` of the solutions of `sys` at `s = 0`.
     pub(super) fn new(
         x: Vec<C4>,
         sys: HiddenSystem,
-        system_at: &'a SystemAt<'a>,
+        system_at: &'a F,
         options: &'a TrackOptions,
     ) -> Self {
         let n = x.len();
@@ -223,7 +221,7 @@ impl<'a> Tracker<'a> {
                 Some(l) => Some((conj4(&self.next[l]), 0)),
                 None => {
                     let pred: C4 = std::array::from_fn(|m| x[m] + f.xp[a][m] * h_try);
-                    newton(sys1, pred, &chart(x), iters, Stop::Corrector).map(|(y, k, _)| (y, k))
+                    newton(sys1, pred, &chart(x), iters)
                 }
             };
             match corrected {
