@@ -1,0 +1,189 @@
+//! `accuracy` and `accuracy_map`: the maximal pose errors of eq. 15 at one pose and over an
+//! `(x, y)` grid (Fig. 4).
+
+use crate::error::{OrValueError, value_error};
+use crate::inputs;
+use crate::out::{arr1, array, dict, json_f64};
+use legsight_solver::map::{LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
+use legsight_solver::{accuracy as acc, singularity};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::io::Write;
+
+/// Largest map (points in all), as on the command line.
+const MAX_POINTS: usize = 10_000_000;
+
+/// Maximal position and orientation errors (eq. 15) at `pose` when the legs `legs` (3 to 6)
+/// are observed within cones of half angle `phi_deg`: the document of
+/// `legsight accuracy --json`.
+#[pyfunction]
+#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None))]
+pub fn accuracy<'py>(
+    py: Python<'py>,
+    legs: &Bound<'py, PyAny>,
+    pose: &Bound<'py, PyAny>,
+    phi_deg: f64,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let robot = inputs::robot(robot)?;
+    let legs = inputs::legs(legs)?;
+    let pose = inputs::pose(pose, None)?;
+    let phi = inputs::phi(phi_deg)?;
+    let (a, sing) = py
+        .detach(|| {
+            let a = acc::accuracy(&robot, &legs, &pose, phi)?;
+            let sing = singularity::analyse(&robot, &legs, &pose)?;
+            Ok::<_, legsight_solver::SolverError>((a, sing))
+        })
+        .or_value_error()?;
+    let d = dict(py);
+    d.set_item("max_position_error_m", json_f64(a.max_position_error))?;
+    d.set_item(
+        "max_orientation_error_rad",
+        json_f64(a.max_orientation_error),
+    )?;
+    d.set_item("bound_position_m", json_f64(a.bound_position))?;
+    d.set_item("bound_orientation_rad", json_f64(a.bound_orientation))?;
+    d.set_item("singularity_distance", json_f64(a.singularity_distance))?;
+    d.set_item("singular", a.singular)?;
+    d.set_item("near_singular", a.near_singular)?;
+    d.set_item("min_leg_length_m", json_f64(sing.min_leg_length))?;
+    d.set_item("legs", legs.one_based())?;
+    d.set_item("phi_deg", json_f64(phi_deg))?;
+    Ok(d)
+}
+
+/// The accuracy map of Fig. 4 over an `(x, y)` grid at height `z` and a fixed orientation:
+/// the document of `legsight map --json`, and the grids under `grid`.
+#[pyfunction]
+#[pyo3(signature = (legs, z, x=None, y=None, orientation=None,
+                    phi_deg=0.01, csv=None, robot=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn accuracy_map<'py>(
+    py: Python<'py>,
+    legs: &Bound<'py, PyAny>,
+    z: f64,
+    x: Option<&Bound<'py, PyAny>>,
+    y: Option<&Bound<'py, PyAny>>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    phi_deg: f64,
+    csv: Option<std::path::PathBuf>,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let robot = inputs::robot(robot)?;
+    let legs = inputs::legs(legs)?;
+    let phi = inputs::phi(phi_deg)?;
+    if !z.is_finite() {
+        return Err(value_error(format!("--z must be finite, got {z}")));
+    }
+    let default_axis = legsight_solver::map::GridAxis::new(-0.15, 0.15, 101).or_value_error()?;
+    let xa = x.map_or(Ok(default_axis), |o| inputs::axis(o, "--x"))?;
+    let ya = y.map_or(Ok(default_axis), |o| inputs::axis(o, "--y"))?;
+    if xa.n.saturating_mul(ya.n) > MAX_POINTS {
+        return Err(value_error(format!(
+            "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
+            xa.n, ya.n
+        )));
+    }
+    if let Some(path) = &csv {
+        check_output(path)?;
+    }
+    let spec = MapSpec {
+        legs,
+        z,
+        orientation: inputs::orientation(orientation)?,
+        x: xa,
+        y: ya,
+        phi,
+    };
+    let map = py
+        .detach(|| solve_map(&robot, &spec, None))
+        .or_value_error()?;
+    if let Some(path) = &csv {
+        write_csv(path, |w| map.write_csv(w))?;
+    }
+    let pe: Vec<f64> = map.points.iter().map(|p| p.max_position_error).collect();
+    let finite: Vec<f64> = pe.iter().copied().filter(|v| v.is_finite()).collect();
+    let min = finite.iter().copied().reduce(f64::min);
+    let max = finite.iter().copied().reduce(f64::max);
+    let locus = map.locus(LOCUS_THRESHOLD);
+    let d = dict(py);
+    d.set_item("legs", spec.legs.one_based())?;
+    d.set_item("z", z)?;
+    d.set_item("phi_deg", phi_deg)?;
+    d.set_item("nx", xa.n)?;
+    d.set_item("ny", ya.n)?;
+    d.set_item("points", map.points.len())?;
+    d.set_item("min_max_position_error_m", min)?;
+    d.set_item("max_max_position_error_m", max)?;
+    d.set_item(
+        "singular_points",
+        pe.iter().filter(|v| v.is_infinite()).count(),
+    )?;
+    d.set_item("undefined_points", pe.iter().filter(|v| v.is_nan()).count())?;
+    d.set_item("locus_cells", locus.len())?;
+    d.set_item("csv", csv.as_ref().map(|p| p.display().to_string()))?;
+    d.set_item("png", py.None())?;
+    let shape = (ya.n, xa.n);
+    let column = |f: fn(&legsight_solver::map::MapPoint) -> f64| -> Vec<f64> {
+        map.points.iter().map(f).collect()
+    };
+    let mut on_locus = vec![false; xa.n * ya.n];
+    for (ix, iy) in locus {
+        on_locus[iy * xa.n + ix] = true;
+    }
+    let grid = dict(py);
+    grid.set_item("x", arr1(py, &xa.values()))?;
+    grid.set_item("y", arr1(py, &ya.values()))?;
+    grid.set_item("max_position_error_m", array(py, shape, pe)?)?;
+    grid.set_item(
+        "max_orientation_error_rad",
+        array(py, shape, column(|p| p.max_orientation_error))?,
+    )?;
+    grid.set_item(
+        "singularity_distance",
+        array(py, shape, column(|p| p.singularity_distance))?,
+    )?;
+    grid.set_item("det_sign", array(py, shape, column(|p| p.det_sign))?)?;
+    grid.set_item("locus", array(py, shape, on_locus)?)?;
+    d.set_item("grid", grid)?;
+    Ok(d)
+}
+
+/// Refuses, before any work, an output path that cannot be written (a directory, or a file
+/// in a directory that does not exist).
+pub fn check_output(path: &std::path::Path) -> PyResult<()> {
+    let shown = path.display();
+    if path.as_os_str().is_empty() {
+        return Err(value_error("--csv needs a file name"));
+    }
+    if path.is_dir() {
+        return Err(value_error(format!(
+            "--csv {shown} is a directory, not a file"
+        )));
+    }
+    let parent = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        return Err(value_error(format!(
+            "--csv {shown}: directory {} does not exist",
+            parent.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Writes a CSV file through `write` (buffered).
+pub fn write_csv(
+    path: &std::path::Path,
+    write: impl FnOnce(&mut dyn Write) -> legsight_solver::Result<()>,
+) -> PyResult<()> {
+    let fail =
+        |e: &dyn std::fmt::Display| value_error(format!("cannot write {}: {e}", path.display()));
+    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
+    let mut w = std::io::BufWriter::new(file);
+    write(&mut w).map_err(|e| fail(&e))?;
+    w.flush().map_err(|e| fail(&e))
+}

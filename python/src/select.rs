@@ -1,0 +1,104 @@
+//! `select`: which legs to observe for a motion (the paper's Section IV.B).
+
+use crate::error::OrValueError;
+use crate::inputs;
+use crate::out::{arr1, dict, json_f64, pose7};
+use legsight_solver::select::{SelectOptions, SetReport, select as rank_sets};
+use legsight_solver::servo::SimOptions;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// Ranks the leg sets of the sizes `sizes` for the motion `from_` -> `to`: feasibility (the
+/// assembly-mode test along `path`), accuracy at the goal (cones of `phi_deg`), singularity
+/// margin, leg range and, with `simulate=True`, a 10 s simulation of each: the document of
+/// `legsight select --json`, feasible sets first, best accuracy first.
+#[pyfunction]
+#[pyo3(signature = (from_, to, sizes=None, path="servo", lam=5.0, phi_deg=0.01, simulate=false,
+                    robot=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn select<'py>(
+    py: Python<'py>,
+    from_: &Bound<'py, PyAny>,
+    to: &Bound<'py, PyAny>,
+    sizes: Option<&Bound<'py, PyAny>>,
+    path: &str,
+    lam: f64,
+    phi_deg: f64,
+    simulate: bool,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let robot = inputs::robot(robot)?;
+    let from = inputs::pose(from_, Some("--from"))?;
+    let to = inputs::pose(to, Some("--to"))?;
+    let options = SelectOptions {
+        sizes: match sizes.filter(|s| !s.is_none()) {
+            Some(s) => inputs::sizes(s)?,
+            None => vec![3],
+        },
+        path: inputs::path(path, lam)?,
+        phi: inputs::phi(phi_deg)?,
+        simulate: simulate.then(|| SimOptions {
+            lambda: lam,
+            ignore_leg_range: true,
+            ..SimOptions::default()
+        }),
+    };
+    let reports = py
+        .detach(|| rank_sets(&robot, &from, &to, &options))
+        .or_value_error()?;
+    let sets = PyList::empty(py);
+    for r in &reports {
+        sets.append(set_document(py, r)?)?;
+    }
+    let d = dict(py);
+    d.set_item("from", arr1(py, &pose7(&from)))?;
+    d.set_item("to", arr1(py, &pose7(&to)))?;
+    d.set_item("path", path)?;
+    d.set_item("sets", sets)?;
+    Ok(d)
+}
+
+/// One set of the `select --json` document.
+fn set_document<'py>(py: Python<'py>, r: &SetReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = dict(py);
+    d.set_item("legs", r.legs.one_based())?;
+    d.set_item("feasible", r.feasible)?;
+    d.set_item("reason", r.reason.clone())?;
+    d.set_item(
+        "goal_max_position_error_m",
+        r.goal_accuracy.and_then(|a| json_f64(a.max_position_error)),
+    )?;
+    d.set_item(
+        "goal_max_orientation_error_rad",
+        r.goal_accuracy
+            .and_then(|a| json_f64(a.max_orientation_error)),
+    )?;
+    d.set_item(
+        "min_singularity_distance",
+        json_f64(r.min_singularity_distance),
+    )?;
+    d.set_item("within_leg_range", r.within_leg_range)?;
+    let simulated = match &r.simulated {
+        Some(s) => {
+            let x = dict(py);
+            x.set_item("verdict", s.verdict.name())?;
+            x.set_item("converged_to_goal", s.converged_to_goal)?;
+            x.set_item("final_position_error_m", json_f64(s.final_position_error))?;
+            x.set_item(
+                "final_orientation_error_rad",
+                json_f64(s.final_orientation_error),
+            )?;
+            x.set_item("agrees_with_feasibility", s.agrees)?;
+            Some(x)
+        }
+        None => None,
+    };
+    d.set_item("simulated", simulated)?;
+    d.set_item("n_real_start", r.n_real.0)?;
+    d.set_item("n_real_goal", r.n_real.1)?;
+    d.set_item(
+        "start_branch_end_pose",
+        r.end_pose.as_ref().map(|p| arr1(py, &pose7(p))),
+    )?;
+    Ok(d)
+}
