@@ -13,11 +13,23 @@ use std::io::Write;
 /// Largest map (points in all), as on the command line.
 const MAX_POINTS: usize = 10_000_000;
 
-/// Maximal position and orientation errors (eq. 15) at `pose` when the legs `legs` (3 to 6)
-/// are observed within cones of half angle `phi_deg`: the document of
-/// `legsight accuracy --json`.
+/// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
+///
+/// The document of ``legsight accuracy --json``: each observed direction lies within a cone
+/// of half angle ``phi_deg`` (degrees) about its true value.
+///
+/// Returns
+/// -------
+/// dict with keys ``max_position_error_m``, ``max_orientation_error_rad`` (the true maxima,
+/// first order), ``bound_position_m``, ``bound_orientation_rad`` (guaranteed bounds),
+/// ``singularity_distance``, ``singular``, ``near_singular``, ``min_leg_length_m``,
+/// ``legs``, ``phi_deg``. Errors are None at a Type 2 singularity (unbounded).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set, pose, robot or ``phi_deg``.
 #[pyfunction]
-#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None))]
+#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None), text_signature = "(legs, pose, phi_deg=0.01, robot='deltalab')")]
 pub fn accuracy<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
@@ -53,11 +65,39 @@ pub fn accuracy<'py>(
     Ok(d)
 }
 
-/// The accuracy map of Fig. 4 over an `(x, y)` grid at height `z` and a fixed orientation:
-/// the document of `legsight map --json`, and the grids under `grid`.
+/// The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4).
+///
+/// The document of ``legsight map --json`` and the grids. Computed on all cores with the
+/// GIL released.
+///
+/// Parameters
+/// ----------
+/// legs : 3 to 6 observed legs.
+/// z : height of the platform origin (m).
+/// x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included).
+/// orientation : fixed platform orientation ``"qw,qx,qy,qz"`` or 4 numbers (default
+///     identity).
+/// phi_deg : observation cone half angle (degrees).
+/// csv : also write the grid as CSV here (columns ``x,y,max_position_error_m,
+///     max_orientation_error_rad,singularity_distance``).
+/// robot : ``"deltalab"``, a robot file path or a dict.
+///
+/// Returns
+/// -------
+/// dict with keys ``legs``, ``z``, ``phi_deg``, ``nx``, ``ny``, ``points``,
+/// ``min_max_position_error_m``, ``max_max_position_error_m``, ``singular_points``,
+/// ``undefined_points``, ``locus_cells``, ``csv``, ``png`` (always None: draw with
+/// matplotlib), and ``grid``: ``x`` (nx,), ``y`` (ny,), and (ny, nx) arrays
+/// ``max_position_error_m``, ``max_orientation_error_rad`` (inf at a Type 2 singularity,
+/// NaN where the legs are undefined), ``singularity_distance``, ``det_sign`` (sign of
+/// det H for three legs, else 0) and ``locus`` (bool: on the singularity locus).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot or CSV path.
 #[pyfunction]
 #[pyo3(signature = (legs, z, x=None, y=None, orientation=None,
-                    phi_deg=0.01, csv=None, robot=None))]
+                    phi_deg=0.01, csv=None, robot=None), text_signature = "(legs, z, x='-0.15:0.15:101', y='-0.15:0.15:101', orientation=None, phi_deg=0.01, csv=None, robot='deltalab')")]
 #[allow(clippy::too_many_arguments)]
 pub fn accuracy_map<'py>(
     py: Python<'py>,

@@ -239,11 +239,37 @@ fn read_directions(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[Vector3<f64>; 3]>> {
         .collect())
 }
 
-/// All 8 assembly modes of `n` observations at once: `directions` `(n, 3, 3)` (per instance,
-/// one unit direction per observed leg, in the order of the legs), `legs` one triple or an
-/// `(n, 3)` array. Solved in parallel with the GIL released.
+/// The hidden-robot forward geometry (eq. 14) of n observations at once, in parallel.
+///
+/// The solves run on all cores with the GIL released; the results are numpy arrays, one row
+/// per instance, 8 solution slots per instance in the order of ``fk`` (unused slots NaN).
+///
+/// Parameters
+/// ----------
+/// legs : one triple for every instance (``"1,2,4"``, ``[1, 2, 4]``) or an (n, 3) array of
+///     1-based triples, one per instance.
+/// directions : (n, 3, 3) array: per instance, the unit direction of each observed leg in
+///     the order of its legs (x, y, z last).
+/// robot : ``"deltalab"``, a robot file path or a dict (one robot for all instances).
+/// certify : also prove each solution and each instance's solution set (``certified``,
+///     ``complete``).
+/// errors : ``"raise"`` (a refused instance raises ValueError ``instance i: ...``, the first
+///     one in index order) or ``"nan"`` (refused instances get ``n_real = -1`` and NaN rows;
+///     their messages are in ``errors``).
+///
+/// Returns
+/// -------
+/// dict of arrays: ``legs`` int (n, 3); ``t`` complex (n, 8, 3); ``real``, ``physical`` bool
+/// (n, 8); ``position`` (n, 8, 3) and ``quaternion`` (n, 8, 4), NaN where not real;
+/// ``residual``, ``rcond`` (n, 8); ``n_real``, ``at_infinity`` int (n,); ``clustered`` bool
+/// (n,); ``certified`` bool (n, 8) and ``complete`` bool (n,), or None without ``certify``;
+/// ``errors`` dict {instance index: message}.
+///
+/// Raises
+/// ------
+/// ValueError : a wrong shape, a bad robot, or (``errors="raise"``) a refused instance.
 #[pyfunction]
-#[pyo3(signature = (legs, directions, robot=None, certify=false, errors="raise"))]
+#[pyo3(signature = (legs, directions, robot=None, certify=false, errors="raise"), text_signature = "(legs, directions, robot='deltalab', certify=False, errors='raise')")]
 pub fn fk_batch<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,

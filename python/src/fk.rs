@@ -18,10 +18,34 @@ pub fn three_legs(n: usize) -> String {
     format!("fk needs exactly 3 legs for a hidden 3-UPS robot, got {n}")
 }
 
-/// All 8 assembly modes of the hidden 3-UPS robot of three observed legs (eq. 14): the
-/// document of `legsight fk --json`.
+/// All assembly modes of the hidden 3-UPS robot of three observed legs (eq. 14).
+///
+/// The document of ``legsight fk --json``.
+///
+/// Parameters
+/// ----------
+/// legs : three 1-based legs, ``"1,2,4"`` or ``[1, 2, 4]``.
+/// pose : the pose at which the legs are observed, ``"x,y,z[,qw,qx,qy,qz]"`` or 3 or 7
+///     numbers (m, unit quaternion scalar first).
+/// directions : instead of ``pose``: the three observed unit directions, one row per leg in
+///     the order of ``legs``, ``"ux,uy,uz;ux,uy,uz;ux,uy,uz"`` or a (3, 3) array.
+/// robot : ``"deltalab"``, a robot file path (TOML or JSON) or a dict of its keys.
+/// certify : prove each solution with an interval (Krawczyk) certificate and the solution
+///     set complete.
+///
+/// Returns
+/// -------
+/// dict with keys ``id`` (None), ``legs``, ``n_real``, ``complete`` (None unless certified),
+/// ``solutions`` (list of dicts: ``t`` (3, 2) ``[re, im]`` of the leg-length unknowns,
+/// ``real``, ``physical``, ``position`` (3,) or None, ``quaternion`` (4,) ``w >= 0`` or None,
+/// ``residual``, ``certified``, ``rcond``), ``at_infinity``, ``clustered``.
+///
+/// Raises
+/// ------
+/// ValueError : an unknown or repeated leg, not three legs, a bad pose or direction, a bad
+///     robot, or neither or both of ``pose`` and ``directions``.
 #[pyfunction]
-#[pyo3(signature = (legs, pose=None, directions=None, robot=None, certify=false))]
+#[pyo3(signature = (legs, pose=None, directions=None, robot=None, certify=false), text_signature = "(legs, pose=None, directions=None, robot='deltalab', certify=False)")]
 pub fn fk<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,

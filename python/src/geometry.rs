@@ -9,11 +9,18 @@ use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-/// The attachment points of a robot (`"deltalab"`, a file path or a dict): `base` (6, 3) base
-/// points `A_n` (base frame), `platform` (6, 3) platform points `^eB_n` (platform frame),
-/// `leg_range` `[min, max]` or None. The dict is itself a valid `robot=` argument.
+/// The attachment points of a robot.
+///
+/// Returns
+/// -------
+/// dict: ``base`` (6, 3) base points (base frame), ``platform`` (6, 3) platform points
+/// (platform frame), ``leg_range`` (2,) or None. The dict is itself a valid ``robot``.
+///
+/// Raises
+/// ------
+/// ValueError : a missing, malformed or degenerate robot.
 #[pyfunction]
-#[pyo3(signature = (robot=None))]
+#[pyo3(signature = (robot=None), text_signature = "(robot='deltalab')")]
 pub fn load_robot<'py>(
     py: Python<'py>,
     robot: Option<&Bound<'py, PyAny>>,
@@ -41,12 +48,24 @@ fn pose_row(v: &[f64]) -> legsight_solver::Result<Pose> {
     }
 }
 
-/// Inverse geometry (eqs. 1-2): for one pose (`"x,y,z[,qw,qx,qy,qz]"` or 3 or 7 numbers) or an
-/// `(n, 3)` / `(n, 7)` array of poses, the unit leg directions `u_n = (B_n - A_n) / q_n` of all
-/// six legs, `directions` (6, 3) or (n, 6, 3), and the leg lengths `q_n`, `lengths` (6,) or
-/// (n, 6). `directions[..., [i-1, j-1, k-1], :]` is the `fk_batch` input of legs `i, j, k`.
+/// Inverse geometry (eqs. 1-2): leg directions and lengths at one pose or n poses.
+///
+/// Parameters
+/// ----------
+/// pose : one pose (``"x,y,z[,qw,qx,qy,qz]"``, 3 or 7 numbers) or an (n, 3) or (n, 7)
+///     array of poses.
+///
+/// Returns
+/// -------
+/// dict: ``directions`` (6, 3) or (n, 6, 3), the unit leg directions
+/// ``u_n = (B_n - A_n) / q_n`` of all six legs, and ``lengths`` (6,) or (n, 6).
+/// ``directions[..., [i-1, j-1, k-1], :]`` is the ``fk_batch`` input of legs i, j, k.
+///
+/// Raises
+/// ------
+/// ValueError : a bad pose (``pose i: ...`` for row i) or robot, or a leg of zero length.
 #[pyfunction]
-#[pyo3(signature = (pose, robot=None))]
+#[pyo3(signature = (pose, robot=None), text_signature = "(pose, robot='deltalab')")]
 pub fn inverse<'py>(
     py: Python<'py>,
     pose: &Bound<'py, PyAny>,

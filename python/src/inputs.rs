@@ -7,7 +7,7 @@
 use crate::error::{OrValueError, value_error, with_context};
 use legsight_solver::map::GridAxis;
 use legsight_solver::track::PathKind;
-use legsight_solver::{LegSet, LegTriple, Pose, Robot};
+use legsight_solver::{LegSet, LegTriple, Pose, Robot, SolverError};
 use nalgebra::{UnitQuaternion, Vector3};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -180,11 +180,11 @@ pub fn directions(obj: &Bound<'_, PyAny>) -> PyResult<[Vector3<f64>; 3]> {
         rows.iter()
             .map(|r| match r.as_slice() {
                 [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
-                _ => Err(value_error(format!(
+                _ => Err(value_error(SolverError::InvalidDirection(format!(
                     "a direction needs 3 components, got {} in '{}'",
                     r.len(),
                     joined(r)
-                ))),
+                )))),
             })
             .collect::<PyResult<_>>()?
     };

@@ -8,13 +8,36 @@ use legsight_solver::servo::SimOptions;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-/// Ranks the leg sets of the sizes `sizes` for the motion `from_` -> `to`: feasibility (the
-/// assembly-mode test along `path`), accuracy at the goal (cones of `phi_deg`), singularity
-/// margin, leg range and, with `simulate=True`, a 10 s simulation of each: the document of
-/// `legsight select --json`, feasible sets first, best accuracy first.
+/// Leg-set selection for a motion (the paper's Section IV.B).
+///
+/// The document of ``legsight select --json``: every leg set of the sizes ``sizes``, feasible
+/// sets first, best accuracy first. ``feasible`` is the assembly-mode test along ``path``
+/// alone; leg range and singularity margin are reported beside it.
+///
+/// Parameters
+/// ----------
+/// from_, to : start and desired poses.
+/// sizes : leg-set sizes to consider (3 to 6), ``3``, ``"3,4"`` or ``[3, 6]``.
+/// path : ``"servo"`` or ``"pose-line"``, the path of the assembly-mode test; ``lam`` is the
+///     gain of the servo path and of the simulations.
+/// phi_deg : observation cone half angle (degrees) for the accuracy at the goal.
+/// simulate : confirm every set by a 10 s simulation at 1 kHz (leg range reported, not
+///     stopping the run).
+///
+/// Returns
+/// -------
+/// dict with keys ``from``, ``to`` (7,) ``[x, y, z, qw, qx, qy, qz]``, ``path``, ``sets``
+/// (list of dicts: ``legs``, ``feasible``, ``reason``, ``goal_max_position_error_m``,
+/// ``goal_max_orientation_error_rad``, ``min_singularity_distance``,
+/// ``within_leg_range``, ``simulated`` (None unless ``simulate``), ``n_real_start``,
+/// ``n_real_goal``, ``start_branch_end_pose`` (7,) or None).
+///
+/// Raises
+/// ------
+/// ValueError : a bad pose, size, path, ``lam``, ``phi_deg`` or robot.
 #[pyfunction]
 #[pyo3(signature = (from_, to, sizes=None, path="servo", lam=5.0, phi_deg=0.01, simulate=false,
-                    robot=None))]
+                    robot=None), text_signature = "(from_, to, sizes=3, path='servo', lam=5.0, phi_deg=0.01, simulate=False, robot='deltalab')")]
 #[allow(clippy::too_many_arguments)]
 pub fn select<'py>(
     py: Python<'py>,

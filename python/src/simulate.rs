@@ -8,13 +8,42 @@ use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Simulates the visual servo of the real robot from `from_` to the goal `to` while the legs
-/// `legs` (3 to 6) are observed: the document of `legsight simulate --json`, and the recorded
-/// time series under `series`.
+/// Visual-servo simulation of the real robot under leg observation.
+///
+/// The document of ``legsight simulate --json`` and the time series.
+///
+/// Parameters
+/// ----------
+/// legs : 3 to 6 observed legs.
+/// from_, to : start and desired poses.
+/// lam : controller gain (1/s). dt : control period and integration step (s).
+/// t_end : simulated duration (s). noise_deg : half angle of the leg-direction noise cone
+///     (degrees). seed : seed of the noise generator.
+/// joint_map : ``"base"`` (eq. 5) or ``"centre"`` (eq. 4).
+/// ignore_leg_range : keep going when a leg leaves the robot's leg range.
+/// record_every : record one sample every this many steps (0: first and last only).
+/// csv : also write the time series as CSV here.
+///
+/// Returns
+/// -------
+/// dict with keys ``legs``, ``joint_map``, ``verdict`` (``converged_to_goal``,
+/// ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``),
+/// ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
+/// ``final_leg_errors`` (6,) (``e_n^T e_n``), ``final_position_error_m``,
+/// ``final_orientation_error_rad``, ``t_final``, ``steps``, ``leg_range_exit`` (dict ``t``,
+/// ``leg``, ``length_m``, or None), ``min_rcond``, ``figures`` (empty), and ``series``:
+/// ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
+/// ``joint_rates``, ``lengths`` (n, 6), ``position_error_m``, ``orientation_error_rad``
+/// (n,).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set, pose, gain, step, duration, noise, joint map, robot or CSV
+///     path.
 #[pyfunction]
 #[pyo3(signature = (legs, from_, to, lam=5.0, dt=1e-3, t_end=10.0, noise_deg=0.0, seed=0,
                     joint_map="base", ignore_leg_range=false, record_every=1, csv=None,
-                    robot=None))]
+                    robot=None), text_signature = "(legs, from_, to, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab')")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,

@@ -16,11 +16,36 @@ fn kind_name(k: CollisionKind) -> &'static str {
     }
 }
 
-/// Follows all 8 solutions of the hidden robot of `legs` (three) from the observation at
-/// `from_` to the one at `to` along the path `path` (`servo` or `pose-line`, gain `lam`): the
-/// document of `legsight track --json`, and the branches as arrays under `branch_arrays`.
+/// The 8 assembly modes of the hidden robot followed along a motion (continuation).
+///
+/// The document of ``legsight track --json`` and the branches as arrays.
+///
+/// Parameters
+/// ----------
+/// legs : three observed legs.
+/// from_, to : start and desired poses.
+/// path : ``"servo"`` (the path of the ideal controller, gain ``lam`` in 1/s) or
+///     ``"pose-line"`` (the straight pose line).
+///
+/// Returns
+/// -------
+/// dict with keys ``legs``, ``path``, ``branches`` (list of dicts: ``start``, ``end``
+/// (3, 2) ``[re, im]`` or None, ``end_index``, ``start_real``, ``stayed_real``,
+/// ``end_real``, ``collision_s``, ``lost_s``), ``start_branch``,
+/// ``start_branch_end_position``, ``start_branch_end_quaternion`` (None unless that branch
+/// ended real), ``reaches_goal``, ``destination`` (``goal``, ``other_assembly_mode`` or
+/// ``singularity``), ``start_branch_collision_s``, ``start_branch_collision_time``,
+/// ``collisions``, ``agrees_with_end_solve``, ``steps``, ``rejected_steps``, and
+/// ``branch_arrays``: ``start``, ``end`` complex (nb, 3) (NaN where lost), ``end_index``
+/// int (nb,) (-1 where lost), ``collision_s``, ``lost_s`` (nb,) (NaN where none),
+/// ``start_real``, ``stayed_real``, ``end_real`` bool (nb,).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set (not three legs), pose, path, ``lam`` or robot, or a motion
+///     that cannot be followed.
 #[pyfunction]
-#[pyo3(signature = (legs, from_, to, path="servo", lam=5.0, robot=None))]
+#[pyo3(signature = (legs, from_, to, path="servo", lam=5.0, robot=None), text_signature = "(legs, from_, to, path='servo', lam=5.0, robot='deltalab')")]
 pub fn track<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
