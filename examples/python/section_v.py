@@ -77,21 +77,25 @@ def fig4(out, n):
 def simulations(out):
     runs = {
         "{2,3,6} to goal 1": legsight.simulate("2,3,6", START, GOAL_1, ignore_leg_range=True),
-        "{1,2,4} to goal 1": legsight.simulate("1,2,4", START, GOAL_1, ignore_leg_range=True),
+        # The paper's run: the joint rates of eq. 4 about the platform centre (docs/servo.md).
+        "{1,2,4} to goal 1, centre map": legsight.simulate(
+            "1,2,4", START, GOAL_1, joint_map="centre", ignore_leg_range=True),
+        "{1,2,4} to goal 1, base map": legsight.simulate(
+            "1,2,4", START, GOAL_1, ignore_leg_range=True),
     }
     for legs in ("1,2,5", "1,3,5", "1,2,3,4,5,6"):
         runs[f"{{{legs}}} to goal 2, noise"] = legsight.simulate(
             legs, START, GOAL_2, noise_deg=0.01, seed=1, ignore_leg_range=True)
     for name, s in runs.items():
         p = s["final_position"]
-        print(f"{name:<32} {s['verdict']:<20} final ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, "
+        print(f"{name:<30} {s['verdict']:<20} final ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m, "
               f"error {1e3 * s['final_position_error_m']:.3f} mm")
     if plt is None:
         return runs, []
     figures = []
     # Fig. 5: e_n^T e_n of every leg over time.
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True, constrained_layout=True)
-    for ax, name in zip(axes, ["{2,3,6} to goal 1", "{1,2,4} to goal 1"]):
+    for ax, name in zip(axes, ["{2,3,6} to goal 1", "{1,2,4} to goal 1, centre map"]):
         s = runs[name]["series"]
         for leg in range(6):
             ax.semilogy(s["t"], np.maximum(s["leg_errors"][:, leg], 1e-20), label=f"leg {leg + 1}")
@@ -103,7 +107,7 @@ def simulations(out):
     # Fig. 6: platform trajectories.
     fig = plt.figure(figsize=(6, 5))
     ax = fig.add_subplot(projection="3d")
-    for name in ["{2,3,6} to goal 1", "{1,2,4} to goal 1"]:
+    for name in ["{2,3,6} to goal 1", "{1,2,4} to goal 1, centre map"]:
         p = runs[name]["series"]["position"]
         ax.plot(p[:, 0], p[:, 1], p[:, 2], label=name.split()[0])
     ax.set(xlabel="x (m)", ylabel="y (m)", zlabel="z (m)")
