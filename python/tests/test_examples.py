@@ -41,3 +41,36 @@ def test_section_v_numbers_and_figures(tmp_path):
     assert len(r["figures"]) == 4
     for f in r["figures"]:
         assert pathlib.Path(f).stat().st_size > 10_000
+
+
+def test_design_sweep_on_a_local_cluster_equals_the_serial_sweep(tmp_path):
+    pytest.importorskip("dask", reason="dask is not installed: sweep test skipped")
+    distributed = pytest.importorskip("distributed", reason="distributed is not installed")
+    ds = load("design_sweep")
+    todo = ds.designs([0.25, 0.3], [0.195], [4.25], [5.885, 15.0]) + [
+        # A degenerate design (coincident platform points) is reported, not fatal.
+        {"base_radius": 0.27, "platform_radius": 0.195, "base_half_angle_deg": 4.25,
+         "platform_half_angle_deg": 0.0}]
+    kwargs = dict(z=0.4, grid=11, extent=0.1, phi_deg=0.01)
+    serial = ds.sweep(todo, **kwargs)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            assert len(client.scheduler_info()["workers"]) == 2
+            parallel = ds.sweep(todo, client=client, **kwargs)
+    assert len(serial) == len(parallel) == 5 * 20
+    for a, b in zip(serial, parallel):
+        assert a.keys() == b.keys()
+        for k in a:
+            if isinstance(a[k], float) and np.isnan(a[k]):
+                assert np.isnan(b[k]), (k, a, b)
+            else:
+                assert a[k] == b[k], (k, a, b)
+    assert all(r["error"] == "" for r in serial[:80])
+    assert all(r["error"].startswith("invalid robot") for r in serial[80:])
+    finite = [r for r in serial[:80] if np.isfinite(r["median_error_mm"])]
+    assert finite and all(0 < r["median_error_mm"] <= r["worst_error_mm"] for r in finite)
+    # The table and the figure of the command line.
+    ds.write_csv(serial, tmp_path / "t.csv")
+    lines = (tmp_path / "t.csv").read_text().splitlines()
+    assert lines[0].split(",") == ds.COLUMNS and len(lines) == 101
