@@ -9,7 +9,7 @@ key)::
     >>> import legsight
     >>> r = legsight.fk("1,2,4", pose=(-0.1, 0.1, 0.3))
     >>> r["n_real"]
-    4
+    2
 
 ``fk_batch`` solves many observations at once from an (n, 3, 3) array, in parallel with the
 GIL released. Robots are ``"deltalab"`` (the paper's robot), a robot file path, or a dict of
