@@ -7,12 +7,15 @@ The instances are those of the Rust benchmark `fk_batch_in_process_100000` (benc
 the same 64-bit LCG draws x, y, z, roll, pitch, yaw of random workspace poses, instance n
 observes the triple n mod 20 (in lexicographic order). Prints instances per second: the best of
 `--repeat` runs of `fk_batch` (numpy in, numpy out, all cores) and of `fk --batch` (a JSON-lines
-file of the directions in, JSON lines out, all cores; the process start included).
+file of the directions in, JSON lines out, all cores; the process start included), by the wall
+clock and per CPU second (user + system time of all threads: less sensitive to other load on
+the machine).
 """
 
 import argparse
 import json
 import os
+import resource
 import subprocess
 import tempfile
 import time
@@ -62,13 +65,22 @@ def instances(n):
     return legs, np.ascontiguousarray(dirs)
 
 
+def cpu_seconds():
+    """User + system time of this process (all threads) and of its finished children."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def best_rate(n, repeat, run):
-    times = []
+    """(instances per wall second, best wall time, instances per CPU second): best of runs."""
+    walls, cpus = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        c0, t0 = cpu_seconds(), time.perf_counter()
         run()
-        times.append(time.perf_counter() - t0)
-    return n / min(times), min(times)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(cpu_seconds() - c0)
+    return n / min(walls), min(walls), n / min(cpus)
 
 
 def main():
@@ -80,9 +92,9 @@ def main():
     legs, dirs = instances(a.n)
     check = legsight.fk_batch(legs, dirs)
     assert (check["n_real"] >= 1).all(), "every instance holds its own pose"
-    rate, best = best_rate(a.n, a.repeat, lambda: legsight.fk_batch(legs, dirs))
+    rate, best, per_cpu = best_rate(a.n, a.repeat, lambda: legsight.fk_batch(legs, dirs))
     print(f"fk_batch: {a.n} instances in {best * 1e3:.1f} ms: {rate:,.0f} instances/s "
-          f"({os.cpu_count()} cores)")
+          f"({os.cpu_count()} cores), {per_cpu:,.0f} per CPU second")
     if a.cli:
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "batch.jsonl")
@@ -96,9 +108,10 @@ def main():
                                      check=True)
                 assert out.stdout.count(b"\n") == a.n
 
-            cli_rate, cli_best = best_rate(a.n, max(1, a.repeat // 2), cli)
-        print(f"fk --batch: {a.n} lines in {cli_best * 1e3:.1f} ms: {cli_rate:,.0f} lines/s; "
-              f"fk_batch / fk --batch = {rate / cli_rate:.1f}")
+            cli_rate, cli_best, cli_cpu = best_rate(a.n, max(1, a.repeat // 2), cli)
+        print(f"fk --batch: {a.n} lines in {cli_best * 1e3:.1f} ms: {cli_rate:,.0f} lines/s, "
+              f"{cli_cpu:,.0f} per CPU second; fk_batch / fk --batch = {rate / cli_rate:.1f} "
+              f"(wall), {per_cpu / cli_cpu:.1f} (CPU)")
 
 
 if __name__ == "__main__":
