@@ -187,3 +187,50 @@ def test_csv_paths_refused_before_work(tmp_path):
         legsight.accuracy_map("1,2,4", 0.4, csv=tmp_path)
     with pytest.raises(ValueError, match="does not exist"):
         legsight.simulate("1,2,4", P, G, csv=tmp_path / "no" / "x.csv")
+
+
+def test_random_junk_never_panics():
+    """Random junk (odd numbers, strings, shapes) is refused with an exception, never a panic
+    (PyO3 would raise PanicException, a BaseException that `except Exception` lets through)."""
+    rng = np.random.default_rng(2024)
+    specials = [0.0, -0.0, 1e-300, 1e300, -1e308, nan, inf, -inf, 1.0, 0.3, -5.0]
+
+    def number():
+        return specials[rng.integers(len(specials))] if rng.random() < 0.5 else rng.normal()
+
+    def junk_pose():
+        k = rng.choice([0, 1, 2, 3, 4, 6, 7, 8])
+        return [number() for _ in range(k)]
+
+    def junk_legs():
+        return [int(v) for v in rng.integers(-2, 9, rng.integers(0, 8))]
+
+    calls = [
+        lambda: legsight.fk(junk_legs(), pose=junk_pose()),
+        lambda: legsight.fk([1, 2, 4], directions=[[number() for _ in range(3)] for _ in range(3)]),
+        lambda: legsight.accuracy(junk_legs(), junk_pose(), phi_deg=abs(number())),
+        lambda: legsight.accuracy_map(junk_legs(), number(), x=(number(), number(), 3),
+                                      y=(-0.1, 0.1, 3)),
+        lambda: legsight.track([1, 2, 4], junk_pose(), junk_pose(), lam=number()),
+        lambda: legsight.simulate(junk_legs(), junk_pose(), junk_pose(), t_end=0.05,
+                                  dt=abs(number()) + 1e-3),
+        lambda: legsight.select(junk_pose(), junk_pose(), sizes=[3], lam=number()),
+        lambda: legsight.inverse(junk_pose()),
+        lambda: legsight.fk("1,2,4", pose="0,0,0.3",
+                            robot={"base": rng.normal(size=(6, 3)) * min(abs(number()), 1e300),
+                                   "platform": rng.normal(size=(6, 3)) * 0.1}),
+    ]
+    refused = 0
+    for _ in range(25):
+        for call in calls:
+            try:
+                call()
+            except (ValueError, TypeError, OverflowError):
+                refused += 1
+    assert refused > 50
+    # A batch of junk directions, refused instance by instance.
+    junk = rng.normal(size=(500, 3, 3))
+    junk[::3] /= np.linalg.norm(junk[::3], axis=2, keepdims=True)
+    junk.ravel()[rng.integers(0, junk.size, 200)] = rng.choice(specials, 200)
+    out = legsight.fk_batch(rng.integers(1, 7, (500, 3)), junk, errors="nan")
+    assert len(out["errors"]) == int((out["n_real"] < 0).sum()) > 0
