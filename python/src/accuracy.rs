@@ -2,13 +2,13 @@
 //! `(x, y)` grid (Fig. 4).
 
 use crate::error::{OrValueError, value_error};
+use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use legsight_solver::map::{LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
 use legsight_solver::{accuracy as acc, singularity};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::io::Write;
 
 /// Largest map (points in all), as on the command line.
 const MAX_POINTS: usize = 10_000_000;
@@ -188,42 +188,4 @@ pub fn accuracy_map<'py>(
     grid.set_item("locus", array(py, shape, on_locus)?)?;
     d.set_item("grid", grid)?;
     Ok(d)
-}
-
-/// Refuses, before any work, an output path that cannot be written (a directory, or a file
-/// in a directory that does not exist).
-pub fn check_output(path: &std::path::Path) -> PyResult<()> {
-    let shown = path.display();
-    if path.as_os_str().is_empty() {
-        return Err(value_error("--csv needs a file name"));
-    }
-    if path.is_dir() {
-        return Err(value_error(format!(
-            "--csv {shown} is a directory, not a file"
-        )));
-    }
-    let parent = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    if !parent.is_dir() {
-        return Err(value_error(format!(
-            "--csv {shown}: directory {} does not exist",
-            parent.display()
-        )));
-    }
-    Ok(())
-}
-
-/// Writes a CSV file through `write` (buffered).
-pub fn write_csv(
-    path: &std::path::Path,
-    write: impl FnOnce(&mut dyn Write) -> legsight_solver::Result<()>,
-) -> PyResult<()> {
-    let fail =
-        |e: &dyn std::fmt::Display| value_error(format!("cannot write {}: {e}", path.display()));
-    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
-    let mut w = std::io::BufWriter::new(file);
-    write(&mut w).map_err(|e| fail(&e))?;
-    w.flush().map_err(|e| fail(&e))
 }

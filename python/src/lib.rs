@@ -15,6 +15,7 @@
 mod accuracy;
 mod batch;
 mod error;
+mod files;
 mod fk;
 mod geometry;
 mod inputs;

@@ -59,7 +59,7 @@ pub fn complex3<'py>(
     rows(py, &t.map(|v| [v.re, v.im]))
 }
 
-/// A new dict with `items` set in order.
+/// A new, empty dict (keys are then set in the order of the JSON document).
 pub fn dict<'py>(py: Python<'py>) -> Bound<'py, PyDict> {
     PyDict::new(py)
 }

@@ -1,7 +1,7 @@
 //! `simulate`: the visual servo of the real robot under leg observation, with its time series.
 
-use crate::accuracy::{check_output, write_csv};
 use crate::error::{OrValueError, value_error};
+use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
