@@ -1,0 +1,191 @@
+//! `accuracy` and `accuracy_map`: the maximal pose errors of eq. 15 at one pose and over an
+//! `(x, y)` grid (Fig. 4).
+
+use crate::error::{OrValueError, value_error};
+use crate::files::{check_output, write_csv};
+use crate::inputs;
+use crate::out::{arr1, array, dict, json_f64};
+use legsight_solver::map::{LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
+use legsight_solver::{accuracy as acc, singularity};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Largest map (points in all), as on the command line.
+const MAX_POINTS: usize = 10_000_000;
+
+/// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
+///
+/// The document of ``legsight accuracy --json``: each observed direction lies within a cone
+/// of half angle ``phi_deg`` (degrees) about its true value.
+///
+/// Returns
+/// -------
+/// dict with keys ``max_position_error_m``, ``max_orientation_error_rad`` (the true maxima,
+/// first order), ``bound_position_m``, ``bound_orientation_rad`` (guaranteed bounds),
+/// ``singularity_distance``, ``singular``, ``near_singular``, ``min_leg_length_m``,
+/// ``legs``, ``phi_deg``. Errors are None at a Type 2 singularity (unbounded).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set, pose, robot or ``phi_deg``.
+#[pyfunction]
+#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None), text_signature = "(legs, pose, phi_deg=0.01, robot='deltalab')")]
+pub fn accuracy<'py>(
+    py: Python<'py>,
+    legs: &Bound<'py, PyAny>,
+    pose: &Bound<'py, PyAny>,
+    phi_deg: f64,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let robot = inputs::robot(robot)?;
+    let legs = inputs::legs(legs)?;
+    let pose = inputs::pose(pose, None)?;
+    let phi = inputs::phi(phi_deg)?;
+    let (a, sing) = py
+        .detach(|| {
+            let a = acc::accuracy(&robot, &legs, &pose, phi)?;
+            let sing = singularity::analyse(&robot, &legs, &pose)?;
+            Ok::<_, legsight_solver::SolverError>((a, sing))
+        })
+        .or_value_error()?;
+    let d = dict(py);
+    d.set_item("max_position_error_m", json_f64(a.max_position_error))?;
+    d.set_item(
+        "max_orientation_error_rad",
+        json_f64(a.max_orientation_error),
+    )?;
+    d.set_item("bound_position_m", json_f64(a.bound_position))?;
+    d.set_item("bound_orientation_rad", json_f64(a.bound_orientation))?;
+    d.set_item("singularity_distance", json_f64(a.singularity_distance))?;
+    d.set_item("singular", a.singular)?;
+    d.set_item("near_singular", a.near_singular)?;
+    d.set_item("min_leg_length_m", json_f64(sing.min_leg_length))?;
+    d.set_item("legs", legs.one_based())?;
+    d.set_item("phi_deg", json_f64(phi_deg))?;
+    Ok(d)
+}
+
+/// The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4).
+///
+/// The document of ``legsight map --json`` and the grids. Computed on all cores with the
+/// GIL released.
+///
+/// Parameters
+/// ----------
+/// legs : 3 to 6 observed legs.
+/// z : height of the platform origin (m).
+/// x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included).
+/// orientation : fixed platform orientation ``"qw,qx,qy,qz"`` or 4 numbers (default
+///     identity).
+/// phi_deg : observation cone half angle (degrees).
+/// csv : also write the grid as CSV here (columns ``x,y,max_position_error_m,
+///     max_orientation_error_rad,singularity_distance``).
+/// robot : ``"deltalab"``, a robot file path or a dict.
+///
+/// Returns
+/// -------
+/// dict with keys ``legs``, ``z``, ``phi_deg``, ``nx``, ``ny``, ``points``,
+/// ``min_max_position_error_m``, ``max_max_position_error_m``, ``singular_points``,
+/// ``undefined_points``, ``locus_cells``, ``csv``, ``png`` (always None: draw with
+/// matplotlib), and ``grid``: ``x`` (nx,), ``y`` (ny,), and (ny, nx) arrays
+/// ``max_position_error_m``, ``max_orientation_error_rad`` (inf at a Type 2 singularity,
+/// NaN where the legs are undefined), ``singularity_distance``, ``det_sign`` (sign of
+/// det H for three legs, else 0) and ``locus`` (bool: on the singularity locus).
+///
+/// Raises
+/// ------
+/// ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot or CSV path.
+#[pyfunction]
+#[pyo3(signature = (legs, z, x=None, y=None, orientation=None,
+                    phi_deg=0.01, csv=None, robot=None), text_signature = "(legs, z, x='-0.15:0.15:101', y='-0.15:0.15:101', orientation=None, phi_deg=0.01, csv=None, robot='deltalab')")]
+#[allow(clippy::too_many_arguments)]
+pub fn accuracy_map<'py>(
+    py: Python<'py>,
+    legs: &Bound<'py, PyAny>,
+    z: f64,
+    x: Option<&Bound<'py, PyAny>>,
+    y: Option<&Bound<'py, PyAny>>,
+    orientation: Option<&Bound<'py, PyAny>>,
+    phi_deg: f64,
+    csv: Option<std::path::PathBuf>,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let robot = inputs::robot(robot)?;
+    let legs = inputs::legs(legs)?;
+    let phi = inputs::phi(phi_deg)?;
+    if !z.is_finite() {
+        return Err(value_error(format!("--z must be finite, got {z}")));
+    }
+    let default_axis = legsight_solver::map::GridAxis::new(-0.15, 0.15, 101).or_value_error()?;
+    let xa = x.map_or(Ok(default_axis), |o| inputs::axis(o, "--x"))?;
+    let ya = y.map_or(Ok(default_axis), |o| inputs::axis(o, "--y"))?;
+    if xa.n.saturating_mul(ya.n) > MAX_POINTS {
+        return Err(value_error(format!(
+            "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
+            xa.n, ya.n
+        )));
+    }
+    if let Some(path) = &csv {
+        check_output(path)?;
+    }
+    let spec = MapSpec {
+        legs,
+        z,
+        orientation: inputs::orientation(orientation)?,
+        x: xa,
+        y: ya,
+        phi,
+    };
+    let map = py
+        .detach(|| solve_map(&robot, &spec, None))
+        .or_value_error()?;
+    if let Some(path) = &csv {
+        write_csv(path, |w| map.write_csv(w))?;
+    }
+    let pe: Vec<f64> = map.points.iter().map(|p| p.max_position_error).collect();
+    let finite: Vec<f64> = pe.iter().copied().filter(|v| v.is_finite()).collect();
+    let min = finite.iter().copied().reduce(f64::min);
+    let max = finite.iter().copied().reduce(f64::max);
+    let locus = map.locus(LOCUS_THRESHOLD);
+    let d = dict(py);
+    d.set_item("legs", spec.legs.one_based())?;
+    d.set_item("z", z)?;
+    d.set_item("phi_deg", phi_deg)?;
+    d.set_item("nx", xa.n)?;
+    d.set_item("ny", ya.n)?;
+    d.set_item("points", map.points.len())?;
+    d.set_item("min_max_position_error_m", min)?;
+    d.set_item("max_max_position_error_m", max)?;
+    d.set_item(
+        "singular_points",
+        pe.iter().filter(|v| v.is_infinite()).count(),
+    )?;
+    d.set_item("undefined_points", pe.iter().filter(|v| v.is_nan()).count())?;
+    d.set_item("locus_cells", locus.len())?;
+    d.set_item("csv", csv.as_ref().map(|p| p.display().to_string()))?;
+    d.set_item("png", py.None())?;
+    let shape = (ya.n, xa.n);
+    let column = |f: fn(&legsight_solver::map::MapPoint) -> f64| -> Vec<f64> {
+        map.points.iter().map(f).collect()
+    };
+    let mut on_locus = vec![false; xa.n * ya.n];
+    for (ix, iy) in locus {
+        on_locus[iy * xa.n + ix] = true;
+    }
+    let grid = dict(py);
+    grid.set_item("x", arr1(py, &xa.values()))?;
+    grid.set_item("y", arr1(py, &ya.values()))?;
+    grid.set_item("max_position_error_m", array(py, shape, pe)?)?;
+    grid.set_item(
+        "max_orientation_error_rad",
+        array(py, shape, column(|p| p.max_orientation_error))?,
+    )?;
+    grid.set_item(
+        "singularity_distance",
+        array(py, shape, column(|p| p.singularity_distance))?,
+    )?;
+    grid.set_item("det_sign", array(py, shape, column(|p| p.det_sign))?)?;
+    grid.set_item("locus", array(py, shape, on_locus)?)?;
+    d.set_item("grid", grid)?;
+    Ok(d)
+}
