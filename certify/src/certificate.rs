@@ -46,16 +46,14 @@
 
 use num_complex::Complex64;
 
-use crate::complex::ComplexInterval;
 use crate::interval::Interval;
 use crate::krawczyk::{
-    contracts, contracts_complex, krawczyk_complex_with, krawczyk_with, newton_term,
-    newton_term_complex,
+    contracts_complex, contracts_in, krawczyk_complex_with, krawczyk_with_in, newton_term_complex,
+    newton_term_in,
 };
-use crate::linalg::{
-    CIVector, IVector, civec_mid, cmat_vec, inverse, inverse_complex, ivec_mid, mat_vec,
-};
-use crate::system::{ComplexIntervalSystem, IntervalSystem};
+use crate::linalg::{CIVector, IVector, gauss_jordan};
+use crate::scalar::{Enclosure, Scalar};
+use crate::system::{ComplexIntervalSystem, IntervalSystem, SquareSystem};
 
 /// Tuning of [`certify`] and [`certify_complex`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,31 +152,151 @@ pub struct ComplexCertificate<const N: usize> {
     pub iterations: u32,
 }
 
-fn not_proved_real<const N: usize>(
-    enclosure: IVector<N>,
-    reason: NotProvedReason,
-    iterations: u32,
-) -> Certificate<N> {
-    Certificate {
-        enclosure,
-        status: CertStatus::NotProved(reason),
-        iterations,
+/// What steps 1–4 of the procedure reach, in either field.
+enum Search<K: Scalar, const N: usize> {
+    /// Step 4 reached: exactly one zero in `x`, and it lies in `b ⊆ x`.
+    Proved {
+        /// The box that passed the Krawczyk test.
+        x: [K::Iv; N],
+        /// `K(x)`, tightened.
+        b: [K::Iv; N],
+        /// The expansion point.
+        y: [K; N],
+        /// The preconditioner.
+        c: [[K; N]; N],
+        /// Krawczyk evaluations used.
+        iterations: u32,
+    },
+    /// Stopped: the last box tried (no guarantee) and why.
+    Failed {
+        /// Last box tried (empty components for `NonFinite`).
+        enclosure: [K::Iv; N],
+        /// Why.
+        reason: NotProvedReason,
+        /// Krawczyk evaluations used.
+        iterations: u32,
+    },
+}
+
+impl<K: Scalar, const N: usize> Search<K, N> {
+    fn failed(enclosure: [K::Iv; N], reason: NotProvedReason, iterations: u32) -> Self {
+        Search::Failed {
+            enclosure,
+            reason,
+            iterations,
+        }
     }
 }
 
-fn all_finite<const N: usize>(x: &[f64; N]) -> bool {
-    x.iter().all(|v| v.is_finite())
+/// Steps 1–2: Newton refinement of `approx` to `y`, and `C` from the last Jacobian evaluated.
+fn refine<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    approx: &[K; N],
+    newton_steps: u32,
+) -> Result<([K; N], [[K; N]; N]), NotProvedReason> {
+    if !approx.iter().all(|v| v.is_finite()) {
+        return Err(NotProvedReason::NonFinite);
+    }
+    let mut y = *approx;
+    let mut c;
+    let mut step = 0;
+    loop {
+        let j = sys.jacobian_at(&y);
+        if !j.iter().flatten().all(|v| v.is_finite()) {
+            return Err(NotProvedReason::NonFinite);
+        }
+        c = gauss_jordan(&j).ok_or(NotProvedReason::Singular)?;
+        if step >= newton_steps {
+            break;
+        }
+        step += 1;
+        let f = sys.value_point(&y);
+        let d = K::mat_vec(&c, &f);
+        let ny: [K; N] = core::array::from_fn(|i| y[i] - d[i]);
+        if !ny.iter().all(|v| v.is_finite()) {
+            break;
+        }
+        y = ny;
+        if step >= newton_steps {
+            break; // keep C from the last Jacobian: saves a Jacobian and an inverse
+        }
+    }
+    Ok((y, c))
 }
 
-fn all_finite_c<const N: usize>(x: &[Complex64; N]) -> bool {
-    x.iter().all(|v| v.re.is_finite() && v.im.is_finite())
+/// Steps 1–4 of the procedure (see the [module docs](self)) in either field.
+fn search<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    approx: &[K; N],
+    opts: &CertifyOptions,
+) -> Search<K, N> {
+    let empty = [K::Iv::EMPTY; N];
+    let (y, c) = match refine(sys, approx, opts.newton_steps) {
+        Ok(yc) => yc,
+        Err(reason) => return Search::failed(empty, reason, 0),
+    };
+    let Ok(cf) = newton_term_in(sys, &y, &c) else {
+        return Search::failed(empty, NotProvedReason::NonFinite, 0);
+    };
+    // 3. ε-inflation.
+    let ynorm = y.iter().fold(0.0f64, |m, v| K::fold_abs(m, *v));
+    let floor = opts.abs_floor.abs() + opts.rel_floor.abs() * ynorm;
+    let step_size = cf.iter().fold(0.0f64, |m, v| K::Iv::fold_mag(m, *v));
+    let r0 = opts.radius_factor.abs() * step_size + floor;
+    let mut rad = [K::splat(r0); N];
+    let mut x: [K::Iv; N] = core::array::from_fn(|i| K::around(y[i], rad[i]));
+    for it in 1..=opts.max_iterations {
+        let Ok(k) = krawczyk_with_in(sys, &x, &y, &c, &cf) else {
+            return Search::failed(x, NotProvedReason::NoContraction, it);
+        };
+        if contracts_in::<K, N>(&k, &x) {
+            let (b, used) = tighten(sys, k, &c, opts.tighten_steps);
+            return Search::Proved {
+                x,
+                b,
+                y,
+                c,
+                iterations: it + used,
+            };
+        }
+        for i in 0..N {
+            rad[i] = K::inflate(k[i], y[i], floor);
+        }
+        if !rad.iter().all(|r| r.is_finite()) {
+            return Search::failed(x, NotProvedReason::NoContraction, it);
+        }
+        x = core::array::from_fn(|i| K::around(y[i], rad[i]));
+    }
+    Search::failed(x, NotProvedReason::NoContraction, opts.max_iterations)
 }
 
-/// Upper bound of `|x − y|` over `x ∈ k` (NaN-safe: NaN propagates to +∞ via `max` rules below).
-#[inline]
-fn dist_up(k: Interval, y: f64) -> f64 {
-    let d = (Interval::point(y) - k).mag();
-    if d.is_nan() { f64::INFINITY } else { d }
+/// Step 4's optional tightening: up to `steps` times `B ← K(B) ∩ B` with `y = mid(B)`; returns
+/// the box and the number of Krawczyk evaluations used.
+fn tighten<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    k: [K::Iv; N],
+    c: &[[K; N]; N],
+    steps: u32,
+) -> ([K::Iv; N], u32) {
+    let mut b = k;
+    let mut used = 0;
+    for _ in 0..steps {
+        let ym: [K; N] = core::array::from_fn(|i| b[i].mid());
+        let Ok(cfm) = newton_term_in(sys, &ym, c) else {
+            break;
+        };
+        let Ok(kb) = krawczyk_with_in(sys, &b, &ym, c, &cfm) else {
+            break;
+        };
+        used += 1;
+        let nb: [K::Iv; N] = core::array::from_fn(|i| kb[i].intersect(b[i]));
+        if nb.iter().any(|v| v.is_empty()) {
+            // Cannot happen for a true enclosure; keep the proved box.
+            break;
+        }
+        b = nb;
+    }
+    (b, used)
 }
 
 /// Certify an approximate zero of a real square system.
@@ -200,111 +318,22 @@ pub fn certify<S: IntervalSystem<N>, const N: usize>(
     approx: &[f64; N],
     opts: &CertifyOptions,
 ) -> Certificate<N> {
-    let empty = [Interval::EMPTY; N];
-    if !all_finite(approx) {
-        return not_proved_real(empty, NotProvedReason::NonFinite, 0);
+    match search(sys, approx, opts) {
+        Search::Proved { b, iterations, .. } => Certificate {
+            enclosure: b,
+            status: CertStatus::Unique,
+            iterations,
+        },
+        Search::Failed {
+            enclosure,
+            reason,
+            iterations,
+        } => Certificate {
+            enclosure,
+            status: CertStatus::NotProved(reason),
+            iterations,
+        },
     }
-    // 1-2. Newton refinement; C from the last Jacobian evaluated.
-    let mut y = *approx;
-    let mut c;
-    let mut step = 0;
-    loop {
-        let j = sys.jacobian_point(&y);
-        if !j.iter().flatten().all(|v| v.is_finite()) {
-            return not_proved_real(empty, NotProvedReason::NonFinite, 0);
-        }
-        c = match inverse(&j) {
-            Some(c) => c,
-            None => return not_proved_real(empty, NotProvedReason::Singular, 0),
-        };
-        if step >= opts.newton_steps {
-            break;
-        }
-        step += 1;
-        let f = sys.eval_point(&y);
-        let d = mat_vec(&c, &f);
-        let ny: [f64; N] = core::array::from_fn(|i| y[i] - d[i]);
-        if !all_finite(&ny) {
-            break;
-        }
-        y = ny;
-        if step >= opts.newton_steps {
-            break; // keep C from the last Jacobian: saves a Jacobian and an inverse
-        }
-    }
-    let cf = match newton_term(sys, &y, &c) {
-        Ok(cf) => cf,
-        Err(_) => return not_proved_real(empty, NotProvedReason::NonFinite, 0),
-    };
-    // 3. ε-inflation.
-    let ynorm = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let floor = opts.abs_floor.abs() + opts.rel_floor.abs() * ynorm;
-    let step_size = cf.iter().fold(0.0f64, |m, v| m.max(v.mag()));
-    let r0 = opts.radius_factor.abs() * step_size + floor;
-    let mut rad = [r0; N];
-    let mut x: IVector<N> = core::array::from_fn(|i| Interval::mid_rad(y[i], rad[i]));
-    for it in 1..=opts.max_iterations {
-        let k = match krawczyk_with(sys, &x, &y, &c, &cf) {
-            Ok(k) => k,
-            Err(_) => return not_proved_real(x, NotProvedReason::NoContraction, it),
-        };
-        if contracts(&k, &x) {
-            // 4. Proved; optionally tighten.
-            let mut b = k;
-            let mut used = it;
-            for _ in 0..opts.tighten_steps {
-                let ym = ivec_mid(&b);
-                let Ok(cfm) = newton_term(sys, &ym, &c) else {
-                    break;
-                };
-                let Ok(kb) = krawczyk_with(sys, &b, &ym, &c, &cfm) else {
-                    break;
-                };
-                used += 1;
-                let nb: IVector<N> = core::array::from_fn(|i| kb[i].intersect(b[i]));
-                if nb.iter().any(|v| v.is_empty()) {
-                    // Cannot happen for a true enclosure; keep the proved box.
-                    break;
-                }
-                b = nb;
-            }
-            return Certificate {
-                enclosure: b,
-                status: CertStatus::Unique,
-                iterations: used,
-            };
-        }
-        for i in 0..N {
-            rad[i] = 2.0 * dist_up(k[i], y[i]) + floor;
-        }
-        if !rad.iter().all(|r| r.is_finite()) {
-            return not_proved_real(x, NotProvedReason::NoContraction, it);
-        }
-        x = core::array::from_fn(|i| Interval::mid_rad(y[i], rad[i]));
-    }
-    not_proved_real(x, NotProvedReason::NoContraction, opts.max_iterations)
-}
-
-fn not_proved_complex<const N: usize>(
-    enclosure: CIVector<N>,
-    reason: NotProvedReason,
-    iterations: u32,
-) -> ComplexCertificate<N> {
-    ComplexCertificate {
-        enclosure,
-        status: CertStatus::NotProved(reason),
-        realness: Realness::Unknown,
-        iterations,
-    }
-}
-
-fn cbox<const N: usize>(y: &[Complex64; N], re: &[f64; N], im: &[f64; N]) -> CIVector<N> {
-    core::array::from_fn(|i| {
-        ComplexInterval::new(
-            Interval::mid_rad(y[i].re, re[i]),
-            Interval::mid_rad(y[i].im, im[i]),
-        )
-    })
 }
 
 /// Certify an approximate zero of a complex square system, and decide its realness.
@@ -333,102 +362,38 @@ pub fn certify_complex<S: ComplexIntervalSystem<N>, const N: usize>(
     approx: &[Complex64; N],
     opts: &CertifyOptions,
 ) -> ComplexCertificate<N> {
-    let empty = [ComplexInterval::EMPTY; N];
-    if !all_finite_c(approx) {
-        return not_proved_complex(empty, NotProvedReason::NonFinite, 0);
-    }
-    let mut y = *approx;
-    let mut c;
-    let mut step = 0;
-    loop {
-        let j = sys.jacobian_point(&y);
-        if !j
-            .iter()
-            .flatten()
-            .all(|v| v.re.is_finite() && v.im.is_finite())
-        {
-            return not_proved_complex(empty, NotProvedReason::NonFinite, 0);
-        }
-        c = match inverse_complex(&j) {
-            Some(c) => c,
-            None => return not_proved_complex(empty, NotProvedReason::Singular, 0),
-        };
-        if step >= opts.newton_steps {
-            break;
-        }
-        step += 1;
-        let f = sys.eval_point(&y);
-        let d = cmat_vec(&c, &f);
-        let ny: [Complex64; N] = core::array::from_fn(|i| y[i] - d[i]);
-        if !all_finite_c(&ny) {
-            break;
-        }
-        y = ny;
-        if step >= opts.newton_steps {
-            break;
-        }
-    }
-    let cf = match newton_term_complex(sys, &y, &c) {
-        Ok(cf) => cf,
-        Err(_) => return not_proved_complex(empty, NotProvedReason::NonFinite, 0),
-    };
-    let ynorm = y
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.re.abs()).max(v.im.abs()));
-    let floor = opts.abs_floor.abs() + opts.rel_floor.abs() * ynorm;
-    let step_size = cf
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.re.mag()).max(v.im.mag()));
-    let r0 = opts.radius_factor.abs() * step_size + floor;
-    let mut rre = [r0; N];
-    let mut rim = [r0; N];
-    let mut x = cbox(&y, &rre, &rim);
-    for it in 1..=opts.max_iterations {
-        let k = match krawczyk_complex_with(sys, &x, &y, &c, &cf) {
-            Ok(k) => k,
-            Err(_) => return not_proved_complex(x, NotProvedReason::NoContraction, it),
-        };
-        if contracts_complex(&k, &x) {
-            let mut b = k;
-            let mut used = it;
-            for _ in 0..opts.tighten_steps {
-                let ym = civec_mid(&b);
-                let Ok(cfm) = newton_term_complex(sys, &ym, &c) else {
-                    break;
-                };
-                let Ok(kb) = krawczyk_complex_with(sys, &b, &ym, &c, &cfm) else {
-                    break;
-                };
-                used += 1;
-                let nb: CIVector<N> = core::array::from_fn(|i| kb[i].intersect(b[i]));
-                if nb.iter().any(|v| v.is_empty()) {
-                    break;
-                }
-                b = nb;
-            }
+    match search(sys, approx, opts) {
+        Search::Proved {
+            x,
+            mut b,
+            y,
+            c,
+            iterations,
+        } => {
             let (realness, extra) = realness_of(sys, &x, &b, &y, &c);
             if realness == Realness::ProvedReal {
                 for v in b.iter_mut() {
                     v.im = Interval::ZERO;
                 }
             }
-            return ComplexCertificate {
+            ComplexCertificate {
                 enclosure: b,
                 status: CertStatus::Unique,
                 realness,
-                iterations: used + extra,
-            };
+                iterations: iterations + extra,
+            }
         }
-        for i in 0..N {
-            rre[i] = 2.0 * dist_up(k[i].re, y[i].re) + floor;
-            rim[i] = 2.0 * dist_up(k[i].im, y[i].im) + floor;
-        }
-        if !rre.iter().chain(rim.iter()).all(|r| r.is_finite()) {
-            return not_proved_complex(x, NotProvedReason::NoContraction, it);
-        }
-        x = cbox(&y, &rre, &rim);
+        Search::Failed {
+            enclosure,
+            reason,
+            iterations,
+        } => ComplexCertificate {
+            enclosure,
+            status: CertStatus::NotProved(reason),
+            realness: Realness::Unknown,
+            iterations,
+        },
     }
-    not_proved_complex(x, NotProvedReason::NoContraction, opts.max_iterations)
 }
 
 /// Realness of the unique zero in `x` (which lies in `b ⊆ x`); returns the number of extra
@@ -464,11 +429,16 @@ fn realness_of<S: ComplexIntervalSystem<N>, const N: usize>(
 
 /// `true` if the two boxes share no point (some component intervals are disjoint).
 pub fn boxes_disjoint<const N: usize>(a: &IVector<N>, b: &IVector<N>) -> bool {
-    (0..N).any(|i| a[i].is_disjoint(b[i]))
+    disjoint_in::<f64, N>(a, b)
 }
 
 /// `true` if the two rectangle boxes share no point.
 pub fn complex_boxes_disjoint<const N: usize>(a: &CIVector<N>, b: &CIVector<N>) -> bool {
+    disjoint_in::<Complex64, N>(a, b)
+}
+
+/// [`boxes_disjoint`] / [`complex_boxes_disjoint`] over either field.
+fn disjoint_in<K: Scalar, const N: usize>(a: &[K::Iv; N], b: &[K::Iv; N]) -> bool {
     (0..N).any(|i| a[i].is_disjoint(b[i]))
 }
 

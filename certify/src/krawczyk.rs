@@ -26,15 +26,10 @@
 
 use num_complex::Complex64;
 
-use crate::complex::ComplexInterval;
 use crate::error::KrawczykError;
-use crate::interval::Interval;
-use crate::linalg::{
-    CIVector, IVector, cimat_civec, civec_mid, cpmat_civec, identity_minus_cpmat_cimat,
-    identity_minus_pmat_imat, imat_ivec, inverse, inverse_complex, ivec_mid,
-    krawczyk_image_complex, krawczyk_image_complex_mr, pmat_ivec,
-};
-use crate::system::{ComplexIntervalSystem, IntervalSystem};
+use crate::linalg::{CIVector, IVector, gauss_jordan};
+use crate::scalar::{Enclosure, Scalar};
+use crate::system::{ComplexIntervalSystem, IntervalSystem, SquareSystem};
 
 /// Enclosure of `C f(y)` from the rigorous point evaluation [`IntervalSystem::enclose_at`].
 ///
@@ -45,16 +40,7 @@ pub fn newton_term<S: IntervalSystem<N>, const N: usize>(
     y: &[f64; N],
     c: &[[f64; N]; N],
 ) -> Result<IVector<N>, KrawczykError> {
-    if !y.iter().all(|v| v.is_finite()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    let fy = sys.enclose_at(y);
-    let cf = pmat_ivec(c, &fy);
-    if cf.iter().all(|v| v.is_bounded()) {
-        Ok(cf)
-    } else {
-        Err(KrawczykError::NonFinite)
-    }
+    newton_term_in(sys, y, c)
 }
 
 /// `K(X) = y − C f(y) + (I − C F'(X))(X − y)` given the enclosure `cf ⊇ C f(y)` from
@@ -70,22 +56,7 @@ pub fn krawczyk_with<S: IntervalSystem<N>, const N: usize>(
     c: &[[f64; N]; N],
     cf: &IVector<N>,
 ) -> Result<IVector<N>, KrawczykError> {
-    if !x.iter().all(|v| v.is_bounded()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    if !(0..N).all(|i| x[i].contains(y[i])) {
-        return Err(KrawczykError::PointOutsideBox);
-    }
-    let m = identity_minus_pmat_imat(c, &sys.jacobian(x));
-    let mut d = [Interval::ZERO; N];
-    for i in 0..N {
-        d[i] = x[i] - y[i];
-    }
-    let mut k = imat_ivec(&m, &d);
-    for i in 0..N {
-        k[i] = (Interval::point(y[i]) - cf[i]) + k[i];
-    }
-    Ok(k)
+    krawczyk_with_in(sys, x, y, c, cf)
 }
 
 /// The Krawczyk operator `K(X)` for a point `y ∈ X` and preconditioner `C`.
@@ -125,18 +96,13 @@ pub fn krawczyk_mid<S: IntervalSystem<N>, const N: usize>(
     sys: &S,
     x: &IVector<N>,
 ) -> Result<IVector<N>, KrawczykError> {
-    if !x.iter().all(|v| v.is_bounded()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    let y = ivec_mid(x);
-    let c = inverse(&sys.jacobian_point(&y)).ok_or(KrawczykError::Singular)?;
-    krawczyk(sys, x, &y, &c)
+    krawczyk_mid_in(sys, x)
 }
 
 /// The uniqueness test `K ⊆ interior(X)`, with `K` non-empty and bounded.
 #[inline]
 pub fn contracts<const N: usize>(k: &IVector<N>, x: &IVector<N>) -> bool {
-    (0..N).all(|i| k[i].is_bounded() && x[i].is_bounded() && k[i].interior_subset(x[i]))
+    contracts_in::<f64, N>(k, x)
 }
 
 /// Enclosure of `C f(y)` for a complex system, from [`ComplexIntervalSystem::enclose_at`].
@@ -148,16 +114,7 @@ pub fn newton_term_complex<S: ComplexIntervalSystem<N>, const N: usize>(
     y: &[Complex64; N],
     c: &[[Complex64; N]; N],
 ) -> Result<CIVector<N>, KrawczykError> {
-    if !y.iter().all(|v| v.re.is_finite() && v.im.is_finite()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    let fy = sys.enclose_at(y);
-    let cf = cpmat_civec(c, &fy);
-    if cf.iter().all(|v| v.is_bounded()) {
-        Ok(cf)
-    } else {
-        Err(KrawczykError::NonFinite)
-    }
+    newton_term_in(sys, y, c)
 }
 
 /// Complex `K(Z)` given `cf ⊇ C f(y)` from [`newton_term_complex`].
@@ -175,32 +132,7 @@ pub fn krawczyk_complex_with<S: ComplexIntervalSystem<N>, const N: usize>(
     c: &[[Complex64; N]; N],
     cf: &CIVector<N>,
 ) -> Result<CIVector<N>, KrawczykError> {
-    if !z.iter().all(|v| v.is_bounded()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    if !(0..N).all(|i| z[i].contains(y[i])) {
-        return Err(KrawczykError::PointOutsideBox);
-    }
-    if let Some(k) = sys
-        .jacobian_mid_rad(z)
-        .and_then(|a| krawczyk_image_complex_mr(c, &a, z, y, cf))
-    {
-        return Ok(k);
-    }
-    let a = sys.jacobian(z);
-    if let Some(k) = krawczyk_image_complex(c, &a, z, y, cf) {
-        return Ok(k);
-    }
-    let m = identity_minus_cpmat_cimat(c, &a);
-    let mut d = [ComplexInterval::ZERO; N];
-    for i in 0..N {
-        d[i] = z[i] - y[i];
-    }
-    let mut k = cimat_civec(&m, &d);
-    for i in 0..N {
-        k[i] = (ComplexInterval::point(y[i]) - cf[i]) + k[i];
-    }
-    Ok(k)
+    krawczyk_with_in(sys, z, y, c, cf)
 }
 
 /// The complex Krawczyk operator `K(Z) = y − C f(y) + (I − C F'(Z))(Z − y)` on rectangles.
@@ -225,16 +157,83 @@ pub fn krawczyk_complex_mid<S: ComplexIntervalSystem<N>, const N: usize>(
     sys: &S,
     z: &CIVector<N>,
 ) -> Result<CIVector<N>, KrawczykError> {
-    if !z.iter().all(|v| v.is_bounded()) {
-        return Err(KrawczykError::NonFinite);
-    }
-    let y = civec_mid(z);
-    let c = inverse_complex(&sys.jacobian_point(&y)).ok_or(KrawczykError::Singular)?;
-    krawczyk_complex(sys, z, &y, &c)
+    krawczyk_mid_in(sys, z)
 }
 
 /// The uniqueness test `K ⊆ interior(Z)` for rectangles (both parts, every component).
 #[inline]
 pub fn contracts_complex<const N: usize>(k: &CIVector<N>, z: &CIVector<N>) -> bool {
-    (0..N).all(|i| k[i].is_bounded() && z[i].is_bounded() && k[i].interior_subset(z[i]))
+    contracts_in::<Complex64, N>(k, z)
+}
+
+/// [`newton_term`] / [`newton_term_complex`] over either field: `C · enclose_at(y)`.
+#[inline]
+pub(crate) fn newton_term_in<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    y: &[K; N],
+    c: &[[K; N]; N],
+) -> Result<[K::Iv; N], KrawczykError> {
+    if !y.iter().all(|v| v.is_finite()) {
+        return Err(KrawczykError::NonFinite);
+    }
+    let fy = sys.enclose_value(y);
+    let cf = K::pmat_ivec(c, &fy);
+    if cf.iter().all(|v| v.is_bounded()) {
+        Ok(cf)
+    } else {
+        Err(KrawczykError::NonFinite)
+    }
+}
+
+/// [`krawczyk_with`] / [`krawczyk_complex_with`] over either field: the fused mid-rad image
+/// where the field or the system has one, else `(y − cf) + (I − C A)(X − y)` interval by
+/// interval.
+#[inline]
+pub(crate) fn krawczyk_with_in<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    x: &[K::Iv; N],
+    y: &[K; N],
+    c: &[[K; N]; N],
+    cf: &[K::Iv; N],
+) -> Result<[K::Iv; N], KrawczykError> {
+    if !x.iter().all(|v| v.is_bounded()) {
+        return Err(KrawczykError::NonFinite);
+    }
+    if !(0..N).all(|i| x[i].contains(y[i])) {
+        return Err(KrawczykError::PointOutsideBox);
+    }
+    if let Some(k) = sys.fused_image(c, x, y, cf) {
+        return Ok(k);
+    }
+    let a = sys.jacobian_on(x);
+    if let Some(k) = K::fused_image(c, &a, x, y, cf) {
+        return Ok(k);
+    }
+    let m = K::identity_minus_pmat_imat(c, &a);
+    let d: [K::Iv; N] = core::array::from_fn(|i| x[i] - y[i]);
+    let mut k = K::imat_ivec(&m, &d);
+    for i in 0..N {
+        k[i] = (K::Iv::point(y[i]) - cf[i]) + k[i];
+    }
+    Ok(k)
+}
+
+/// [`krawczyk_mid`] / [`krawczyk_complex_mid`] over either field.
+fn krawczyk_mid_in<K: Scalar, S: SquareSystem<K, N>, const N: usize>(
+    sys: &S,
+    x: &[K::Iv; N],
+) -> Result<[K::Iv; N], KrawczykError> {
+    if !x.iter().all(|v| v.is_bounded()) {
+        return Err(KrawczykError::NonFinite);
+    }
+    let y: [K; N] = core::array::from_fn(|i| x[i].mid());
+    let c = gauss_jordan(&sys.jacobian_at(&y)).ok_or(KrawczykError::Singular)?;
+    let cf = newton_term_in(sys, &y, &c)?;
+    krawczyk_with_in(sys, x, &y, &c, &cf)
+}
+
+/// [`contracts`] / [`contracts_complex`] over either field.
+#[inline]
+pub(crate) fn contracts_in<K: Scalar, const N: usize>(k: &[K::Iv; N], x: &[K::Iv; N]) -> bool {
+    (0..N).all(|i| k[i].is_bounded() && x[i].is_bounded() && k[i].interior_subset(x[i]))
 }

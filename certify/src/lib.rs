@@ -44,6 +44,7 @@ pub mod interval;
 pub mod krawczyk;
 pub mod linalg;
 pub mod poly;
+mod scalar;
 pub mod system;
 
 pub use certificate::{

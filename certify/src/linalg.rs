@@ -14,6 +14,7 @@ use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
 use crate::interval::Interval;
+use crate::scalar::{Parts, Scalar};
 
 /// Interval vector of length `N`.
 pub type IVector<const N: usize> = [Interval; N];
@@ -42,21 +43,54 @@ const U: f64 = f64::EPSILON / 2.0;
 /// of its own evaluation. The result is `[μ̃ − R ↓, μ̃ + R ↑]`. Non-finite intermediate values
 /// (unbounded or empty inputs, overflow) fall back to plain interval arithmetic.
 #[inline(always)]
-fn mr_dot(a: f64, n: usize, term: impl Fn(usize) -> (f64, Interval)) -> Interval {
-    let fast = mr_core(a, n, |j| {
-        let (c, x) = term(j);
-        let (m, r) = x.mid_rad_parts();
-        (c, m, r)
-    });
-    if let Some(v) = fast {
+fn mr_dot<T: DotTerm>(a: f64, n: usize, term: impl Fn(usize) -> T) -> Interval {
+    if let Some(v) = T::mr_sum(a, n, &term) {
         v
     } else {
         let mut s = Interval::point(a);
         for j in 0..n {
-            let (c, x) = term(j);
-            s = s + x.scale(c);
+            s = s + term(j).product();
         }
         s
+    }
+}
+
+/// A term of a real dot product that [`mr_dot`] accepts: `(c, x)` (point times interval, kernel
+/// [`mr_core`]) or `(x, y)` (interval times interval, kernel [`mr_core_ii`]).
+pub(crate) trait DotTerm: Copy {
+    /// The mid-rad enclosure of `a + Σ_{j<n} term(j)`, `None` if a value is not finite.
+    fn mr_sum(a: f64, n: usize, term: impl Fn(usize) -> Self) -> Option<Interval>;
+    /// The outward-rounded interval product (the fallback).
+    fn product(self) -> Interval;
+}
+
+impl DotTerm for (f64, Interval) {
+    #[inline(always)]
+    fn mr_sum(a: f64, n: usize, term: impl Fn(usize) -> Self) -> Option<Interval> {
+        mr_core(a, n, |j| {
+            let (c, x) = term(j);
+            let (m, r) = x.mid_rad_parts();
+            (c, m, r)
+        })
+    }
+    #[inline(always)]
+    fn product(self) -> Interval {
+        self.1.scale(self.0)
+    }
+}
+
+impl DotTerm for (Interval, Interval) {
+    #[inline(always)]
+    fn mr_sum(a: f64, n: usize, term: impl Fn(usize) -> Self) -> Option<Interval> {
+        mr_core_ii(a, n, |j| {
+            let (x, y) = term(j);
+            (MidRad::of(x), MidRad::of(y))
+        })
+        .map(MidRad::to_interval)
+    }
+    #[inline(always)]
+    fn product(self) -> Interval {
+        self.0 * self.1
     }
 }
 
@@ -154,26 +188,6 @@ pub(crate) fn cmr_parts(z: ComplexInterval) -> (f64, f64, f64, f64) {
     let (a, b) = z.re.mid_rad_parts();
     let (c, d) = z.im.mid_rad_parts();
     (a, b, c, d)
-}
-
-/// Rigorous enclosure of `a + Σ_{j<n} xⱼ·yⱼ` for intervals `xⱼ`, `yⱼ`, by mid-rad accumulation
-/// (see [`mr_core_ii`]); falls back to plain interval arithmetic on non-finite data.
-#[inline(always)]
-fn mr_dot_ii(a: f64, n: usize, term: impl Fn(usize) -> (Interval, Interval)) -> Interval {
-    let fast = mr_core_ii(a, n, |j| {
-        let (x, y) = term(j);
-        (MidRad::of(x), MidRad::of(y))
-    });
-    if let Some(v) = fast {
-        v.to_interval()
-    } else {
-        let mut s = Interval::point(a);
-        for j in 0..n {
-            let (x, y) = term(j);
-            s = s + x * y;
-        }
-        s
-    }
 }
 
 /// The arithmetic of [`mr_dot_pairs`], starting from an exact float `a` instead of 0: the
@@ -298,33 +312,6 @@ pub fn mr_dot_pairs<const K: usize>(terms: [(MidRad, MidRad); K]) -> Option<MidR
     mr_core_ii(0.0, K, |j| terms[j])
 }
 
-/// Rigorous enclosure of `a + Σ_{j<n} zⱼ·wⱼ` for rectangles (rectangular products, mid-rad
-/// accumulation; crate-internal).
-#[inline(always)]
-pub(crate) fn cdot_ii_with(
-    a: Complex64,
-    n: usize,
-    term: impl Fn(usize) -> (ComplexInterval, ComplexInterval),
-) -> ComplexInterval {
-    let re = mr_dot_ii(a.re, 2 * n, |j| {
-        let (z, w) = term(j / 2);
-        if j % 2 == 0 {
-            (z.re, w.re)
-        } else {
-            (-z.im, w.im)
-        }
-    });
-    let im = mr_dot_ii(a.im, 2 * n, |j| {
-        let (z, w) = term(j / 2);
-        if j % 2 == 0 {
-            (z.re, w.im)
-        } else {
-            (z.im, w.re)
-        }
-    });
-    ComplexInterval::new(re, im)
-}
-
 /// Rigorous enclosure of `a + Σⱼ cⱼ xⱼ` for points `cⱼ` and intervals `xⱼ` (mid-rad dot product,
 /// see the module docs).
 ///
@@ -345,27 +332,32 @@ pub fn cdot<const N: usize>(a: Complex64, c: &[Complex64; N], z: &CIVector<N>) -
     cdot_with(a, N, |j| (c[j], z[j]))
 }
 
-/// Closure form of [`cdot`] over `n` terms (crate-internal, for strided data).
+/// Closure form of [`cdot`] over `n` terms (crate-internal, for strided data): `a + Σ cⱼ·zⱼ`
+/// for complex points `cⱼ` or rectangles `cⱼ` (rectangular products) and rectangles `zⱼ`, each
+/// part one real mid-rad dot product of length `2n` ([`mr_dot`]).
 #[inline(always)]
-pub(crate) fn cdot_with(
+pub(crate) fn cdot_with<C: Parts>(
     a: Complex64,
     n: usize,
-    term: impl Fn(usize) -> (Complex64, ComplexInterval),
-) -> ComplexInterval {
+    term: impl Fn(usize) -> (C, ComplexInterval),
+) -> ComplexInterval
+where
+    (C::Part, Interval): DotTerm,
+{
     let re = mr_dot(a.re, 2 * n, |j| {
         let (c, z) = term(j / 2);
         if j % 2 == 0 {
-            (c.re, z.re)
+            (c.re(), z.re)
         } else {
-            (-c.im, z.im)
+            (-c.im(), z.im)
         }
     });
     let im = mr_dot(a.im, 2 * n, |j| {
         let (c, z) = term(j / 2);
         if j % 2 == 0 {
-            (c.re, z.im)
+            (c.re(), z.im)
         } else {
-            (c.im, z.re)
+            (c.im(), z.re)
         }
     });
     ComplexInterval::new(re, im)
@@ -423,7 +415,7 @@ pub fn identity_minus_pmat_imat<const N: usize>(c: &[[f64; N]; N], a: &IMatrix<N
 pub fn imat_ivec<const N: usize>(a: &IMatrix<N>, v: &IVector<N>) -> IVector<N> {
     let mut out = [Interval::ZERO; N];
     for i in 0..N {
-        out[i] = mr_dot_ii(0.0, N, |j| (a[i][j], v[j]));
+        out[i] = mr_dot(0.0, N, |j| (a[i][j], v[j]));
     }
     out
 }
@@ -570,7 +562,7 @@ pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
 pub fn cimat_civec<const N: usize>(a: &CIMatrix<N>, v: &CIVector<N>) -> CIVector<N> {
     let mut out = [ComplexInterval::ZERO; N];
     for i in 0..N {
-        out[i] = cdot_ii_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j]));
+        out[i] = cdot_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j]));
     }
     out
 }
@@ -602,68 +594,28 @@ pub fn cmat_vec<const N: usize>(c: &[[Complex64; N]; N], v: &[Complex64; N]) -> 
 /// assert!(inverse(&[[1.0, 2.0], [2.0, 4.0]]).is_none());
 /// ```
 pub fn inverse<const N: usize>(a: &[[f64; N]; N]) -> Option<[[f64; N]; N]> {
-    let mut m = *a;
-    let mut inv = [[0.0; N]; N];
-    let mut scale = 0.0f64;
-    for i in 0..N {
-        inv[i][i] = 1.0;
-        for j in 0..N {
-            if !m[i][j].is_finite() {
-                return None;
-            }
-            scale = scale.max(m[i][j].abs());
-        }
-    }
-    if scale == 0.0 {
-        return None;
-    }
-    let tol = scale * (N as f64) * f64::EPSILON;
-    for col in 0..N {
-        let mut piv = col;
-        for r in col + 1..N {
-            if m[r][col].abs() > m[piv][col].abs() {
-                piv = r;
-            }
-        }
-        if m[piv][col].abs() <= tol {
-            return None;
-        }
-        m.swap(col, piv);
-        inv.swap(col, piv);
-        let p = 1.0 / m[col][col];
-        for j in 0..N {
-            m[col][j] *= p;
-            inv[col][j] *= p;
-        }
-        for r in 0..N {
-            if r != col {
-                let f = m[r][col];
-                if f != 0.0 {
-                    for j in 0..N {
-                        m[r][j] -= f * m[col][j];
-                        inv[r][j] -= f * inv[col][j];
-                    }
-                }
-            }
-        }
-    }
-    inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
+    gauss_jordan(a)
 }
 
 /// Inverse of a complex point matrix (Gauss–Jordan, partial pivoting on `|Re aᵢⱼ| + |Im aᵢⱼ|`); same failure
 /// rules as [`inverse`].
 pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Complex64; N]; N]> {
-    let zero = Complex64::new(0.0, 0.0);
+    gauss_jordan(a)
+}
+
+/// Gauss–Jordan elimination with partial pivoting on [`Scalar::l1`] over ℝ or ℂ
+/// ([`inverse`], [`inverse_complex`]).
+pub(crate) fn gauss_jordan<K: Scalar, const N: usize>(a: &[[K; N]; N]) -> Option<[[K; N]; N]> {
     let mut m = *a;
-    let mut inv = [[zero; N]; N];
+    let mut inv = [[K::ZERO; N]; N];
     let mut scale = 0.0f64;
     for i in 0..N {
-        inv[i][i] = Complex64::new(1.0, 0.0);
+        inv[i][i] = K::ONE;
         for j in 0..N {
-            if !(m[i][j].re.is_finite() && m[i][j].im.is_finite()) {
+            if !m[i][j].is_finite() {
                 return None;
             }
-            scale = scale.max(m[i][j].re.abs() + m[i][j].im.abs());
+            scale = scale.max(m[i][j].l1());
         }
     }
     if scale == 0.0 || !scale.is_finite() {
@@ -673,16 +625,16 @@ pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Comp
     for col in 0..N {
         let mut piv = col;
         for r in col + 1..N {
-            if m[r][col].l1_norm() > m[piv][col].l1_norm() {
+            if m[r][col].l1() > m[piv][col].l1() {
                 piv = r;
             }
         }
-        if m[piv][col].l1_norm() <= tol {
+        if m[piv][col].l1() <= tol {
             return None;
         }
         m.swap(col, piv);
         inv.swap(col, piv);
-        let p = m[col][col].inv();
+        let p = m[col][col].recip();
         for j in 0..N {
             m[col][j] *= p;
             inv[col][j] *= p;
@@ -690,7 +642,7 @@ pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Comp
         for r in 0..N {
             if r != col {
                 let f = m[r][col];
-                if f != zero {
+                if f != K::ZERO {
                     for j in 0..N {
                         let (mc, ic) = (m[col][j], inv[col][j]);
                         m[r][j] -= f * mc;
@@ -700,10 +652,7 @@ pub fn inverse_complex<const N: usize>(a: &[[Complex64; N]; N]) -> Option<[[Comp
             }
         }
     }
-    inv.iter()
-        .flatten()
-        .all(|v| v.re.is_finite() && v.im.is_finite())
-        .then_some(inv)
+    inv.iter().flatten().all(|v| v.is_finite()).then_some(inv)
 }
 
 #[cfg(test)]

@@ -15,7 +15,7 @@
 use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
-use crate::linalg::{CIMatrix, CIVector, CMrAcc, cdot, cdot_ii_with, cmr_parts};
+use crate::linalg::{CIMatrix, CIVector, CMrAcc, cdot, cdot_with, cmr_parts};
 use crate::system::ComplexIntervalSystem;
 
 /// A square system of `N` quadratic polynomials in `N` complex unknowns (Bézout number `2ᴺ`).
@@ -130,7 +130,7 @@ impl<const N: usize> ComplexIntervalSystem<N> for ComplexQuadraticSystem<N> {
         for j in 0..N {
             zp[j] = cmr_parts(z[j]);
             for k in j..N {
-                zz[j][k] = cmr_parts(cdot_ii_with(Complex64::new(0.0, 0.0), 1, |_| (z[j], z[k])));
+                zz[j][k] = cmr_parts(cdot_with(Complex64::new(0.0, 0.0), 1, |_| (z[j], z[k])));
             }
         }
         let mut out = [ComplexInterval::ZERO; N];

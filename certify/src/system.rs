@@ -13,7 +13,11 @@
 use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
-use crate::linalg::{CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, civec_point, ivec_point};
+use crate::linalg::{
+    CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, civec_point, ivec_point,
+    krawczyk_image_complex_mr,
+};
+use crate::scalar::Scalar;
 
 /// A square real system `f : ℝᴺ → ℝᴺ` with interval extensions of `f` and of its Jacobian.
 ///
@@ -220,4 +224,86 @@ pub fn complex_to_real<const N: usize, const M: usize>(z: &[Complex64; N]) -> [f
 pub fn real_box_to_complex<const N: usize, const M: usize>(x: &IVector<M>) -> CIVector<N> {
     const { assert!(M == 2 * N, "real_box_to_complex needs M = 2N") };
     to_complex_iv::<N, M>(x)
+}
+
+/// [`IntervalSystem`] and [`ComplexIntervalSystem`] as one crate-internal trait over the field
+/// `K` (ℝ or ℂ), so that the Krawczyk code and the certificates are written once. Each method
+/// forwards to the system's method of the same role.
+pub(crate) trait SquareSystem<K: Scalar, const N: usize> {
+    /// Interval extension of the Jacobian on a box.
+    fn jacobian_on(&self, x: &[K::Iv; N]) -> [[K::Iv; N]; N];
+    /// Rigorous enclosure of `f(y)` at a point.
+    fn enclose_value(&self, y: &[K; N]) -> [K::Iv; N];
+    /// Floating-point `f(y)`.
+    fn value_point(&self, y: &[K; N]) -> [K; N];
+    /// Floating-point Jacobian at `y`.
+    fn jacobian_at(&self, y: &[K; N]) -> [[K; N]; N];
+    /// A fused Krawczyk image from a system-supplied mid-rad Jacobian, where there is one;
+    /// `None` means "evaluate the interval Jacobian".
+    fn fused_image(
+        &self,
+        c: &[[K; N]; N],
+        z: &[K::Iv; N],
+        y: &[K; N],
+        cf: &[K::Iv; N],
+    ) -> Option<[K::Iv; N]>;
+}
+
+impl<S: IntervalSystem<N>, const N: usize> SquareSystem<f64, N> for S {
+    #[inline(always)]
+    fn jacobian_on(&self, x: &IVector<N>) -> IMatrix<N> {
+        self.jacobian(x)
+    }
+    #[inline(always)]
+    fn enclose_value(&self, y: &[f64; N]) -> IVector<N> {
+        self.enclose_at(y)
+    }
+    #[inline(always)]
+    fn value_point(&self, y: &[f64; N]) -> [f64; N] {
+        self.eval_point(y)
+    }
+    #[inline(always)]
+    fn jacobian_at(&self, y: &[f64; N]) -> [[f64; N]; N] {
+        self.jacobian_point(y)
+    }
+    #[inline(always)]
+    fn fused_image(
+        &self,
+        _: &[[f64; N]; N],
+        _: &IVector<N>,
+        _: &[f64; N],
+        _: &IVector<N>,
+    ) -> Option<IVector<N>> {
+        None
+    }
+}
+
+impl<S: ComplexIntervalSystem<N>, const N: usize> SquareSystem<Complex64, N> for S {
+    #[inline(always)]
+    fn jacobian_on(&self, z: &CIVector<N>) -> CIMatrix<N> {
+        self.jacobian(z)
+    }
+    #[inline(always)]
+    fn enclose_value(&self, y: &[Complex64; N]) -> CIVector<N> {
+        self.enclose_at(y)
+    }
+    #[inline(always)]
+    fn value_point(&self, y: &[Complex64; N]) -> [Complex64; N] {
+        self.eval_point(y)
+    }
+    #[inline(always)]
+    fn jacobian_at(&self, y: &[Complex64; N]) -> [[Complex64; N]; N] {
+        self.jacobian_point(y)
+    }
+    #[inline(always)]
+    fn fused_image(
+        &self,
+        c: &[[Complex64; N]; N],
+        z: &CIVector<N>,
+        y: &[Complex64; N],
+        cf: &CIVector<N>,
+    ) -> Option<CIVector<N>> {
+        self.jacobian_mid_rad(z)
+            .and_then(|a| krawczyk_image_complex_mr(c, &a, z, y, cf))
+    }
 }
