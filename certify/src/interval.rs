@@ -78,6 +78,26 @@ fn underflowed(p: f64, x: f64, y: f64) -> bool {
     p == 0.0 && x != 0.0 && y != 0.0
 }
 
+/// `[min ↓, max ↑]` of the four corner values `[a, b, c, d]` of a product or quotient (rounding
+/// is monotone, so the rounded minimum is the rounded exact minimum). A computed zero extreme is
+/// kept exact unless `underflow()` says a corner value underflowed to 0.
+#[inline(always)]
+fn round_out_corners([a, b, c, d]: [f64; 4], underflow: impl FnOnce() -> bool) -> Interval {
+    let lo = a.min(b).min(c.min(d));
+    let hi = a.max(b).max(c.max(d));
+    if lo != 0.0 && hi != 0.0 {
+        return Interval {
+            lo: down(lo),
+            hi: up(hi),
+        };
+    }
+    let uf = underflow();
+    Interval {
+        lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
+        hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
+    }
+}
+
 /// Product of two endpoints in the interval sense: `0 · ∞ = 0` (the infinite endpoint is a
 /// limit, not a member, of the interval).
 #[inline(always)]
@@ -561,24 +581,14 @@ impl Mul for Interval {
         let b = emul(self.lo, rhs.hi);
         let c = emul(self.hi, rhs.lo);
         let d = emul(self.hi, rhs.hi);
-        let lo = a.min(b).min(c.min(d));
-        let hi = a.max(b).max(c.max(d));
-        if lo != 0.0 && hi != 0.0 {
-            return Interval {
-                lo: down(lo),
-                hi: up(hi),
-            };
-        }
         // A computed zero extreme is exact (kept, no subnormal widening) unless some product of
         // nonzero endpoints underflowed to 0.
-        let uf = underflowed(a, self.lo, rhs.lo)
-            || underflowed(b, self.lo, rhs.hi)
-            || underflowed(c, self.hi, rhs.lo)
-            || underflowed(d, self.hi, rhs.hi);
-        Interval {
-            lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
-            hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
-        }
+        round_out_corners([a, b, c, d], || {
+            underflowed(a, self.lo, rhs.lo)
+                || underflowed(b, self.lo, rhs.hi)
+                || underflowed(c, self.hi, rhs.lo)
+                || underflowed(d, self.hi, rhs.hi)
+        })
     }
 }
 
@@ -606,24 +616,14 @@ impl Div for Interval {
         let b = q(self.lo, rhs.hi);
         let c = q(self.hi, rhs.lo);
         let d = q(self.hi, rhs.hi);
-        let lo = a.min(b).min(c.min(d));
-        let hi = a.max(b).max(c.max(d));
-        if lo != 0.0 && hi != 0.0 {
-            return Interval {
-                lo: down(lo),
-                hi: up(hi),
-            };
-        }
         // x/y = 0 is exact for x = 0 or y = ±∞ (a limit); otherwise a computed 0 underflowed.
         let fin = |y: f64| if y.is_finite() { y } else { 0.0 };
-        let uf = underflowed(a, self.lo, fin(rhs.lo))
-            || underflowed(b, self.lo, fin(rhs.hi))
-            || underflowed(c, self.hi, fin(rhs.lo))
-            || underflowed(d, self.hi, fin(rhs.hi));
-        Interval {
-            lo: if lo == 0.0 && !uf { 0.0 } else { down(lo) },
-            hi: if hi == 0.0 && !uf { 0.0 } else { up(hi) },
-        }
+        round_out_corners([a, b, c, d], || {
+            underflowed(a, self.lo, fin(rhs.lo))
+                || underflowed(b, self.lo, fin(rhs.hi))
+                || underflowed(c, self.hi, fin(rhs.lo))
+                || underflowed(d, self.hi, fin(rhs.hi))
+        })
     }
 }
 

@@ -81,85 +81,55 @@ pub(crate) trait Enclosure<P>:
     fn fold_mag(m: f64, x: Self) -> f64;
 }
 
-impl Enclosure<f64> for Interval {
-    const EMPTY: Self = Interval::EMPTY;
-    #[inline(always)]
-    fn point(p: f64) -> Self {
-        Interval::point(p)
-    }
-    #[inline(always)]
-    fn is_empty(self) -> bool {
-        Interval::is_empty(self)
-    }
-    #[inline(always)]
-    fn is_bounded(self) -> bool {
-        Interval::is_bounded(self)
-    }
-    #[inline(always)]
-    fn contains(self, p: f64) -> bool {
-        Interval::contains(self, p)
-    }
-    #[inline(always)]
-    fn interior_subset(self, other: Self) -> bool {
-        Interval::interior_subset(self, other)
-    }
-    #[inline(always)]
-    fn is_disjoint(self, other: Self) -> bool {
-        Interval::is_disjoint(self, other)
-    }
-    #[inline(always)]
-    fn intersect(self, other: Self) -> Self {
-        Interval::intersect(self, other)
-    }
-    #[inline(always)]
-    fn mid(self) -> f64 {
-        Interval::mid(self)
-    }
-    #[inline(always)]
-    fn fold_mag(m: f64, x: Self) -> f64 {
-        m.max(x.mag())
-    }
+/// `Enclosure<$p> for $t` by the inherent methods of `$t`, with `fold_mag` given.
+macro_rules! enclosure_by_inherent_methods {
+    ($t:ident, $p:ty, $fold_mag:expr) => {
+        impl Enclosure<$p> for $t {
+            const EMPTY: Self = $t::EMPTY;
+            #[inline(always)]
+            fn point(p: $p) -> Self {
+                $t::point(p)
+            }
+            #[inline(always)]
+            fn is_empty(self) -> bool {
+                $t::is_empty(self)
+            }
+            #[inline(always)]
+            fn is_bounded(self) -> bool {
+                $t::is_bounded(self)
+            }
+            #[inline(always)]
+            fn contains(self, p: $p) -> bool {
+                $t::contains(self, p)
+            }
+            #[inline(always)]
+            fn interior_subset(self, other: Self) -> bool {
+                $t::interior_subset(self, other)
+            }
+            #[inline(always)]
+            fn is_disjoint(self, other: Self) -> bool {
+                $t::is_disjoint(self, other)
+            }
+            #[inline(always)]
+            fn intersect(self, other: Self) -> Self {
+                $t::intersect(self, other)
+            }
+            #[inline(always)]
+            fn mid(self) -> $p {
+                $t::mid(self)
+            }
+            #[inline(always)]
+            fn fold_mag(m: f64, x: Self) -> f64 {
+                $fold_mag(m, x)
+            }
+        }
+    };
 }
 
-impl Enclosure<Complex64> for ComplexInterval {
-    const EMPTY: Self = ComplexInterval::EMPTY;
-    #[inline(always)]
-    fn point(p: Complex64) -> Self {
-        ComplexInterval::point(p)
-    }
-    #[inline(always)]
-    fn is_empty(self) -> bool {
-        ComplexInterval::is_empty(self)
-    }
-    #[inline(always)]
-    fn is_bounded(self) -> bool {
-        ComplexInterval::is_bounded(self)
-    }
-    #[inline(always)]
-    fn contains(self, p: Complex64) -> bool {
-        ComplexInterval::contains(self, p)
-    }
-    #[inline(always)]
-    fn interior_subset(self, other: Self) -> bool {
-        ComplexInterval::interior_subset(self, other)
-    }
-    #[inline(always)]
-    fn is_disjoint(self, other: Self) -> bool {
-        ComplexInterval::is_disjoint(self, other)
-    }
-    #[inline(always)]
-    fn intersect(self, other: Self) -> Self {
-        ComplexInterval::intersect(self, other)
-    }
-    #[inline(always)]
-    fn mid(self) -> Complex64 {
-        ComplexInterval::mid(self)
-    }
-    #[inline(always)]
-    fn fold_mag(m: f64, x: Self) -> f64 {
-        m.max(x.re.mag()).max(x.im.mag())
-    }
-}
+enclosure_by_inherent_methods!(Interval, f64, |m: f64, x: Interval| m.max(x.mag()));
+enclosure_by_inherent_methods!(ComplexInterval, Complex64, |m: f64, x: ComplexInterval| m
+    .max(x.re.mag())
+    .max(x.im.mag()));
 
 /// ℝ or ℂ: the point arithmetic, its enclosure type [`Scalar::Iv`] and the interval
 /// matrix–vector kernels of [`crate::linalg`] for that field.
@@ -198,14 +168,18 @@ pub(crate) trait Scalar:
     /// `A v` ([`imat_ivec`] / [`cimat_civec`]).
     fn imat_ivec<const N: usize>(a: &[[Self::Iv; N]; N], v: &[Self::Iv; N]) -> [Self::Iv; N];
     /// The fused mid-rad Krawczyk image from the interval Jacobian `a`, where the field has one
-    /// (ℂ); `None` means "use the plain evaluation".
+    /// (ℂ); `None` (the default) means "use the plain evaluation".
+    #[inline(always)]
     fn fused_image<const N: usize>(
         c: &[[Self; N]; N],
         a: &[[Self::Iv; N]; N],
         z: &[Self::Iv; N],
         y: &[Self; N],
         cf: &[Self::Iv; N],
-    ) -> Option<[Self::Iv; N]>;
+    ) -> Option<[Self::Iv; N]> {
+        let _ = (c, a, z, y, cf);
+        None
+    }
 }
 
 /// Upper bound of `|x − y|` over `x ∈ k` (NaN-safe: NaN becomes +∞).
@@ -262,16 +236,6 @@ impl Scalar for f64 {
     #[inline(always)]
     fn imat_ivec<const N: usize>(a: &IMatrix<N>, v: &IVector<N>) -> IVector<N> {
         imat_ivec(a, v)
-    }
-    #[inline(always)]
-    fn fused_image<const N: usize>(
-        _: &[[f64; N]; N],
-        _: &IMatrix<N>,
-        _: &IVector<N>,
-        _: &[f64; N],
-        _: &IVector<N>,
-    ) -> Option<IVector<N>> {
-        None
     }
 }
 

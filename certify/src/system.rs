@@ -14,10 +14,15 @@ use num_complex::Complex64;
 
 use crate::complex::ComplexInterval;
 use crate::linalg::{
-    CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, civec_point, ivec_point,
-    krawczyk_image_complex_mr,
+    CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, civec_mid, civec_point, ivec_mid,
+    ivec_point, krawczyk_image_complex_mr,
 };
-use crate::scalar::Scalar;
+use crate::scalar::{Enclosure, Parts, Scalar};
+
+/// Component-wise midpoint of an interval or rectangle matrix.
+fn mat_mid<K: Scalar, const N: usize>(a: &[[K::Iv; N]; N]) -> [[K; N]; N] {
+    core::array::from_fn(|r| core::array::from_fn(|c| a[r][c].mid()))
+}
 
 /// A square real system `f : ℝᴺ → ℝᴺ` with interval extensions of `f` and of its Jacobian.
 ///
@@ -45,14 +50,12 @@ pub trait IntervalSystem<const N: usize> {
 
     /// Floating-point `f(x)` (not rigorous). Default: midpoint of `eval([x, x])`.
     fn eval_point(&self, x: &[f64; N]) -> [f64; N] {
-        let v = self.eval(&ivec_point(x));
-        core::array::from_fn(|i| v[i].mid())
+        ivec_mid(&self.eval(&ivec_point(x)))
     }
 
     /// Floating-point Jacobian (not rigorous). Default: midpoints of `jacobian([x, x])`.
     fn jacobian_point(&self, x: &[f64; N]) -> [[f64; N]; N] {
-        let j = self.jacobian(&ivec_point(x));
-        core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
+        mat_mid(&self.jacobian(&ivec_point(x)))
     }
 
     /// Rigorous enclosure of `f(x)` at a point: must contain the exact value (it enters the
@@ -77,14 +80,12 @@ pub trait ComplexIntervalSystem<const N: usize> {
 
     /// Floating-point `f(z)` (not rigorous). Default: midpoint of `eval({z})`.
     fn eval_point(&self, z: &[Complex64; N]) -> [Complex64; N] {
-        let v = self.eval(&civec_point(z));
-        core::array::from_fn(|i| v[i].mid())
+        civec_mid(&self.eval(&civec_point(z)))
     }
 
     /// Floating-point Jacobian (not rigorous). Default: midpoints of `jacobian({z})`.
     fn jacobian_point(&self, z: &[Complex64; N]) -> [[Complex64; N]; N] {
-        let j = self.jacobian(&civec_point(z));
-        core::array::from_fn(|r| core::array::from_fn(|c| j[r][c].mid()))
+        mat_mid(&self.jacobian(&civec_point(z)))
     }
 
     /// Rigorous enclosure of `f(z)` at a point: must contain the exact value (it enters the
@@ -153,6 +154,37 @@ impl<'a, S: ComplexIntervalSystem<N>, const N: usize> RealForm<'a, S, N> {
     }
 }
 
+/// Real coordinates `(Re z₁, Im z₁, …)` → complex point (M = 2N).
+fn to_complex_point<const N: usize, const M: usize>(x: &[f64; M]) -> [Complex64; N] {
+    core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]))
+}
+
+/// Complex vector (points or rectangles) → real coordinates `(Re z₁, Im z₁, …)` (M = 2N).
+fn interleave<T: Parts, const N: usize, const M: usize>(f: &[T; N]) -> [T::Part; M] {
+    core::array::from_fn(|i| {
+        if i % 2 == 0 {
+            f[i / 2].re()
+        } else {
+            f[i / 2].im()
+        }
+    })
+}
+
+/// Complex Jacobian (points or rectangles) → the real Jacobian of the real form: each entry
+/// `a + ib` becomes the Cauchy–Riemann block `[[a, −b], [b, a]]` (M = 2N).
+fn real_blocks<T: Parts, const N: usize, const M: usize>(j: &[[T; N]; N]) -> [[T::Part; M]; M] {
+    core::array::from_fn(|r| {
+        core::array::from_fn(|c| {
+            let d = j[r / 2][c / 2];
+            match (r % 2, c % 2) {
+                (0, 0) | (1, 1) => d.re(),
+                (0, _) => -d.im(),
+                _ => d.im(),
+            }
+        })
+    })
+}
+
 /// Real coordinates `(Re z₁, Im z₁, …)` → complex vector (M = 2N).
 fn to_complex_iv<const N: usize, const M: usize>(x: &IVector<M>) -> CIVector<N> {
     core::array::from_fn(|k| ComplexInterval::new(x[2 * k], x[2 * k + 1]))
@@ -164,52 +196,34 @@ impl<S: ComplexIntervalSystem<N>, const N: usize, const M: usize> IntervalSystem
     fn eval(&self, x: &IVector<M>) -> IVector<M> {
         const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
         let f = self.sys.eval(&to_complex_iv::<N, M>(x));
-        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
+        interleave(&f)
     }
 
     fn jacobian(&self, x: &IVector<M>) -> IMatrix<M> {
         const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
         let j = self.sys.jacobian(&to_complex_iv::<N, M>(x));
-        core::array::from_fn(|r| {
-            core::array::from_fn(|c| {
-                let d = j[r / 2][c / 2];
-                match (r % 2, c % 2) {
-                    (0, 0) | (1, 1) => d.re,
-                    (0, _) => -d.im,
-                    _ => d.im,
-                }
-            })
-        })
+        real_blocks(&j)
     }
 
     fn enclose_at(&self, x: &[f64; M]) -> IVector<M> {
         const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
-        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let z: [Complex64; N] = to_complex_point(x);
         let f = self.sys.enclose_at(&z);
-        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
+        interleave(&f)
     }
 
     fn eval_point(&self, x: &[f64; M]) -> [f64; M] {
         const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
-        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let z: [Complex64; N] = to_complex_point(x);
         let f = self.sys.eval_point(&z);
-        core::array::from_fn(|i| if i % 2 == 0 { f[i / 2].re } else { f[i / 2].im })
+        interleave(&f)
     }
 
     fn jacobian_point(&self, x: &[f64; M]) -> [[f64; M]; M] {
         const { assert!(M == 2 * N, "RealForm<N> implements IntervalSystem<2N> only") };
-        let z: [Complex64; N] = core::array::from_fn(|k| Complex64::new(x[2 * k], x[2 * k + 1]));
+        let z: [Complex64; N] = to_complex_point(x);
         let j = self.sys.jacobian_point(&z);
-        core::array::from_fn(|r| {
-            core::array::from_fn(|c| {
-                let d = j[r / 2][c / 2];
-                match (r % 2, c % 2) {
-                    (0, 0) | (1, 1) => d.re,
-                    (0, _) => -d.im,
-                    _ => d.im,
-                }
-            })
-        })
+        real_blocks(&j)
     }
 }
 
@@ -217,7 +231,7 @@ impl<S: ComplexIntervalSystem<N>, const N: usize, const M: usize> IntervalSystem
 /// (`M = 2N`, checked at compile time).
 pub fn complex_to_real<const N: usize, const M: usize>(z: &[Complex64; N]) -> [f64; M] {
     const { assert!(M == 2 * N, "complex_to_real needs M = 2N") };
-    core::array::from_fn(|i| if i % 2 == 0 { z[i / 2].re } else { z[i / 2].im })
+    interleave(z)
 }
 
 /// Inverse of [`complex_to_real`] for boxes: real intervals → rectangles.
@@ -239,62 +253,49 @@ pub(crate) trait SquareSystem<K: Scalar, const N: usize> {
     /// Floating-point Jacobian at `y`.
     fn jacobian_at(&self, y: &[K; N]) -> [[K; N]; N];
     /// A fused Krawczyk image from a system-supplied mid-rad Jacobian, where there is one;
-    /// `None` means "evaluate the interval Jacobian".
+    /// `None` (the default) means "evaluate the interval Jacobian".
+    #[inline(always)]
     fn fused_image(
         &self,
         c: &[[K; N]; N],
         z: &[K::Iv; N],
         y: &[K; N],
         cf: &[K::Iv; N],
-    ) -> Option<[K::Iv; N]>;
-}
-
-impl<S: IntervalSystem<N>, const N: usize> SquareSystem<f64, N> for S {
-    #[inline(always)]
-    fn jacobian_on(&self, x: &IVector<N>) -> IMatrix<N> {
-        self.jacobian(x)
-    }
-    #[inline(always)]
-    fn enclose_value(&self, y: &[f64; N]) -> IVector<N> {
-        self.enclose_at(y)
-    }
-    #[inline(always)]
-    fn value_point(&self, y: &[f64; N]) -> [f64; N] {
-        self.eval_point(y)
-    }
-    #[inline(always)]
-    fn jacobian_at(&self, y: &[f64; N]) -> [[f64; N]; N] {
-        self.jacobian_point(y)
-    }
-    #[inline(always)]
-    fn fused_image(
-        &self,
-        _: &[[f64; N]; N],
-        _: &IVector<N>,
-        _: &[f64; N],
-        _: &IVector<N>,
-    ) -> Option<IVector<N>> {
+    ) -> Option<[K::Iv; N]> {
+        let _ = (c, z, y, cf);
         None
     }
 }
 
-impl<S: ComplexIntervalSystem<N>, const N: usize> SquareSystem<Complex64, N> for S {
-    #[inline(always)]
-    fn jacobian_on(&self, z: &CIVector<N>) -> CIMatrix<N> {
-        self.jacobian(z)
-    }
-    #[inline(always)]
-    fn enclose_value(&self, y: &[Complex64; N]) -> CIVector<N> {
-        self.enclose_at(y)
-    }
-    #[inline(always)]
-    fn value_point(&self, y: &[Complex64; N]) -> [Complex64; N] {
-        self.eval_point(y)
-    }
-    #[inline(always)]
-    fn jacobian_at(&self, y: &[Complex64; N]) -> [[Complex64; N]; N] {
-        self.jacobian_point(y)
-    }
+/// `SquareSystem<$k, N>` for every `$system<N>` (the two traits name these methods alike).
+macro_rules! square_system_for {
+    ($system:ident, $k:ty $(, $fused:item)?) => {
+        impl<S: $system<N>, const N: usize> SquareSystem<$k, N> for S {
+            #[inline(always)]
+            fn jacobian_on(&self, x: &[<$k as Scalar>::Iv; N]) -> [[<$k as Scalar>::Iv; N]; N] {
+                self.jacobian(x)
+            }
+            #[inline(always)]
+            fn enclose_value(&self, y: &[$k; N]) -> [<$k as Scalar>::Iv; N] {
+                self.enclose_at(y)
+            }
+            #[inline(always)]
+            fn value_point(&self, y: &[$k; N]) -> [$k; N] {
+                self.eval_point(y)
+            }
+            #[inline(always)]
+            fn jacobian_at(&self, y: &[$k; N]) -> [[$k; N]; N] {
+                self.jacobian_point(y)
+            }
+            $($fused)?
+        }
+    };
+}
+
+square_system_for!(IntervalSystem, f64);
+square_system_for!(
+    ComplexIntervalSystem,
+    Complex64,
     #[inline(always)]
     fn fused_image(
         &self,
@@ -306,4 +307,4 @@ impl<S: ComplexIntervalSystem<N>, const N: usize> SquareSystem<Complex64, N> for
         self.jacobian_mid_rad(z)
             .and_then(|a| krawczyk_image_complex_mr(c, &a, z, y, cf))
     }
-}
+);
