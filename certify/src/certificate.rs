@@ -324,6 +324,7 @@ pub fn certify<S: IntervalSystem<N>, const N: usize>(
             status: CertStatus::Unique,
             iterations,
         },
+        // Same shape as in `certify_complex`: the two certificates are distinct public types.
         Search::Failed {
             enclosure,
             reason,
@@ -383,6 +384,7 @@ pub fn certify_complex<S: ComplexIntervalSystem<N>, const N: usize>(
                 iterations: iterations + extra,
             }
         }
+        // Same shape as in `certify`: the two certificates are distinct public types.
         Search::Failed {
             enclosure,
             reason,

@@ -225,6 +225,7 @@ impl Mul for ComplexInterval {
     }
 }
 
+// Mixed-operand operators, same shape as `Interval`'s with `f64`: one impl per operand type.
 impl Add<Complex64> for ComplexInterval {
     type Output = ComplexInterval;
     #[inline(always)]

@@ -627,6 +627,8 @@ impl Div for Interval {
     }
 }
 
+// Mixed-operand operators, same shape as `ComplexInterval`'s with `Complex64`: one impl per
+// operand type.
 impl Add<f64> for Interval {
     type Output = Interval;
     /// `self + [c, c]`.

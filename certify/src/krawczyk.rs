@@ -31,6 +31,9 @@ use crate::linalg::{CIVector, IVector, gauss_jordan};
 use crate::scalar::{Enclosure, Scalar};
 use crate::system::{ComplexIntervalSystem, IntervalSystem, SquareSystem};
 
+// The real entry points below and their complex twins are the public API names; each only
+// forwards to the one generic implementation (`*_in`, at the end of this module).
+
 /// Enclosure of `C f(y)` from the rigorous point evaluation [`IntervalSystem::enclose_at`].
 ///
 /// # Errors
@@ -104,6 +107,8 @@ pub fn krawczyk_mid<S: IntervalSystem<N>, const N: usize>(
 pub fn contracts<const N: usize>(k: &IVector<N>, x: &IVector<N>) -> bool {
     contracts_in::<f64, N>(k, x)
 }
+
+// Complex twins of the public entry points above: named API, forwarding to the same `*_in`.
 
 /// Enclosure of `C f(y)` for a complex system, from [`ComplexIntervalSystem::enclose_at`].
 ///

@@ -390,11 +390,7 @@ pub fn civec_mid<const N: usize>(x: &CIVector<N>) -> [Complex64; N] {
 /// `C v` for a point matrix `C` and an interval vector `v`.
 #[inline]
 pub fn pmat_ivec<const N: usize>(c: &[[f64; N]; N], v: &IVector<N>) -> IVector<N> {
-    let mut out = [Interval::ZERO; N];
-    for i in 0..N {
-        out[i] = mr_dot(0.0, N, |j| (c[i][j], v[j]));
-    }
-    out
+    core::array::from_fn(|i| mr_dot(0.0, N, |j| (c[i][j], v[j])))
 }
 
 /// `I − C A` for a point matrix `C` and an interval matrix `A` (the Krawczyk slope factor).
@@ -413,21 +409,13 @@ pub fn identity_minus_pmat_imat<const N: usize>(c: &[[f64; N]; N], a: &IMatrix<N
 /// `A v` for an interval matrix and an interval vector.
 #[inline]
 pub fn imat_ivec<const N: usize>(a: &IMatrix<N>, v: &IVector<N>) -> IVector<N> {
-    let mut out = [Interval::ZERO; N];
-    for i in 0..N {
-        out[i] = mr_dot(0.0, N, |j| (a[i][j], v[j]));
-    }
-    out
+    core::array::from_fn(|i| mr_dot(0.0, N, |j| (a[i][j], v[j])))
 }
 
 /// `C v` for a complex point matrix and a complex interval vector.
 #[inline]
 pub fn cpmat_civec<const N: usize>(c: &[[Complex64; N]; N], v: &CIVector<N>) -> CIVector<N> {
-    let mut out = [ComplexInterval::ZERO; N];
-    for i in 0..N {
-        out[i] = cdot_with(Complex64::new(0.0, 0.0), N, |j| (c[i][j], v[j]));
-    }
-    out
+    core::array::from_fn(|i| cdot_with(Complex64::new(0.0, 0.0), N, |j| (c[i][j], v[j])))
 }
 
 /// `I − C A` for a complex point matrix `C` and a complex interval matrix `A`.
@@ -477,7 +465,10 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
     out
 }
 
-/// The complex Krawczyk image `K = y − cf + (I − C A)(Z − y)` (`A` the interval Jacobian on `Z`,
+/// The complex Krawczyk image `K = y − cf + (I − C A)(Z − y)` (`A` the interval Jacobian on `Z`
+/// in mid-rad form, from
+/// [`ComplexIntervalSystem::jacobian_mid_rad`](crate::ComplexIntervalSystem::jacobian_mid_rad)
+/// or split from the interval Jacobian;
 /// `cf ⊇ C f(y)`) as one fused computation in mid-rad form: `I − C A` by [`mr_core_mid`] (kept
 /// as [`MidRad`] parts, not rounded to endpoints), `Z − y` split once, and each part of `Kᵢ` one
 /// mid-rad dot product ([`mr_core_ii`]) starting at the exact `yᵢ` with the terms `(−1)·cfᵢ` and
@@ -485,20 +476,7 @@ pub fn identity_minus_cpmat_cimat<const N: usize>(
 /// interval-by-interval evaluation. `None` if a value is not finite (the caller then falls back
 /// to the plain evaluation).
 #[inline]
-pub(crate) fn krawczyk_image_complex<const N: usize>(
-    c: &[[Complex64; N]; N],
-    a: &CIMatrix<N>,
-    z: &CIVector<N>,
-    y: &[Complex64; N],
-    cf: &CIVector<N>,
-) -> Option<CIVector<N>> {
-    let a: CMidRadMatrix<N> = a.map(|row| row.map(|v| [MidRad::of(v.re), MidRad::of(v.im)]));
-    krawczyk_image_complex_mr(c, &a, z, y, cf)
-}
-
-/// [`krawczyk_image_complex`] for a Jacobian already in mid-rad form (e.g. from
-/// [`ComplexIntervalSystem::jacobian_mid_rad`](crate::ComplexIntervalSystem::jacobian_mid_rad)).
-#[inline]
+// Parameter list shared with `Scalar::fused_image`, which forwards here.
 pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
     c: &[[Complex64; N]; N],
     a: &CMidRadMatrix<N>,
@@ -532,6 +510,7 @@ pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
     let minus_one = MidRad::point(-1.0);
     let mut k = [ComplexInterval::ZERO; N];
     for i in 0..N {
+        // Re and Im parts kept as two explicit sums (same shape): different terms and signs.
         // Re Kᵢ = Re yᵢ − Re cfᵢ + Σⱼ (Re Mᵢⱼ·Re Dⱼ − Im Mᵢⱼ·Im Dⱼ)
         let re = mr_core_ii(y[i].re, 2 * N + 1, |t| {
             if t == 2 * N {
@@ -560,11 +539,7 @@ pub(crate) fn krawczyk_image_complex_mr<const N: usize>(
 /// `A v` for a complex interval matrix and vector (rectangular products).
 #[inline]
 pub fn cimat_civec<const N: usize>(a: &CIMatrix<N>, v: &CIVector<N>) -> CIVector<N> {
-    let mut out = [ComplexInterval::ZERO; N];
-    for i in 0..N {
-        out[i] = cdot_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j]));
-    }
-    out
+    core::array::from_fn(|i| cdot_with(Complex64::new(0.0, 0.0), N, |j| (a[i][j], v[j])))
 }
 
 /// `C v` for point data (plain floating point, not rigorous).

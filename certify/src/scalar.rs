@@ -14,8 +14,9 @@ use num_complex::Complex64;
 use crate::complex::ComplexInterval;
 use crate::interval::Interval;
 use crate::linalg::{
-    self, CIMatrix, CIVector, IMatrix, IVector, cimat_civec, cmat_vec, cpmat_civec,
-    identity_minus_cpmat_cimat, identity_minus_pmat_imat, imat_ivec, mat_vec, pmat_ivec,
+    self, CIMatrix, CIVector, CMidRadMatrix, IMatrix, IVector, MidRad, cimat_civec, cmat_vec,
+    cpmat_civec, identity_minus_cpmat_cimat, identity_minus_pmat_imat, imat_ivec, mat_vec,
+    pmat_ivec,
 };
 
 /// A number given by its real parts: `x` itself for `f64` / [`Interval`], `(Re, Im)` for
@@ -30,29 +31,25 @@ pub(crate) trait Parts: Copy {
     fn im(self) -> Self::Part;
 }
 
-impl Parts for Complex64 {
-    type Part = f64;
-    #[inline(always)]
-    fn re(self) -> f64 {
-        self.re
-    }
-    #[inline(always)]
-    fn im(self) -> f64 {
-        self.im
-    }
+/// `Parts for $t` by its fields `re` and `im` of type `$part`.
+macro_rules! parts_by_fields {
+    ($t:ty, $part:ty) => {
+        impl Parts for $t {
+            type Part = $part;
+            #[inline(always)]
+            fn re(self) -> $part {
+                self.re
+            }
+            #[inline(always)]
+            fn im(self) -> $part {
+                self.im
+            }
+        }
+    };
 }
 
-impl Parts for ComplexInterval {
-    type Part = Interval;
-    #[inline(always)]
-    fn re(self) -> Interval {
-        self.re
-    }
-    #[inline(always)]
-    fn im(self) -> Interval {
-        self.im
-    }
-}
+parts_by_fields!(Complex64, f64);
+parts_by_fields!(ComplexInterval, Interval);
 
 /// An enclosure of scalars `P`: [`Interval`] for `f64`, [`ComplexInterval`] for `Complex64`.
 /// Each method is the type's inherent method of the same name.
@@ -189,6 +186,7 @@ fn dist_up(k: Interval, y: f64) -> f64 {
     if d.is_nan() { f64::INFINITY } else { d }
 }
 
+// The two `Scalar` impls share their shape by design: each method forwards to its field's kernel.
 impl Scalar for f64 {
     type Iv = Interval;
     const ZERO: f64 = 0.0;
@@ -239,6 +237,7 @@ impl Scalar for f64 {
     }
 }
 
+// Same shape as `Scalar for f64`: each method forwards to the complex kernel.
 impl Scalar for Complex64 {
     type Iv = ComplexInterval;
     const ZERO: Complex64 = Complex64::new(0.0, 0.0);
@@ -301,6 +300,7 @@ impl Scalar for Complex64 {
         y: &[Complex64; N],
         cf: &CIVector<N>,
     ) -> Option<CIVector<N>> {
-        linalg::krawczyk_image_complex(c, a, z, y, cf)
+        let a: CMidRadMatrix<N> = a.map(|row| row.map(|v| [MidRad::of(v.re), MidRad::of(v.im)]));
+        linalg::krawczyk_image_complex_mr(c, &a, z, y, cf)
     }
 }

@@ -41,6 +41,8 @@ fn mat_mid<K: Scalar, const N: usize>(a: &[[K::Iv; N]; N]) -> [[K; N]; N] {
 /// let f = Sqrt2.eval(&[Interval::point(1.5)]);
 /// assert!(f[0].contains(0.25));
 /// ```
+// Kept apart from `ComplexIntervalSystem` (same shape): callers implement one or the other;
+// the shared algorithms see both through `SquareSystem`.
 pub trait IntervalSystem<const N: usize> {
     /// Interval extension of `f`: must contain `f(x)` for every `x ∈ X`.
     fn eval(&self, x: &IVector<N>) -> IVector<N>;
@@ -71,6 +73,8 @@ pub trait IntervalSystem<const N: usize> {
 ///
 /// The real form over `ℝ²ᴺ` is [`RealForm`]; the certification routines work directly in complex
 /// arithmetic, which is the same operator (see [`crate::krawczyk`]).
+// Kept apart from `IntervalSystem` (same shape): the public trait for ℂ, with its own extras
+// (`jacobian_mid_rad`, `has_real_coefficients`).
 pub trait ComplexIntervalSystem<const N: usize> {
     /// Interval extension of `f` on rectangles.
     fn eval(&self, z: &CIVector<N>) -> CIVector<N>;
