@@ -2,8 +2,8 @@
 """Writes the seed corpora fuzz/seeds/<target>/ (committed; run.sh copies them into fuzz/corpus).
 
 The inputs come from the tests: the Section V problem (DeltaLab, legs 1,2,4, pose
-(-0.1, 0.1, 0.3)), robot files in the forms of the README and tests/cli_fk.rs, good and bad batch
-lines of tests/cli_fk.rs. The binary layouts of hidden_fk and certify_boxes are documented in
+(-0.1, 0.1, 0.3)), robot files in the forms of the README and tests/cli/fk.rs, good and bad batch
+lines of tests/cli/batch.rs. The binary layouts of hidden_fk and certify_boxes are documented in
 fuzz/src/lib.rs (struct Bytes). Regenerate with: python3 fuzz/seeds/make_seeds.py
 """
 import json
@@ -95,7 +95,7 @@ write("robot_file", "bad_collinear.json", json.dumps(collinear))
 write("robot_file", "bad_range.toml", sym_toml.replace("[0.345, 0.485]", "[0.5, 0.4]"))
 write("robot_file", "bad_two_forms.json", json.dumps({**sym_json, **arrays_json}))
 
-# --- batch_line: the lines of tests/cli_fk.rs (good and bad) ---
+# --- batch_line: the lines of tests/cli/batch.rs (good and bad) ---
 pose = {"position": POSE, "quaternion": [1.0, 0.0, 0.0, 0.0]}
 d = dict(zip([1, 2, 4], SECTION_V_DIRS))
 lines = {

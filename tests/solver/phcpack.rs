@@ -156,9 +156,10 @@ enum Outcome {
     Matched,
     Skipped(String),
     Mismatch(String),
-    /// A mismatch of the known solver defect (see `tests/fk_properties.rs`,
-    /// `near_coplanar_directions_known_defect`): nearly coplanar observed directions put
-    /// solutions near infinity, our solver loses them and flags `clustered`.
+    /// A mismatch on an instance that the solver flags `clustered` and whose observed directions
+    /// are nearly coplanar, which puts solutions near infinity (as in
+    /// `near_coplanar_directions_regression` of [`crate::properties`]); tolerated on at most 1%
+    /// of the instances.
     KnownDefect(String),
 }
 
