@@ -1,33 +1,32 @@
-//! Visual-servo simulation (SPEC 2.8; the paper's Sections II.C and V).
+//! Visual-servo simulation of the real robot under leg observation (the paper's Sections II.C
+//! and V).
 //!
-//! **Controller** (eqs. 8-13), for the observed legs `n` of a [`LegSet`] (3 to 6 legs):
-//! `e_n = u_n x u_dn` stacked in `E`; `N_n^T = -[u_dn]x M_n^T` with `M_n^T` of eq. 10
-//! ([`kinematics::m_transpose`], built from the *measured* direction `u_n` and the leg length
-//! `q_n` the encoders give); the base twist `tau_b = -lambda N^{T+} E` (eq. 12), the
-//! pseudo-inverse by a one-sided Jacobi SVD of `N^T` with its angular columns scaled by the robot scale `L`
-//! (the solution is the same for a full-rank `N^T`; the scaling makes the reported
-//! reciprocal condition number dimensionally homogeneous); joint rates by the selected
-//! [`JointMap`]:
+//! A simulation is a loop over control periods of three named steps:
 //!
-//! - [`JointMap::Base`] (default, consistent): `q_dot = ^bJ_b^inv tau_b` (eqs. 5 and 13).
-//!   `M_n^T` maps the *base* twist at the base origin to `u_dot_n` and eq. 5 maps that same twist
-//!   to `q_dot`: the robot then realises `E_dot = -lambda E` exactly (for 3 legs; the least
-//!   squares projection of it for more), up to the time discretisation.
-//! - [`JointMap::Centre`]: `q_dot = -J_e^inv tau_b` with `J_e^inv` of eq. 4
-//!   ([`kinematics::inverse_jacobian_centre`]): `tau_b` is used as if `-tau_b` were the platform
-//!   twist about the platform centre `C`. The sign is right (the platform twist is the negative
-//!   of the base twist), the reference point is not: the linear velocity is not transported
-//!   from the base origin to `C` (`v_C = v_O + w x p` is missing). This is the map that
-//!   reproduces the paper's Fig. 6 outcome (see `docs/servo.md` for the sign investigation).
-//!
-//! **Real robot.** The state is the six leg lengths `q`. The controller samples at the fixed
-//! period `dt` and holds its joint rates over the period (zero-order hold), so the joint update
-//! `q_{k+1} = q_k + dt q_dot_k` is exact for velocity-controlled actuators (it is the explicit
-//! Euler scheme of the closed loop). The pose is recovered from `q_{k+1}` by the local GS forward
-//! kinematics ([`kinematics::forward_local`]) started from the previous pose, and the leg
-//! directions are measured from that pose, with optional noise: a direction drawn uniformly
-//! (in solid angle) inside the cone of half-angle `phi` about the true one, from a seeded
-//! ChaCha8 generator.
+//! 1. **measurement** ([`measure`]): the leg directions the controller sees, exact or with
+//!    noise (a direction drawn uniformly, in solid angle, inside the cone of half-angle `phi`
+//!    about the true one, from a seeded ChaCha8 generator), or any other [`Measurement`];
+//! 2. **controller** ([`controller`]): the base twist `tau_b = -lambda N^{T+} E` of eq. 12 from
+//!    the measured and the desired directions, and the joint rates by the selected
+//!    [`JointMap`]:
+//!    - [`JointMap::Base`] (default, consistent): `q_dot = ^bJ_b^inv tau_b` (eqs. 5 and 13).
+//!      `M_n^T` maps the *base* twist at the base origin to `u_dot_n` and eq. 5 maps that same
+//!      twist to `q_dot`: the robot then realises `E_dot = -lambda E` exactly (for 3 legs; the
+//!      least-squares projection of it for more), up to the time discretisation.
+//!    - [`JointMap::Centre`]: `q_dot = -J_e^inv tau_b` with `J_e^inv` of eq. 4
+//!      ([`kinematics::inverse_jacobian_centre`]): `tau_b` is used as if `-tau_b` were the
+//!      platform twist about the platform centre `C`. The sign is right (the platform twist is
+//!      the negative of the base twist), the reference point is not: the linear velocity is not
+//!      transported from the base origin to `C` (`v_C = v_O + w x p` is missing). This is the
+//!      map that reproduces the paper's Fig. 6 outcome (see `docs/servo.md` for the sign
+//!      investigation).
+//! 3. **plant** (`plant`): the real GS platform. The state is the six leg lengths `q`; the
+//!    controller samples at the fixed period `dt` and holds its joint rates over the period
+//!    (zero-order hold), so the joint update `q_{k+1} = q_k + dt q_dot_k` is exact for
+//!    velocity-controlled actuators (it is the explicit Euler scheme of the closed loop). The
+//!    pose is recovered from `q_{k+1}` by the local GS forward kinematics
+//!    ([`kinematics::forward_local`]) started from the previous pose moved by the commanded
+//!    twist.
 //!
 //! **Stops and verdicts** ([`Verdict`]): the run stops early with [`Verdict::Diverged`] when the
 //! forward kinematics fails, a value is not finite, the platform leaves a ball of `10 L` about
@@ -41,17 +40,22 @@
 //! [`SimOptions::convergence_tolerance`] (scaled up by the noise), and
 //! [`Verdict::NotConverged`] otherwise.
 
+pub mod controller;
+pub mod measure;
+mod plant;
+
+pub use controller::{Control, ControlOutcome, Controller, Reference};
+pub use measure::{ConeNoise, Exact, Measurement};
+
 use crate::error::{Result, SolverError};
-use crate::kinematics::{
-    self, LegState, LocalFkOptions, forward_local, inverse, inverse_jacobian_base,
-    inverse_jacobian_centre, skew,
-};
+#[cfg(doc)]
+use crate::kinematics;
+use crate::kinematics::inverse;
 use crate::legs::{LEG_COUNT, LegSet};
 use crate::pose::Pose;
 use crate::robot::Robot;
-use nalgebra::{Vector3, Vector6};
-use rand::rngs::ChaCha8Rng;
-use rand::{RngExt, SeedableRng};
+use nalgebra::Vector6;
+use plant::{Plant, RobotState, StepOutcome};
 
 /// Reciprocal condition number of the scaled `N^T` under which the controller stops.
 pub const SINGULAR_RCOND: f64 = 1e-10;
@@ -294,177 +298,23 @@ impl Simulation {
     }
 }
 
-/// A uniformly random unit vector inside the cone of half-angle `phi` about `u`.
-fn noisy(u: &Vector3<f64>, phi: f64, rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    let cos_a = 1.0 - rng.random::<f64>() * (1.0 - phi.cos());
-    let sin_a = (1.0 - cos_a * cos_a).max(0.0).sqrt();
-    let beta = rng.random::<f64>() * std::f64::consts::TAU;
-    let helper = if u.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let e1 = u.cross(&helper).normalize();
-    let e2 = u.cross(&e1);
-    (u * cos_a + (e1 * beta.cos() + e2 * beta.sin()) * sin_a).normalize()
-}
-
-/// Most rows of the interaction matrix: six legs of three rows.
-const MAX_ROWS: usize = 3 * LEG_COUNT;
-
-/// Least-squares solution `x = A^+ b` of an `m x 6` system (`m <= 18`) by a one-sided Jacobi
-/// SVD (Hestenes): plane rotations orthogonalise the columns of `A V`, then
-/// `x = sum_j v_j (a_j . b) / sigma_j^2` over the non-negligible `sigma_j = |a_j|`. Returns the
-/// solution and `sigma_min / sigma_max`, or `None` if the sweeps do not converge.
-#[allow(clippy::needless_range_loop)]
-fn jacobi_lstsq(
-    a: &mut [[f64; MAX_ROWS]; 6],
-    m: usize,
-    b: &[f64; MAX_ROWS],
-) -> Option<([f64; 6], f64)> {
-    let mut v = [[0.0f64; 6]; 6];
-    for (j, row) in v.iter_mut().enumerate() {
-        row[j] = 1.0;
-    }
-    let mut converged = false;
-    for _sweep in 0..40 {
-        let mut rotated = false;
-        for p in 0..5 {
-            for q in p + 1..6 {
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for i in 0..m {
-                    alpha += a[p][i] * a[p][i];
-                    beta += a[q][i] * a[q][i];
-                    gamma += a[p][i] * a[q][i];
-                }
-                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let c = 1.0 / (1.0 + t * t).sqrt();
-                let s = c * t;
-                for i in 0..m {
-                    let (x, y) = (a[p][i], a[q][i]);
-                    a[p][i] = c * x - s * y;
-                    a[q][i] = s * x + c * y;
-                }
-                for row in v.iter_mut() {
-                    let (x, y) = (row[p], row[q]);
-                    row[p] = c * x - s * y;
-                    row[q] = s * x + c * y;
-                }
-            }
-        }
-        if !rotated {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return None;
-    }
-    let sigma: [f64; 6] =
-        std::array::from_fn(|j| (0..m).map(|i| a[j][i] * a[j][i]).sum::<f64>().sqrt());
-    let smax = sigma.iter().cloned().fold(0.0, f64::max);
-    let smin = sigma.iter().cloned().fold(f64::INFINITY, f64::min);
-    if !(smax > 0.0 && smax.is_finite()) {
-        return Some(([0.0; 6], 0.0));
-    }
-    let mut x = [0.0; 6];
-    for j in 0..6 {
-        if sigma[j] <= 1e-14 * smax {
-            continue;
-        }
-        let proj: f64 = (0..m).map(|i| a[j][i] * b[i]).sum::<f64>() / (sigma[j] * sigma[j]);
-        for (r, xr) in x.iter_mut().enumerate() {
-            *xr += v[r][j] * proj;
-        }
-    }
-    Some((x, smin / smax))
-}
-
-/// The control of one period: the base twist, joint rates and the reciprocal condition of the
-/// scaled `N^T`.
-struct Control {
-    tau: Vector6<f64>,
-    rates: Vector6<f64>,
-    rcond: f64,
-}
-
-fn control(
-    robot: &Robot,
-    pose: &Pose,
-    state: &LegState,
-    measured: &LegState,
-    observed: &[usize],
-    goal: &[Vector3<f64>; LEG_COUNT],
-    options: &SimOptions,
-) -> Option<Control> {
-    let l = robot.scale();
-    // Columns of the scaled N^T (angular columns divided by L) and the stacked error E.
-    let mut cols = [[0.0f64; MAX_ROWS]; 6];
-    let mut e = [0.0f64; MAX_ROWS];
-    for (r, &n) in observed.iter().enumerate() {
-        let ud = goal[n];
-        let mt = kinematics::m_transpose(robot, measured, n);
-        let block = -skew(&ud) * mt;
-        let en = measured.directions[n].cross(&ud);
-        for i in 0..3 {
-            for (c, col) in cols.iter_mut().enumerate() {
-                let s = if c >= 3 { l } else { 1.0 };
-                col[3 * r + i] = block[(i, c)] / s;
-            }
-            e[3 * r + i] = en[i];
-        }
-    }
-    let (x, rcond) = jacobi_lstsq(&mut cols, 3 * observed.len(), &e)?;
-    if rcond.is_nan() || rcond <= SINGULAR_RCOND {
-        return Some(Control {
-            tau: Vector6::zeros(),
-            rates: Vector6::zeros(),
-            rcond,
-        });
-    }
-    // Undo the column scaling: tau = -lambda S x, angular part divided by L.
-    let tau = Vector6::from_fn(|c, _| {
-        let s = if c >= 3 { l } else { 1.0 };
-        -options.lambda * x[c] / s
-    });
-    let rates = match options.joint_map {
-        JointMap::Base => inverse_jacobian_base(robot, state) * tau,
-        JointMap::Centre => -inverse_jacobian_centre(robot, pose, state) * tau,
-    };
-    Some(Control { tau, rates, rcond })
-}
-
-/// The pose one period ahead to first order, as a starting guess of the local FK: the platform
-/// moves with the twist `-tau_b` at the base origin (base map) or about its centre (centre map).
-fn predicted_pose(pose: &Pose, tau: &Vector6<f64>, options: &SimOptions) -> Pose {
-    let v = Vector3::new(tau[0], tau[1], tau[2]) * -options.dt;
-    let w = Vector3::new(tau[3], tau[4], tau[5]) * -options.dt;
-    match options.joint_map {
-        JointMap::Base => pose.apply_twist(&v, &w),
-        JointMap::Centre => Pose::new(
-            pose.position + v,
-            nalgebra::UnitQuaternion::from_scaled_axis(w) * pose.orientation,
-        ),
-    }
-}
-
+/// The recorded instant `t` of the real robot `at`, with the joint `rates` applied from then on.
 fn sample(
     t: f64,
-    pose: &Pose,
-    state: &LegState,
+    at: &RobotState,
     goal_pose: &Pose,
-    goal: &[Vector3<f64>; LEG_COUNT],
+    goal: &Reference,
     rates: &Vector6<f64>,
 ) -> Sample {
+    let (pose, state) = (&at.pose, &at.legs);
     Sample {
         t,
         pose: *pose,
-        leg_errors: std::array::from_fn(|n| state.directions[n].cross(&goal[n]).norm_squared()),
+        leg_errors: std::array::from_fn(|n| {
+            state.directions[n]
+                .cross(&goal.directions[n])
+                .norm_squared()
+        }),
         joint_rates: std::array::from_fn(|n| rates[n]),
         lengths: state.lengths,
         position_error: pose.distance_to(goal_pose),
@@ -473,7 +323,8 @@ fn sample(
 }
 
 /// Simulates the visual servo of the real robot from `from` to `goal` observing `legs`
-/// (module docs for the scheme, the stops and the verdicts).
+/// (module docs for the scheme, the stops and the verdicts), with exact measurements or, when
+/// [`SimOptions::noise`] is positive, [`ConeNoise`].
 ///
 /// Fails on bad settings ([`SimOptions::validate`]), on a start or goal pose without leg
 /// directions (Type 1), and on a start pose where `N^T` is singular (a Type 2 singularity of
@@ -495,172 +346,224 @@ pub fn simulate(
     goal_pose: &Pose,
     options: &SimOptions,
 ) -> Result<Simulation> {
+    if options.noise > 0.0 {
+        let mut noise = ConeNoise::new(options.noise, options.seed);
+        simulate_with(robot, legs, from, goal_pose, options, &mut noise)
+    } else {
+        simulate_with(robot, legs, from, goal_pose, options, &mut Exact)
+    }
+}
+
+/// [`simulate`] with the leg directions measured by `measurement` instead of the exact or
+/// cone-noise measurement that [`SimOptions::noise`] selects (which is then ignored, except in
+/// the convergence tolerance).
+pub fn simulate_with(
+    robot: &Robot,
+    legs: &LegSet,
+    from: &Pose,
+    goal_pose: &Pose,
+    options: &SimOptions,
+    measurement: &mut dyn Measurement,
+) -> Result<Simulation> {
     options.validate()?;
+    let goal = Reference::set_point(inverse(robot, goal_pose)?.directions);
+    let start = RobotState {
+        pose: *from,
+        legs: inverse(robot, from)?,
+    };
+    let controller = Controller::new(robot, legs, options.lambda, options.joint_map);
+    let plant = Plant::new(robot, options.dt, options.joint_map);
     let observed = legs.indices();
-    let goal = inverse(robot, goal_pose)?.directions;
-    let mut pose = *from;
-    let mut state = inverse(robot, &pose)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let fk_options = LocalFkOptions {
-        max_iterations: 30,
-        tolerance: 1e-13,
-    };
     let steps_total = (options.t_end / options.dt).round().max(1.0) as usize;
-    let capacity = match options.record_every {
-        0 => 2,
-        r => steps_total / r + 2,
-    };
-    let mut samples = Vec::with_capacity(capacity);
-    let mut min_rcond = f64::INFINITY;
-    let mut leg_range_exit = None;
-    let mut verdict = None;
-    let mut steps = 0;
-    let radius = WORKSPACE_RADIUS_SCALES * robot.scale();
-    let mut rates = Vector6::zeros();
-    let mut t = 0.0;
-    while steps < steps_total {
-        t = steps as f64 * options.dt;
-        // Measure.
-        let mut measured = state;
-        if options.noise > 0.0 {
-            for &n in observed {
-                measured.directions[n] = noisy(&state.directions[n], options.noise, &mut rng);
-            }
-        }
-        let Some(c) = control(robot, &pose, &state, &measured, observed, &goal, options) else {
-            verdict = Some(Verdict::Diverged {
-                t,
-                reason: "the Jacobi SVD of the interaction matrix did not converge".into(),
-            });
-            break;
-        };
-        min_rcond = min_rcond.min(c.rcond);
-        if steps == 0 && c.rcond <= SINGULAR_RCOND {
-            return Err(SolverError::Degenerate(format!(
-                "the start pose {from} is a Type 2 singularity of the hidden robot of legs \
-                 {legs} (interaction matrix rcond {:.1e})",
-                c.rcond
-            )));
-        }
-        if c.rcond <= SINGULAR_RCOND {
-            verdict = Some(Verdict::Diverged {
-                t,
-                reason: format!(
-                    "the interaction matrix became singular (rcond {:.1e}): a Type 2 \
-                     singularity of the hidden robot",
-                    c.rcond
-                ),
-            });
-            break;
-        }
-        rates = c.rates;
-        let guess = predicted_pose(&pose, &c.tau, options);
-        if steps == 0 || (options.record_every > 0 && steps.is_multiple_of(options.record_every)) {
-            samples.push(sample(t, &pose, &state, goal_pose, &goal, &rates));
-        }
-        // Move the joints (zero-order hold) and locate the platform.
-        let lengths: [f64; LEG_COUNT] =
-            std::array::from_fn(|n| state.lengths[n] + options.dt * rates[n]);
-        let t_next = (steps + 1) as f64 * options.dt;
-        if let Some(n) = (0..LEG_COUNT).find(|&n| !(lengths[n].is_finite() && lengths[n] > 0.0)) {
-            verdict = Some(Verdict::Diverged {
-                t: t_next,
-                reason: format!("leg {} length reached {:.3e} m (Type 1)", n + 1, lengths[n]),
-            });
-            break;
-        }
-        if leg_range_exit.is_none()
-            && let Some(n) = (0..LEG_COUNT).find(|&n| !robot.length_in_range(lengths[n]))
-        {
-            leg_range_exit = Some(LegRangeExit {
-                t: t_next,
-                leg: n + 1,
-                length: lengths[n],
-            });
-            if !options.ignore_leg_range {
-                verdict = Some(Verdict::LeftLegRange);
+    let mut run = Run::new(start, steps_total, options);
+    while run.steps < steps_total {
+        let t = run.steps as f64 * options.dt;
+        run.t = t;
+        let now = run.now;
+        let measured = match measurement.measure(&now.pose, &now.legs, observed) {
+            Ok(m) => m,
+            Err(e) => {
+                run.stop(Verdict::Diverged {
+                    t,
+                    reason: format!("the measurement failed: {e}"),
+                });
                 break;
             }
-        }
-        let retry = LocalFkOptions {
-            max_iterations: 200,
-            ..fk_options
         };
-        let next = match forward_local(robot, &lengths, &guess, &fk_options)
-            .or_else(|_| forward_local(robot, &lengths, &pose, &retry))
-        {
-            Ok(p) => p,
-            Err(e) => {
-                verdict = Some(Verdict::Diverged {
-                    t: t_next,
+        let control = match controller.control(&now.pose, &now.legs, &measured, &goal) {
+            ControlOutcome::Command(c) => c,
+            ControlOutcome::Singular { rcond } if run.steps == 0 => {
+                return Err(SolverError::Degenerate(format!(
+                    "the start pose {from} is a Type 2 singularity of the hidden robot of legs \
+                     {legs} (interaction matrix rcond {rcond:.1e})"
+                )));
+            }
+            ControlOutcome::Singular { rcond } => {
+                run.min_rcond = run.min_rcond.min(rcond);
+                run.stop(Verdict::Diverged {
+                    t,
                     reason: format!(
-                        "the leg lengths admit no nearby platform pose (a singularity or the \
-                         assembly boundary of the real GS platform): {e}"
+                        "the interaction matrix became singular (rcond {rcond:.1e}): a Type 2 \
+                         singularity of the hidden robot"
                     ),
                 });
                 break;
             }
-        };
-        let r = next.position.norm();
-        if r.is_nan() || r >= radius {
-            verdict = Some(Verdict::Diverged {
-                t: t_next,
-                reason: format!("the platform left the workspace ball of {radius:.3} m"),
-            });
-            break;
-        }
-        match inverse(robot, &next) {
-            Ok(s) => state = s,
-            Err(e) => {
-                verdict = Some(Verdict::Diverged {
-                    t: t_next,
-                    reason: e.to_string(),
+            ControlOutcome::SvdFailed => {
+                run.stop(Verdict::Diverged {
+                    t,
+                    reason: "the Jacobi SVD of the interaction matrix did not converge".into(),
                 });
                 break;
             }
+        };
+        run.min_rcond = run.min_rcond.min(control.rcond);
+        run.rates = control.rates;
+        let guess = plant.predict(&now.pose, &control.tau);
+        run.record(goal_pose, &goal);
+        if !run.advance(&plant, &guess, options) {
+            break;
         }
-        pose = next;
-        steps += 1;
-        t = t_next;
     }
-    let stopped_early = verdict.is_some();
-    let last_rates = if stopped_early {
-        rates
-    } else {
-        Vector6::zeros()
-    };
-    let last = sample(t, &pose, &state, goal_pose, &goal, &last_rates);
-    if samples.last().is_none_or(|s| s.t < t) {
-        samples.push(last);
+    Ok(run.finish(robot, legs, from, goal_pose, &goal, options))
+}
+
+/// The state of a simulation loop and what it records.
+struct Run {
+    /// The real robot now.
+    now: RobotState,
+    /// Time of `now` (s).
+    t: f64,
+    /// Steps made.
+    steps: usize,
+    /// Joint rates of the current period.
+    rates: Vector6<f64>,
+    samples: Vec<Sample>,
+    min_rcond: f64,
+    leg_range_exit: Option<LegRangeExit>,
+    verdict: Option<Verdict>,
+    record_every: usize,
+}
+
+impl Run {
+    fn new(start: RobotState, steps_total: usize, options: &SimOptions) -> Self {
+        let capacity = match options.record_every {
+            0 => 2,
+            r => steps_total / r + 2,
+        };
+        Self {
+            now: start,
+            t: 0.0,
+            steps: 0,
+            rates: Vector6::zeros(),
+            samples: Vec::with_capacity(capacity),
+            min_rcond: f64::INFINITY,
+            leg_range_exit: None,
+            verdict: None,
+            record_every: options.record_every,
+        }
     }
-    let verdict = verdict.unwrap_or_else(|| {
-        let tol = options
-            .convergence_tolerance
-            .max((3.0 * options.noise.sin()).powi(2));
-        let worst = observed
-            .iter()
-            .map(|&n| last.leg_errors[n])
-            .fold(0.0, f64::max);
-        let d = last.position_error + robot.scale() * last.orientation_error;
-        if worst > tol {
-            Verdict::NotConverged
-        } else if d <= options.goal_tolerance {
-            Verdict::ConvergedToGoal
+
+    fn stop(&mut self, verdict: Verdict) {
+        self.verdict = Some(verdict);
+    }
+
+    /// Records the current instant on the first step and every `record_every` steps.
+    fn record(&mut self, goal_pose: &Pose, goal: &Reference) {
+        let due = self.record_every > 0 && self.steps.is_multiple_of(self.record_every);
+        if self.steps == 0 || due {
+            let s = sample(self.t, &self.now, goal_pose, goal, &self.rates);
+            self.samples.push(s);
+        }
+    }
+
+    /// The plant step of the current period; `false` when the run stops.
+    fn advance(&mut self, plant: &Plant, guess: &Pose, options: &SimOptions) -> bool {
+        let t_next = (self.steps + 1) as f64 * options.dt;
+        let step = plant.step(
+            &self.now,
+            &self.rates,
+            guess,
+            t_next,
+            self.leg_range_exit.is_none(),
+            !options.ignore_leg_range,
+        );
+        if step.range_exit.is_some() {
+            self.leg_range_exit = step.range_exit;
+        }
+        match step.outcome {
+            StepOutcome::Moved(next) => {
+                self.now = next;
+                self.steps += 1;
+                self.t = t_next;
+                true
+            }
+            StepOutcome::LeftLegRange => {
+                self.stop(Verdict::LeftLegRange);
+                false
+            }
+            StepOutcome::Diverged(reason) => {
+                self.stop(Verdict::Diverged { t: t_next, reason });
+                false
+            }
+        }
+    }
+
+    /// The last sample, the verdict of a run that reached `t_end`, and the result.
+    fn finish(
+        mut self,
+        robot: &Robot,
+        legs: &LegSet,
+        from: &Pose,
+        goal_pose: &Pose,
+        goal: &Reference,
+        options: &SimOptions,
+    ) -> Simulation {
+        let last_rates = if self.verdict.is_some() {
+            self.rates
         } else {
-            Verdict::ConvergedElsewhere
+            Vector6::zeros()
+        };
+        let last = sample(self.t, &self.now, goal_pose, goal, &last_rates);
+        if self.samples.last().is_none_or(|s| s.t < self.t) {
+            self.samples.push(last);
         }
-    });
-    Ok(Simulation {
-        legs: legs.clone(),
-        from: *from,
-        goal: *goal_pose,
-        samples,
-        last,
-        verdict,
-        steps,
-        leg_range_exit,
-        min_rcond,
-    })
+        let verdict = self
+            .verdict
+            .unwrap_or_else(|| end_verdict(robot, legs, &last, options));
+        Simulation {
+            legs: legs.clone(),
+            from: *from,
+            goal: *goal_pose,
+            samples: self.samples,
+            last,
+            verdict,
+            steps: self.steps,
+            leg_range_exit: self.leg_range_exit,
+            min_rcond: self.min_rcond,
+        }
+    }
+}
+
+/// The verdict of a run that reached `t_end`: converged (to the goal or elsewhere) when every
+/// observed `e_n^T e_n` is below the tolerance, not converged otherwise.
+fn end_verdict(robot: &Robot, legs: &LegSet, last: &Sample, options: &SimOptions) -> Verdict {
+    let tol = options
+        .convergence_tolerance
+        .max((3.0 * options.noise.sin()).powi(2));
+    let worst = legs
+        .indices()
+        .iter()
+        .map(|&n| last.leg_errors[n])
+        .fold(0.0, f64::max);
+    let d = last.position_error + robot.scale() * last.orientation_error;
+    if worst > tol {
+        Verdict::NotConverged
+    } else if d <= options.goal_tolerance {
+        Verdict::ConvergedToGoal
+    } else {
+        Verdict::ConvergedElsewhere
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,10 @@
+use super::measure::noisy;
 use super::*;
 use crate::track::{self, Destination, PathKind, TrackOptions};
 use crate::{LegTriple, hidden};
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand::rngs::ChaCha8Rng;
 
 fn start() -> Pose {
     Pose::from_position(0.0, 0.0, 0.3)

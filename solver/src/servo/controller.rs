@@ -1,0 +1,232 @@
+//! The controller step of the servo (eqs. 8-13): one period's base twist and joint rates from
+//! the measured and the desired leg directions.
+//!
+//! For the observed legs `n`: `e_n = u_n x u_dn` stacked in `E` (eq. 8);
+//! `N_n^T = -[u_dn]x M_n^T` with `M_n^T` of eq. 10 ([`kinematics::m_transpose`], from the
+//! *measured* direction `u_n` and the encoder length `q_n`). Differentiating eq. 8 with eq. 9,
+//!
+//! `e_n-dot = u_n-dot x u_dn + u_n x u_dn-dot = N_n^T tau_b + u_n x u_dn-dot`,
+//!
+//! so imposing `E-dot = -lambda E` (eq. 11) gives
+//!
+//! `tau_b = N^{T+} (-lambda E - F)`,  `F` stacking `f_n = u_n x u_dn-dot`.
+//!
+//! For a fixed set-point `u_dn-dot = 0`, `F = 0` and this is eq. 12, `tau_b = -lambda N^{T+} E`;
+//! along a trajectory `F` is the feed-forward that keeps the error decaying while the goal
+//! moves ([`Reference::rates`]). The least-squares solution is computed as
+//! `tau_b = -lambda N^{T+} (E + F / lambda)` by a one-sided Jacobi SVD of `N^T` with its
+//! angular columns divided by the robot scale `L` (the same solution for a full-rank `N^T`; the
+//! scaling makes the reciprocal condition number dimensionally homogeneous). Joint rates
+//! follow by the selected [`JointMap`] (eq. 13 with eq. 5, or eq. 4).
+
+use super::{JointMap, SINGULAR_RCOND};
+use crate::kinematics::{self, LegState, inverse_jacobian_base, inverse_jacobian_centre, skew};
+use crate::legs::{LEG_COUNT, LegSet};
+use crate::pose::Pose;
+use crate::robot::Robot;
+use nalgebra::{Vector3, Vector6};
+
+/// Most rows of the interaction matrix: six legs of three rows.
+const MAX_ROWS: usize = 3 * LEG_COUNT;
+
+/// What the controller aims at during one period: the desired directions `u_dn` of all six
+/// legs and, along a trajectory, their time derivatives `u_dn-dot` (the feed-forward).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reference {
+    /// Desired unit directions `u_dn` (base frame).
+    pub directions: [Vector3<f64>; LEG_COUNT],
+    /// Their derivatives `u_dn-dot` (1/s); `None` for a fixed set-point (`F = 0`, eq. 12).
+    pub rates: Option<[Vector3<f64>; LEG_COUNT]>,
+}
+
+impl Reference {
+    /// A fixed set-point: the directions `u_dn`, no feed-forward.
+    pub fn set_point(directions: [Vector3<f64>; LEG_COUNT]) -> Self {
+        Self {
+            directions,
+            rates: None,
+        }
+    }
+}
+
+/// The control of one period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Control {
+    /// Base twist `tau_b = (v, w)` at the base origin (m/s, rad/s).
+    pub tau: Vector6<f64>,
+    /// Joint rates `q_dot` (m/s), eq. 13.
+    pub rates: Vector6<f64>,
+    /// Reciprocal condition number of the scaled `N^T`.
+    pub rcond: f64,
+}
+
+/// The outcome of the controller step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControlOutcome {
+    /// A twist and joint rates.
+    Command(Control),
+    /// `N^T` is singular (reciprocal condition at most [`SINGULAR_RCOND`], or NaN): a Type 2
+    /// singularity of the hidden robot, where the law is undefined.
+    Singular {
+        /// The reciprocal condition number met.
+        rcond: f64,
+    },
+    /// The Jacobi SVD did not converge.
+    SvdFailed,
+}
+
+/// The control law of eqs. 8-13 for a set of observed legs (module docs).
+#[derive(Debug, Clone, Copy)]
+pub struct Controller<'a> {
+    robot: &'a Robot,
+    observed: &'a [usize],
+    lambda: f64,
+    joint_map: JointMap,
+}
+
+impl<'a> Controller<'a> {
+    /// The controller observing `legs` with gain `lambda` (1/s) and the joint-rate map
+    /// `joint_map`.
+    pub fn new(robot: &'a Robot, legs: &'a LegSet, lambda: f64, joint_map: JointMap) -> Self {
+        Self {
+            robot,
+            observed: legs.indices(),
+            lambda,
+            joint_map,
+        }
+    }
+
+    /// One period: `tau_b = N^{T+} (-lambda E - F)` from the `measured` directions (and encoder
+    /// lengths) and the `reference`, then `q_dot` by the joint map from the real robot's `pose`
+    /// and leg `state` (module docs).
+    ///
+    /// ```
+    /// use legsight_solver::{LegSet, Pose, Robot, kinematics::inverse};
+    /// use legsight_solver::servo::{ControlOutcome, Controller, JointMap, Reference};
+    /// let robot = Robot::deltalab();
+    /// let legs = LegSet::parse("2,3,6").unwrap();
+    /// let pose = Pose::from_position(0.0, 0.0, 0.3);
+    /// let state = inverse(&robot, &pose).unwrap();
+    /// let goal = inverse(&robot, &Pose::from_position(-0.1, 0.1, 0.3)).unwrap();
+    /// let c = Controller::new(&robot, &legs, 5.0, JointMap::Base);
+    /// let out = c.control(&pose, &state, &state, &Reference::set_point(goal.directions));
+    /// assert!(matches!(out, ControlOutcome::Command(k) if k.rcond > 1e-3));
+    /// ```
+    pub fn control(
+        &self,
+        pose: &Pose,
+        state: &LegState,
+        measured: &LegState,
+        reference: &Reference,
+    ) -> ControlOutcome {
+        let l = self.robot.scale();
+        // Columns of the scaled N^T (angular columns divided by L) and E + F / lambda.
+        let mut cols = [[0.0f64; MAX_ROWS]; 6];
+        let mut e = [0.0f64; MAX_ROWS];
+        for (r, &n) in self.observed.iter().enumerate() {
+            let ud = reference.directions[n];
+            let mt = kinematics::m_transpose(self.robot, measured, n);
+            let block = -skew(&ud) * mt;
+            let mut en = measured.directions[n].cross(&ud);
+            if let Some(rates) = &reference.rates {
+                en += measured.directions[n].cross(&rates[n]) / self.lambda;
+            }
+            for i in 0..3 {
+                for (c, col) in cols.iter_mut().enumerate() {
+                    let s = if c >= 3 { l } else { 1.0 };
+                    col[3 * r + i] = block[(i, c)] / s;
+                }
+                e[3 * r + i] = en[i];
+            }
+        }
+        let Some((x, rcond)) = jacobi_lstsq(&mut cols, 3 * self.observed.len(), &e) else {
+            return ControlOutcome::SvdFailed;
+        };
+        if rcond.is_nan() || rcond <= SINGULAR_RCOND {
+            return ControlOutcome::Singular { rcond };
+        }
+        // Undo the column scaling: tau = -lambda S x, angular part divided by L.
+        let tau = Vector6::from_fn(|c, _| {
+            let s = if c >= 3 { l } else { 1.0 };
+            -self.lambda * x[c] / s
+        });
+        let rates = match self.joint_map {
+            JointMap::Base => inverse_jacobian_base(self.robot, state) * tau,
+            JointMap::Centre => -inverse_jacobian_centre(self.robot, pose, state) * tau,
+        };
+        ControlOutcome::Command(Control { tau, rates, rcond })
+    }
+}
+
+/// Least-squares solution `x = A^+ b` of an `m x 6` system (`m <= 18`) by a one-sided Jacobi
+/// SVD (Hestenes): plane rotations orthogonalise the columns of `A V`, then
+/// `x = sum_j v_j (a_j . b) / sigma_j^2` over the non-negligible `sigma_j = |a_j|`. Returns the
+/// solution and `sigma_min / sigma_max`, or `None` if the sweeps do not converge.
+#[allow(clippy::needless_range_loop)]
+fn jacobi_lstsq(
+    a: &mut [[f64; MAX_ROWS]; 6],
+    m: usize,
+    b: &[f64; MAX_ROWS],
+) -> Option<([f64; 6], f64)> {
+    let mut v = [[0.0f64; 6]; 6];
+    for (j, row) in v.iter_mut().enumerate() {
+        row[j] = 1.0;
+    }
+    let mut converged = false;
+    for _sweep in 0..40 {
+        let mut rotated = false;
+        for p in 0..5 {
+            for q in p + 1..6 {
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for i in 0..m {
+                    alpha += a[p][i] * a[p][i];
+                    beta += a[q][i] * a[q][i];
+                    gamma += a[p][i] * a[q][i];
+                }
+                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for i in 0..m {
+                    let (x, y) = (a[p][i], a[q][i]);
+                    a[p][i] = c * x - s * y;
+                    a[q][i] = s * x + c * y;
+                }
+                for row in v.iter_mut() {
+                    let (x, y) = (row[p], row[q]);
+                    row[p] = c * x - s * y;
+                    row[q] = s * x + c * y;
+                }
+            }
+        }
+        if !rotated {
+            converged = true;
+            break;
+        }
+    }
+    if !converged {
+        return None;
+    }
+    let sigma: [f64; 6] =
+        std::array::from_fn(|j| (0..m).map(|i| a[j][i] * a[j][i]).sum::<f64>().sqrt());
+    let smax = sigma.iter().cloned().fold(0.0, f64::max);
+    let smin = sigma.iter().cloned().fold(f64::INFINITY, f64::min);
+    if !(smax > 0.0 && smax.is_finite()) {
+        return Some(([0.0; 6], 0.0));
+    }
+    let mut x = [0.0; 6];
+    for j in 0..6 {
+        if sigma[j] <= 1e-14 * smax {
+            continue;
+        }
+        let proj: f64 = (0..m).map(|i| a[j][i] * b[i]).sum::<f64>() / (sigma[j] * sigma[j]);
+        for (r, xr) in x.iter_mut().enumerate() {
+            *xr += v[r][j] * proj;
+        }
+    }
+    Some((x, smin / smax))
+}
