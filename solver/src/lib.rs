@@ -18,6 +18,8 @@
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
+//! - [`trajectory`]: quintic pose trajectories through waypoints and the leg directions they
+//!   ask for; [`plan`]: which legs to observe along a trajectory, and where to switch;
 #![deny(missing_docs)]
 
 pub mod accuracy;
@@ -29,6 +31,7 @@ pub mod kinematics;
 pub mod laguerre;
 pub mod legs;
 pub mod map;
+pub mod plan;
 pub mod poly;
 pub mod pose;
 pub mod rigid;
@@ -37,6 +40,7 @@ pub mod select;
 pub mod servo;
 pub mod singularity;
 pub mod track;
+pub mod trajectory;
 
 #[cfg(test)]
 mod testutil;

@@ -42,20 +42,20 @@
 
 pub mod controller;
 pub mod measure;
+pub mod motion;
 mod plant;
 
 pub use controller::{Control, ControlOutcome, Controller, Reference};
 pub use measure::{ConeNoise, Exact, Measurement};
+pub use motion::{Motion, SwitchEvent, Switching, Target, simulate_motion};
 
 use crate::error::{Result, SolverError};
 #[cfg(doc)]
 use crate::kinematics;
-use crate::kinematics::inverse;
 use crate::legs::{LEG_COUNT, LegSet};
 use crate::pose::Pose;
 use crate::robot::Robot;
-use nalgebra::Vector6;
-use plant::{Plant, RobotState, StepOutcome};
+use crate::trajectory::Trajectory;
 
 /// Reciprocal condition number of the scaled `N^T` under which the controller stops.
 pub const SINGULAR_RCOND: f64 = 1e-10;
@@ -190,6 +190,13 @@ pub struct Sample {
     pub position_error: f64,
     /// Orientation error to the goal (rad).
     pub orientation_error: f64,
+    /// Position distance to the desired pose at `t` (m): the tracking error along a
+    /// trajectory (the position error for a set-point).
+    pub tracking_error: f64,
+    /// Orientation distance to the desired pose at `t` (rad).
+    pub tracking_orientation_error: f64,
+    /// Index into [`Simulation::schedule`] of the legs observed from `t` on.
+    pub segment: usize,
 }
 
 /// The first time a leg left the leg range.
@@ -259,6 +266,16 @@ pub struct Simulation {
     pub leg_range_exit: Option<LegRangeExit>,
     /// Smallest reciprocal condition number of the scaled `N^T` met.
     pub min_rcond: f64,
+    /// Along a trajectory, the largest position distance (m) to the desired pose over every
+    /// period (`None` for a set-point).
+    pub max_tracking_error: Option<f64>,
+    /// The legs observed from each time (s) on; [`Simulation::legs`] is the first set.
+    pub schedule: Vec<(f64, LegSet)>,
+    /// The switches made.
+    pub switches: Vec<SwitchEvent>,
+    /// Largest change `max_n |q_dot_n(k) - q_dot_n(k - 1)|` (m/s) of the commanded joint
+    /// rates between two consecutive periods without a switch.
+    pub max_rate_step: f64,
 }
 
 impl Simulation {
@@ -269,7 +286,10 @@ impl Simulation {
 
     /// Writes the recorded time series as CSV, one row per sample, columns
     /// `t,x,y,z,qw,qx,qy,qz,e1..e6,qdot1..qdot6,q1..q6,position_error_m,orientation_error_rad`
-    /// (`e_n = e_n^T e_n` for every leg, observed or not; quaternion with `w >= 0`).
+    /// (`e_n = e_n^T e_n` for every leg, observed or not, against the desired direction at
+    /// `t`; quaternion with `w >= 0`) and, along a trajectory,
+    /// `tracking_error_m,tracking_orientation_error_rad,legs` (`legs` the observed ones, e.g.
+    /// `124`).
     pub fn write_csv<W: std::io::Write>(&self, mut w: W) -> Result<()> {
         let io = |e: std::io::Error| SolverError::Output(format!("cannot write CSV: {e}"));
         let mut header = String::from("t,x,y,z,qw,qx,qy,qz");
@@ -278,7 +298,13 @@ impl Simulation {
                 header.push_str(&format!(",{p}{n}"));
             }
         }
-        writeln!(w, "{header},position_error_m,orientation_error_rad").map_err(io)?;
+        let tracking = self.max_tracking_error.is_some();
+        let extra = if tracking {
+            ",tracking_error_m,tracking_orientation_error_rad,legs"
+        } else {
+            ""
+        };
+        writeln!(w, "{header},position_error_m,orientation_error_rad{extra}").map_err(io)?;
         for s in &self.samples {
             let p = s.pose.position_array();
             let q = s.pose.canonical_quaternion();
@@ -292,33 +318,24 @@ impl Simulation {
             {
                 row.push_str(&format!(",{v:e}"));
             }
-            writeln!(w, "{row},{:e},{:e}", s.position_error, s.orientation_error).map_err(io)?;
+            write!(w, "{row},{:e},{:e}", s.position_error, s.orientation_error).map_err(io)?;
+            if tracking {
+                let legs: String = self.schedule[s.segment]
+                    .1
+                    .one_based()
+                    .iter()
+                    .map(|n| n.to_string())
+                    .collect();
+                write!(
+                    w,
+                    ",{:e},{:e},{legs}",
+                    s.tracking_error, s.tracking_orientation_error
+                )
+                .map_err(io)?;
+            }
+            writeln!(w).map_err(io)?;
         }
         w.flush().map_err(io)
-    }
-}
-
-/// The recorded instant `t` of the real robot `at`, with the joint `rates` applied from then on.
-fn sample(
-    t: f64,
-    at: &RobotState,
-    goal_pose: &Pose,
-    goal: &Reference,
-    rates: &Vector6<f64>,
-) -> Sample {
-    let (pose, state) = (&at.pose, &at.legs);
-    Sample {
-        t,
-        pose: *pose,
-        leg_errors: std::array::from_fn(|n| {
-            state.directions[n]
-                .cross(&goal.directions[n])
-                .norm_squared()
-        }),
-        joint_rates: std::array::from_fn(|n| rates[n]),
-        lengths: state.lengths,
-        position_error: pose.distance_to(goal_pose),
-        orientation_error: pose.angle_to(goal_pose),
     }
 }
 
@@ -365,204 +382,73 @@ pub fn simulate_with(
     options: &SimOptions,
     measurement: &mut dyn Measurement,
 ) -> Result<Simulation> {
-    options.validate()?;
-    let goal = Reference::set_point(inverse(robot, goal_pose)?.directions);
-    let start = RobotState {
-        pose: *from,
-        legs: inverse(robot, from)?,
+    let motion = Motion {
+        target: Target::SetPoint(goal_pose),
+        schedule: vec![(0.0, legs.clone())],
+        switching: Switching::Blend,
     };
-    let controller = Controller::new(robot, legs, options.lambda, options.joint_map);
-    let plant = Plant::new(robot, options.dt, options.joint_map);
-    let observed = legs.indices();
-    let steps_total = (options.t_end / options.dt).round().max(1.0) as usize;
-    let mut run = Run::new(start, steps_total, options);
-    while run.steps < steps_total {
-        let t = run.steps as f64 * options.dt;
-        run.t = t;
-        let now = run.now;
-        let measured = match measurement.measure(&now.pose, &now.legs, observed) {
-            Ok(m) => m,
-            Err(e) => {
-                run.stop(Verdict::Diverged {
-                    t,
-                    reason: format!("the measurement failed: {e}"),
-                });
-                break;
-            }
-        };
-        let control = match controller.control(&now.pose, &now.legs, &measured, &goal) {
-            ControlOutcome::Command(c) => c,
-            ControlOutcome::Singular { rcond } if run.steps == 0 => {
-                return Err(SolverError::Degenerate(format!(
-                    "the start pose {from} is a Type 2 singularity of the hidden robot of legs \
-                     {legs} (interaction matrix rcond {rcond:.1e})"
-                )));
-            }
-            ControlOutcome::Singular { rcond } => {
-                run.min_rcond = run.min_rcond.min(rcond);
-                run.stop(Verdict::Diverged {
-                    t,
-                    reason: format!(
-                        "the interaction matrix became singular (rcond {rcond:.1e}): a Type 2 \
-                         singularity of the hidden robot"
-                    ),
-                });
-                break;
-            }
-            ControlOutcome::SvdFailed => {
-                run.stop(Verdict::Diverged {
-                    t,
-                    reason: "the Jacobi SVD of the interaction matrix did not converge".into(),
-                });
-                break;
-            }
-        };
-        run.min_rcond = run.min_rcond.min(control.rcond);
-        run.rates = control.rates;
-        let guess = plant.predict(&now.pose, &control.tau);
-        run.record(goal_pose, &goal);
-        if !run.advance(&plant, &guess, options) {
-            break;
-        }
-    }
-    Ok(run.finish(robot, legs, from, goal_pose, &goal, options))
+    simulate_motion(robot, &motion, from, options, measurement)
 }
 
-/// The state of a simulation loop and what it records.
-struct Run {
-    /// The real robot now.
-    now: RobotState,
-    /// Time of `now` (s).
-    t: f64,
-    /// Steps made.
-    steps: usize,
-    /// Joint rates of the current period.
-    rates: Vector6<f64>,
-    samples: Vec<Sample>,
-    min_rcond: f64,
-    leg_range_exit: Option<LegRangeExit>,
-    verdict: Option<Verdict>,
-    record_every: usize,
+/// Tracks `trajectory` from its start observing `legs` (the tracking law of
+/// [`controller`], module docs of [`motion`]); the run lasts [`SimOptions::t_end`], which must
+/// cover the trajectory's duration.
+///
+/// ```
+/// use legsight_solver::{LegSet, Pose, Robot, servo, trajectory::Trajectory};
+/// let robot = Robot::deltalab();
+/// let tr = Trajectory::new(&robot, &Pose::from_position(0.0, 0.0, 0.3), &[],
+///     &Pose::from_position(-0.1, 0.1, 0.3), 2.0).unwrap();
+/// let o = servo::SimOptions { t_end: 3.0, ignore_leg_range: true, ..Default::default() };
+/// let sim = servo::track_trajectory(&robot, &LegSet::parse("1,2,4").unwrap(), &tr, &o).unwrap();
+/// assert_eq!(sim.verdict, servo::Verdict::ConvergedToGoal);
+/// ```
+pub fn track_trajectory(
+    robot: &Robot,
+    legs: &LegSet,
+    trajectory: &Trajectory,
+    options: &SimOptions,
+) -> Result<Simulation> {
+    execute_schedule(
+        robot,
+        trajectory,
+        &[(0.0, legs.clone())],
+        options,
+        Switching::Blend,
+    )
 }
 
-impl Run {
-    fn new(start: RobotState, steps_total: usize, options: &SimOptions) -> Self {
-        let capacity = match options.record_every {
-            0 => 2,
-            r => steps_total / r + 2,
-        };
-        Self {
-            now: start,
-            t: 0.0,
-            steps: 0,
-            rates: Vector6::zeros(),
-            samples: Vec::with_capacity(capacity),
-            min_rcond: f64::INFINITY,
-            leg_range_exit: None,
-            verdict: None,
-            record_every: options.record_every,
-        }
+/// Tracks `trajectory` observing the legs of a schedule `(s_k, L_k)` (`L_k` from the
+/// trajectory parameter `s_k = t_k / T` on, `s_0 = 0`), switching as `switching` says
+/// (module docs of [`motion`]); noise as in [`simulate`].
+pub fn execute_schedule(
+    robot: &Robot,
+    trajectory: &Trajectory,
+    schedule: &[(f64, LegSet)],
+    options: &SimOptions,
+    switching: Switching,
+) -> Result<Simulation> {
+    if options.t_end + 1e-12 < trajectory.duration() {
+        return Err(SolverError::InvalidParameter(format!(
+            "t_end = {} s ends before the trajectory (duration {} s)",
+            options.t_end,
+            trajectory.duration()
+        )));
     }
-
-    fn stop(&mut self, verdict: Verdict) {
-        self.verdict = Some(verdict);
-    }
-
-    /// Records the current instant on the first step and every `record_every` steps.
-    fn record(&mut self, goal_pose: &Pose, goal: &Reference) {
-        let due = self.record_every > 0 && self.steps.is_multiple_of(self.record_every);
-        if self.steps == 0 || due {
-            let s = sample(self.t, &self.now, goal_pose, goal, &self.rates);
-            self.samples.push(s);
-        }
-    }
-
-    /// The plant step of the current period; `false` when the run stops.
-    fn advance(&mut self, plant: &Plant, guess: &Pose, options: &SimOptions) -> bool {
-        let t_next = (self.steps + 1) as f64 * options.dt;
-        let step = plant.step(
-            &self.now,
-            &self.rates,
-            guess,
-            t_next,
-            self.leg_range_exit.is_none(),
-            !options.ignore_leg_range,
-        );
-        if step.range_exit.is_some() {
-            self.leg_range_exit = step.range_exit;
-        }
-        match step.outcome {
-            StepOutcome::Moved(next) => {
-                self.now = next;
-                self.steps += 1;
-                self.t = t_next;
-                true
-            }
-            StepOutcome::LeftLegRange => {
-                self.stop(Verdict::LeftLegRange);
-                false
-            }
-            StepOutcome::Diverged(reason) => {
-                self.stop(Verdict::Diverged { t: t_next, reason });
-                false
-            }
-        }
-    }
-
-    /// The last sample, the verdict of a run that reached `t_end`, and the result.
-    fn finish(
-        mut self,
-        robot: &Robot,
-        legs: &LegSet,
-        from: &Pose,
-        goal_pose: &Pose,
-        goal: &Reference,
-        options: &SimOptions,
-    ) -> Simulation {
-        let last_rates = if self.verdict.is_some() {
-            self.rates
-        } else {
-            Vector6::zeros()
-        };
-        let last = sample(self.t, &self.now, goal_pose, goal, &last_rates);
-        if self.samples.last().is_none_or(|s| s.t < self.t) {
-            self.samples.push(last);
-        }
-        let verdict = self
-            .verdict
-            .unwrap_or_else(|| end_verdict(robot, legs, &last, options));
-        Simulation {
-            legs: legs.clone(),
-            from: *from,
-            goal: *goal_pose,
-            samples: self.samples,
-            last,
-            verdict,
-            steps: self.steps,
-            leg_range_exit: self.leg_range_exit,
-            min_rcond: self.min_rcond,
-        }
-    }
-}
-
-/// The verdict of a run that reached `t_end`: converged (to the goal or elsewhere) when every
-/// observed `e_n^T e_n` is below the tolerance, not converged otherwise.
-fn end_verdict(robot: &Robot, legs: &LegSet, last: &Sample, options: &SimOptions) -> Verdict {
-    let tol = options
-        .convergence_tolerance
-        .max((3.0 * options.noise.sin()).powi(2));
-    let worst = legs
-        .indices()
-        .iter()
-        .map(|&n| last.leg_errors[n])
-        .fold(0.0, f64::max);
-    let d = last.position_error + robot.scale() * last.orientation_error;
-    if worst > tol {
-        Verdict::NotConverged
-    } else if d <= options.goal_tolerance {
-        Verdict::ConvergedToGoal
+    let motion = Motion {
+        target: Target::Trajectory(trajectory),
+        schedule: schedule
+            .iter()
+            .map(|(s, legs)| (s * trajectory.duration(), legs.clone()))
+            .collect(),
+        switching,
+    };
+    let from = trajectory.from();
+    if options.noise > 0.0 {
+        let mut noise = ConeNoise::new(options.noise, options.seed);
+        simulate_motion(robot, &motion, &from, options, &mut noise)
     } else {
-        Verdict::ConvergedElsewhere
+        simulate_motion(robot, &motion, &from, options, &mut Exact)
     }
 }
 

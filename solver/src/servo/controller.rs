@@ -150,11 +150,17 @@ impl<'a> Controller<'a> {
             let s = if c >= 3 { l } else { 1.0 };
             -self.lambda * x[c] / s
         });
-        let rates = match self.joint_map {
+        let rates = self.joint_rates(pose, state, &tau);
+        ControlOutcome::Command(Control { tau, rates, rcond })
+    }
+
+    /// The joint rates of the base twist `tau` by the joint map: `^bJ_b^inv tau_b` (eq. 5) or
+    /// `-J_e^inv tau_b` (eq. 4) at the real robot's `pose` and leg `state`.
+    pub fn joint_rates(&self, pose: &Pose, state: &LegState, tau: &Vector6<f64>) -> Vector6<f64> {
+        match self.joint_map {
             JointMap::Base => inverse_jacobian_base(self.robot, state) * tau,
             JointMap::Centre => -inverse_jacobian_centre(self.robot, pose, state) * tau,
-        };
-        ControlOutcome::Command(Control { tau, rates, rcond })
+        }
     }
 }
 

@@ -1,0 +1,383 @@
+//! Planning which legs to observe along a trajectory, and where to switch.
+//!
+//! The paper's Section V advises giving the controller a trajectory rather than a set-point,
+//! "in order to avoid crossing singularities inadvertently". Along a trajectory
+//! ([`crate::trajectory`]) the real robot follows the desired poses `x_d(s)` (`s = t / T`), so
+//! the hidden robot of an observed set follows the pose-line path of its observations, and
+//! whether it stays on the actual branch can be checked before the motion.
+//!
+//! **Safety.** A leg set (3 to 6 legs) is *safe* at `s` when, at the actual pose `x_d(s)`,
+//!
+//! - every leg of the set is observable (a caller's predicate; all legs without one);
+//! - the actual pose is a real solution of the set's hidden robot;
+//! - its singularity distance ([`crate::singularity`]) is at least
+//!   [`PlanOptions::min_singularity`];
+//! - every other real solution is at least [`PlanOptions::min_separation`] away, measured as
+//!   `|dp| + L |d angle|` (`L` = [`Robot::scale`]). For 4 to 6 legs the separation used is the
+//!   largest over the set's triples: every other pose consistent with all the set's legs is
+//!   another real solution of each of its triples, so this is a lower bound;
+//!
+//! and it is safe on a stretch when it is safe at every sample of the stretch and its actual
+//! branch meets no other branch between the samples. That is verified by continuation of all 8
+//! solutions along the whole trajectory ([`crate::track::track`] on a
+//! [`crate::trajectory::TrajectoryPath`]) for each triple; a 4- to 6-leg set is verified on an
+//! interval when one of its triples is (its stacked Jacobian contains that triple's rows, and
+//! its other consistent poses are among that triple's solutions). The thresholds are checked at
+//! the samples ([`PlanOptions::samples`] intervals, uniform in `s`); a meeting of branches
+//! (distance zero) is excluded everywhere by the continuation.
+//!
+//! **Schedule.** Interval `i` joins samples `i` and `i + 1`; a set is usable on it when it is
+//! safe at both ends and verified between them. A plan assigns a usable set to every interval;
+//! a switch happens at a sample where both sets are safe. Among all plans, dynamic programming
+//! finds the one with the fewest switches, then the smallest worst maximal position error
+//! (eq. 15, cones of half-angle [`PlanOptions::phi`]) over the samples each set is used at; the
+//! cost is a sum and a maximum, so the per-(interval, set) optimum is global. Each switch is
+//! then moved, within the stretch where both sets are usable and without raising the worst
+//! error, to the sample with the largest safety margin of the two sets. When no plan exists,
+//! [`Plan::reason`] names the first interval no set can use and why the closest set fails.
+//!
+//! Cost: one hidden FK solve per triple and sample, one singularity and accuracy evaluation per
+//! safe set and sample, one continuation per triple.
+
+mod document;
+mod safety;
+mod schedule;
+
+pub use document::{PlanDocument, SegmentDocument};
+
+use crate::error::{Result, SolverError};
+use crate::legs::{LegSet, LegTriple};
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::trajectory::Trajectory;
+use rayon::prelude::*;
+use safety::{BranchCheck, SampleMargin};
+
+/// Settings of the planner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanOptions {
+    /// Leg-set sizes to consider (3 to 6).
+    pub sizes: Vec<usize>,
+    /// Number of sampling intervals along the trajectory (at least 2).
+    pub samples: usize,
+    /// Smallest singularity distance allowed (in `(0, 1)`).
+    pub min_singularity: f64,
+    /// Smallest distance (m) to another real solution allowed (positive).
+    pub min_separation: f64,
+    /// Observation cone half-angle (rad) of the accuracy figures.
+    pub phi: f64,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            sizes: vec![3],
+            samples: 200,
+            min_singularity: 1e-2,
+            min_separation: 0.02,
+            phi: 0.01f64.to_radians(),
+        }
+    }
+}
+
+impl PlanOptions {
+    /// Refuses out-of-range settings with a message naming the setting.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |m: String| Err(SolverError::InvalidParameter(m));
+        if self.sizes.is_empty() || self.sizes.iter().any(|k| !(3..=6).contains(k)) {
+            return bad(format!(
+                "leg-set sizes must be 3 to 6, got {:?}",
+                self.sizes
+            ));
+        }
+        if !(2..=100_000).contains(&self.samples) {
+            return bad(format!(
+                "the number of samples must be 2 to 100000, got {}",
+                self.samples
+            ));
+        }
+        if !(self.min_singularity > 0.0 && self.min_singularity < 1.0) {
+            return bad(format!(
+                "the minimal singularity distance must be in (0, 1), got {}",
+                self.min_singularity
+            ));
+        }
+        if !(self.min_separation.is_finite() && self.min_separation > 0.0) {
+            return bad(format!(
+                "the minimal separation must be finite and positive, got {} m",
+                self.min_separation
+            ));
+        }
+        crate::accuracy::cone_radius(self.phi)?;
+        Ok(())
+    }
+}
+
+/// One stretch of a plan: a leg set from `s_start` to `s_end`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Start and end of the stretch, as trajectory parameters `s = t / T`.
+    pub s_start: f64,
+    /// End of the stretch.
+    pub s_end: f64,
+    /// Start time (s).
+    pub t_start: f64,
+    /// End time (s).
+    pub t_end: f64,
+    /// The observed legs.
+    pub legs: LegSet,
+    /// Smallest singularity distance at the samples of the stretch.
+    pub min_singularity_distance: f64,
+    /// Smallest distance (m) to another real solution at the samples of the stretch.
+    pub min_separation: f64,
+    /// Largest maximal position error (m, eq. 15) at the samples of the stretch.
+    pub max_position_error: f64,
+}
+
+/// The margins of the planned set at one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScheduleSample {
+    /// Trajectory parameter.
+    pub s: f64,
+    /// Time (s).
+    pub t: f64,
+    /// Index of the segment in [`Plan::segments`] whose set is observed from this sample on.
+    pub segment: usize,
+    /// Its singularity distance.
+    pub singularity_distance: f64,
+    /// Its distance (m) to another real solution.
+    pub separation: f64,
+    /// Its maximal position error (m).
+    pub max_position_error: f64,
+}
+
+/// A plan: leg sets along the trajectory (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The planned trajectory.
+    pub trajectory: Trajectory,
+    /// The settings used.
+    pub options: PlanOptions,
+    /// Whether a plan exists.
+    pub feasible: bool,
+    /// Where and why no plan exists (`None` when feasible).
+    pub reason: Option<String>,
+    /// The stretches, in order, covering `s` from 0 to 1 (empty when infeasible).
+    pub segments: Vec<Segment>,
+    /// Number of switches (`segments.len() - 1`).
+    pub switches: usize,
+    /// The planned set's margins at every sample (empty when infeasible).
+    pub samples: Vec<ScheduleSample>,
+}
+
+impl Plan {
+    /// The segment observed at trajectory parameter `s` (the last one from its start on).
+    pub fn segment_at(&self, s: f64) -> Option<&Segment> {
+        self.segments
+            .iter()
+            .find(|g| s < g.s_end)
+            .or(self.segments.last())
+    }
+}
+
+/// Plans the observed legs along `trajectory` with every leg observable (module docs).
+///
+/// ```
+/// use legsight_solver::{Pose, Robot, plan, trajectory::Trajectory};
+/// let robot = Robot::deltalab();
+/// let tr = Trajectory::new(&robot, &Pose::from_position(0.0, 0.0, 0.3), &[],
+///     &Pose::from_position(-0.1, 0.1, 0.3), 2.0).unwrap();
+/// let p = plan::plan(&robot, &tr, &plan::PlanOptions::default()).unwrap();
+/// assert!(p.feasible);
+/// assert_eq!(p.segments.first().unwrap().s_start, 0.0);
+/// assert_eq!(p.segments.last().unwrap().s_end, 1.0);
+/// ```
+pub fn plan(robot: &Robot, trajectory: &Trajectory, options: &PlanOptions) -> Result<Plan> {
+    plan_with(robot, trajectory, options, &|_, _| true)
+}
+
+/// [`plan`] with only the legs `observable(pose, leg)` (0-based leg index) usable at a pose:
+/// a set is safe at a sample only when all its legs are observable there.
+pub fn plan_with(
+    robot: &Robot,
+    trajectory: &Trajectory,
+    options: &PlanOptions,
+    observable: &(dyn Fn(&Pose, usize) -> bool + Sync),
+) -> Result<Plan> {
+    options.validate()?;
+    let n = options.samples;
+    let s_at = |i: usize| i as f64 / n as f64;
+    let poses: Vec<Pose> = (0..=n).map(|i| trajectory.pose_at(s_at(i))).collect();
+    let mut sets = Vec::new();
+    for &k in &options.sizes {
+        sets.extend(LegSet::all_of_size(k)?);
+    }
+    sets.dedup();
+    let triples: Vec<LegTriple> = LegSet::all_of_size(3)?
+        .iter()
+        .filter_map(LegSet::as_triple)
+        .collect();
+    let subsets: Vec<Vec<usize>> = sets
+        .iter()
+        .map(|set| {
+            (0..triples.len())
+                .filter(|&t| triples[t].0.iter().all(|i| set.indices().contains(i)))
+                .collect()
+        })
+        .collect();
+    let margins = safety::margins(
+        robot, &poses, &sets, &triples, &subsets, options, observable,
+    )?;
+    let checks: Vec<BranchCheck> = triples
+        .par_iter()
+        .map(|&t| safety::check_branch(robot, trajectory, t))
+        .collect();
+    let usable: Vec<Vec<bool>> = (0..sets.len())
+        .map(|j| {
+            (0..n)
+                .map(|i| {
+                    let m = &margins[j];
+                    m[i].safe(options)
+                        && m[i + 1].safe(options)
+                        && subsets[j]
+                            .iter()
+                            .any(|&t| checks[t].clear(s_at(i), s_at(i + 1)))
+                })
+                .collect()
+        })
+        .collect();
+    let error: Vec<Vec<f64>> = margins
+        .iter()
+        .map(|m| m.iter().map(|x| x.max_position_error).collect())
+        .collect();
+    let mut plan = Plan {
+        trajectory: trajectory.clone(),
+        options: options.clone(),
+        feasible: false,
+        reason: None,
+        segments: Vec::new(),
+        switches: 0,
+        samples: Vec::new(),
+    };
+    match schedule::schedule(&usable, &error) {
+        Err(i) => {
+            plan.reason = Some(no_plan_reason(
+                trajectory, &sets, &margins, &subsets, &checks, options, i,
+            ));
+        }
+        Ok(mut assignment) => {
+            let bound = schedule::worst_error(&assignment, &error);
+            let margin: Vec<Vec<f64>> = margins
+                .iter()
+                .map(|m| m.iter().map(|x| x.margin(options)).collect())
+                .collect();
+            schedule::centre_switches(&mut assignment, &usable, &error, &margin, bound);
+            fill_plan(&mut plan, &assignment, &sets, &margins);
+        }
+    }
+    Ok(plan)
+}
+
+/// Segments and per-sample margins of a feasible assignment.
+fn fill_plan(
+    plan: &mut Plan,
+    assignment: &[usize],
+    sets: &[LegSet],
+    margins: &[Vec<SampleMargin>],
+) {
+    let n = assignment.len();
+    let duration = plan.trajectory.duration();
+    let s_at = |i: usize| i as f64 / n as f64;
+    let mut start = 0;
+    for i in 1..=n {
+        if i < n && assignment[i] == assignment[start] {
+            continue;
+        }
+        let j = assignment[start];
+        let m = &margins[j][start..=i];
+        plan.segments.push(Segment {
+            s_start: s_at(start),
+            s_end: s_at(i),
+            t_start: s_at(start) * duration,
+            t_end: s_at(i) * duration,
+            legs: sets[j].clone(),
+            min_singularity_distance: m
+                .iter()
+                .map(|x| x.singularity_distance)
+                .fold(f64::INFINITY, f64::min),
+            min_separation: m.iter().map(|x| x.separation).fold(f64::INFINITY, f64::min),
+            max_position_error: m.iter().map(|x| x.max_position_error).fold(0.0, f64::max),
+        });
+        start = i;
+    }
+    plan.switches = plan.segments.len() - 1;
+    plan.feasible = true;
+    let mut segment = 0;
+    for i in 0..=n {
+        if i < n && i > 0 && assignment[i] != assignment[i - 1] {
+            segment += 1;
+        }
+        let j = assignment[i.min(n - 1)];
+        let m = margins[j][i];
+        plan.samples.push(ScheduleSample {
+            s: s_at(i),
+            t: s_at(i) * duration,
+            segment,
+            singularity_distance: m.singularity_distance,
+            separation: m.separation,
+            max_position_error: m.max_position_error,
+        });
+    }
+}
+
+/// Where no plan exists and why the closest set fails there.
+fn no_plan_reason(
+    trajectory: &Trajectory,
+    sets: &[LegSet],
+    margins: &[Vec<SampleMargin>],
+    subsets: &[Vec<usize>],
+    checks: &[BranchCheck],
+    options: &PlanOptions,
+    i: usize,
+) -> String {
+    let n = options.samples;
+    let (a, b) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+    let t = trajectory.duration();
+    // Per set: its failure on the interval and a margin to rank how close it came.
+    let mut closest: Option<(f64, String)> = None;
+    for (j, set) in sets.iter().enumerate() {
+        let (m0, m1) = (&margins[j][i], &margins[j][i + 1]);
+        let (why, margin) = if !m0.safe(options) {
+            (safety::failure(m0, options), m0.margin(options))
+        } else if !m1.safe(options) {
+            (safety::failure(m1, options), m1.margin(options))
+        } else {
+            let meeting = subsets[j]
+                .iter()
+                .flat_map(|&k| checks[k].meetings.iter().copied())
+                .find(|&s| s > a && s <= b);
+            let why = match meeting {
+                Some(s) => format!("its actual branch meets another at s = {s:.4}"),
+                None => subsets[j]
+                    .iter()
+                    .find_map(|&k| checks[k].note.clone())
+                    .unwrap_or_else(|| "not verified by continuation".into()),
+            };
+            (why, 1.0)
+        };
+        if closest.as_ref().is_none_or(|(m, _)| margin > *m) {
+            closest = Some((margin, format!("{set}: {why}")));
+        }
+    }
+    let pose = trajectory.pose_at(a);
+    format!(
+        "no leg set is safe between s = {a:.4} and s = {b:.4} (t = {:.4} to {:.4} s, near {pose}); \
+         the closest is {}",
+        a * t,
+        b * t,
+        closest.map(|c| c.1).unwrap_or_else(|| "none".into())
+    )
+}
+
+#[cfg(test)]
+mod tests;
