@@ -1,65 +1,250 @@
 use super::*;
 use crate::servo::{self, SimOptions, Switching, Verdict};
+use crate::testutil::Lcg;
+use crate::track::{self, TrackOptions};
+use crate::trajectory::TrajectoryPath;
 
-fn motion_1(robot: &Robot, duration: f64) -> Trajectory {
+fn motion_1(robot: &Robot) -> Trajectory {
     Trajectory::new(
         robot,
         &Pose::from_position(0.0, 0.0, 0.3),
         &[],
         &Pose::from_position(-0.1, 0.1, 0.3),
-        duration,
+        2.0,
     )
     .unwrap()
 }
 
-#[test]
-fn explore_motion_1() {
-    let robot = Robot::deltalab();
-    let tr = motion_1(&robot, 2.0);
-    let t0 = std::time::Instant::now();
-    let p = plan(&robot, &tr, &PlanOptions::default()).unwrap();
-    eprintln!(
-        "plan in {:?}: feasible {} reason {:?}",
-        t0.elapsed(),
-        p.feasible,
-        p.reason
-    );
-    for g in &p.segments {
-        eprintln!("{g:?}");
-    }
-    let schedule: Vec<(f64, LegSet)> = p
-        .segments
+fn schedule_of(p: &Plan) -> Vec<(f64, LegSet)> {
+    p.segments
         .iter()
         .map(|g| (g.s_start, g.legs.clone()))
-        .collect();
-    for dt in [1e-3, 1e-4, 5e-5, 2e-5] {
+        .collect()
+}
+
+/// Every stretch of a triple, tracked on its own, keeps the actual branch clear.
+fn check_stretches(robot: &Robot, p: &Plan) {
+    for g in &p.segments {
+        let Some(triple) = g.legs.as_triple() else {
+            continue;
+        };
+        let path = TrajectoryPath::new(robot, &p.trajectory, triple, g.s_start, g.s_end).unwrap();
+        let t = track::track(robot, &path, &TrackOptions::default()).unwrap();
+        let b = t.branch_at(&p.trajectory.pose_at(g.s_start)).unwrap();
+        assert!(t.branches[b].collision_s.is_none(), "{g:?}");
+        assert!(g.min_singularity_distance >= p.options.min_singularity);
+        assert!(g.min_separation >= p.options.min_separation);
+    }
+}
+
+#[test]
+fn section_v_motion_1_is_planned_and_reaches_the_goal_at_every_dt() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let p = plan(&robot, &tr, &PlanOptions::default()).unwrap();
+    assert!(p.feasible && p.reason.is_none());
+    assert_eq!(p.switches + 1, p.segments.len());
+    assert_eq!(p.samples.len(), 201);
+    check_stretches(&robot, &p);
+    // Legs {1, 2, 4} meet a singularity 1 ms into the set-point motion; never planned here.
+    let s124 = LegSet::parse("1,2,4").unwrap();
+    let first = &p.segments[0];
+    assert_ne!(first.legs, s124);
+    for dt in [1e-3, 5e-5] {
         let o = SimOptions {
             dt,
-            t_end: 3.0,
+            t_end: 4.0,
             ignore_leg_range: true,
             record_every: 0,
             ..Default::default()
         };
-        let sim = servo::execute_schedule(&robot, &tr, &schedule, &o, Switching::Blend).unwrap();
-        eprintln!(
-            "dt {dt}: {:?} track {:?} switches {:?} max step {}",
-            sim.verdict, sim.max_tracking_error, sim.switches, sim.max_rate_step
-        );
-        let set = servo::simulate(
-            &robot,
-            &LegSet::parse("1,2,4").unwrap(),
-            &tr.from(),
-            &tr.to(),
-            &SimOptions {
-                dt,
-                t_end: 3.0,
-                ignore_leg_range: true,
-                record_every: 0,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        eprintln!("   set-point {:?} {}", set.verdict, set.final_pose());
+        let sim =
+            servo::execute_schedule(&robot, &tr, &schedule_of(&p), &o, Switching::Blend).unwrap();
+        assert_eq!(sim.verdict, Verdict::ConvergedToGoal, "dt {dt}");
+        assert!(sim.max_tracking_error.unwrap() < 30.0 * dt, "dt {dt}");
     }
-    let _ = Verdict::NotConverged;
+}
+
+#[test]
+fn random_motions_reach_the_goal_whenever_a_plan_exists() {
+    let robot = Robot::deltalab();
+    let mut g = Lcg(77);
+    let motions: Vec<(Pose, Pose)> = (0..30).map(|_| (g.pose(), g.pose())).collect();
+    let outcomes: Vec<(bool, usize)> = motions
+        .par_iter()
+        .enumerate()
+        .map(|(case, (a, b))| {
+            let tr = Trajectory::new(&robot, a, &[], b, 2.0).unwrap();
+            let p = plan(&robot, &tr, &PlanOptions::default()).unwrap();
+            if !p.feasible {
+                let r = p.reason.as_deref().unwrap_or_default();
+                assert!(
+                    r.contains("no leg set is safe between s ="),
+                    "case {case}: {r}"
+                );
+                assert!(r.contains("the closest is {"), "case {case}: {r}");
+                return (false, 0);
+            }
+            check_stretches(&robot, &p);
+            for dt in [1e-3, 1e-4] {
+                let o = SimOptions {
+                    dt,
+                    t_end: 3.0,
+                    ignore_leg_range: true,
+                    record_every: 0,
+                    ..Default::default()
+                };
+                let sim =
+                    servo::execute_schedule(&robot, &tr, &schedule_of(&p), &o, Switching::Blend)
+                        .unwrap();
+                assert_eq!(
+                    sim.verdict,
+                    Verdict::ConvergedToGoal,
+                    "case {case}, dt {dt}"
+                );
+                // The commanded rates never jump at a switch (module docs of servo::motion).
+                for e in &sim.switches {
+                    assert!(e.rate_jump <= sim.max_rate_step * (1.0 + 1e-9) + 1e-15);
+                }
+            }
+            (true, p.switches)
+        })
+        .collect();
+    let planned = outcomes.iter().filter(|o| o.0).count();
+    let switched = outcomes.iter().filter(|o| o.1 > 0).count();
+    eprintln!("{planned} of 30 motions planned, {switched} with switches");
+    assert!(planned >= 20, "{planned}");
+}
+
+#[test]
+fn no_plan_names_where_and_why() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let o = PlanOptions {
+        min_singularity: 0.9,
+        ..Default::default()
+    };
+    let p = plan(&robot, &tr, &o).unwrap();
+    assert!(!p.feasible && p.segments.is_empty() && p.samples.is_empty());
+    let r = p.reason.unwrap();
+    assert!(r.contains("between s = 0.0000 and s = 0.0050"), "{r}");
+    assert!(r.contains("singularity distance"), "{r}");
+    // Two legs observable: no triple can be, and the reason says so.
+    let p = plan_with(&robot, &tr, &PlanOptions::default(), &|_, n| n < 2).unwrap();
+    assert!(p.reason.unwrap().contains("not observable"));
+}
+
+#[test]
+fn observability_filters_the_sets() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    // Leg 1 hidden in the second half of the motion.
+    let hidden = |pose: &Pose, n: usize| !(n == 0 && pose.position.x < -0.05);
+    let p = plan_with(&robot, &tr, &PlanOptions::default(), &hidden).unwrap();
+    assert!(p.feasible);
+    for g in &p.segments {
+        if g.legs.indices().contains(&0) {
+            assert!(tr.pose_at(g.s_end).position.x >= -0.05, "{g:?}");
+        }
+    }
+}
+
+#[test]
+fn bad_options_are_refused() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let d = PlanOptions::default();
+    let bad = [
+        PlanOptions {
+            min_singularity: 0.0,
+            ..d.clone()
+        },
+        PlanOptions {
+            min_singularity: 1.0,
+            ..d.clone()
+        },
+        PlanOptions {
+            min_singularity: f64::NAN,
+            ..d.clone()
+        },
+        PlanOptions {
+            min_separation: -0.01,
+            ..d.clone()
+        },
+        PlanOptions {
+            min_separation: f64::INFINITY,
+            ..d.clone()
+        },
+        PlanOptions {
+            samples: 1,
+            ..d.clone()
+        },
+        PlanOptions {
+            sizes: vec![2],
+            ..d.clone()
+        },
+        PlanOptions {
+            sizes: vec![],
+            ..d.clone()
+        },
+        PlanOptions {
+            phi: 0.0,
+            ..d.clone()
+        },
+    ];
+    for o in bad {
+        let r = plan(&robot, &tr, &o);
+        assert!(
+            matches!(r, Err(SolverError::InvalidParameter(_))),
+            "{o:?}: {r:?}"
+        );
+    }
+}
+
+#[test]
+fn the_document_round_trips_and_malformed_ones_are_refused() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let p = plan(
+        &robot,
+        &tr,
+        &PlanOptions {
+            samples: 40,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let doc = PlanDocument::from_plan(&p);
+    let text = serde_json::to_string(&doc).unwrap();
+    let back = PlanDocument::parse(&text).unwrap();
+    assert_eq!(back, doc);
+    let (t2, schedule) = back.schedule(&robot).unwrap();
+    assert_eq!(schedule, schedule_of(&p));
+    assert!(t2.to().distance_to(&tr.to()) < 1e-15);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let edit = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut w = v.clone();
+        f(&mut w);
+        PlanDocument::parse(&w.to_string()).and_then(|d| d.schedule(&robot).map(|_| ()))
+    };
+    let cases: [(&str, &dyn Fn(&mut serde_json::Value)); 7] = [
+        ("unknown field", &|w| w["extra"] = 1.into()),
+        ("missing field", &|w| {
+            w.as_object_mut().unwrap().remove("duration");
+        }),
+        ("infeasible", &|w| w["feasible"] = false.into()),
+        ("gap", &|w| w["segments"][0]["s_start"] = 0.1.into()),
+        ("bad legs", &|w| {
+            w["segments"][0]["legs"] = serde_json::json!([1, 2, 9])
+        }),
+        ("bad duration", &|w| w["duration"] = (-1.0).into()),
+        ("bad pose", &|w| w["to"] = serde_json::json!([0.0, 0.1])),
+    ];
+    for (name, f) in cases {
+        let r = edit(f);
+        assert!(r.is_err(), "{name}: accepted");
+        let m = r.unwrap_err().to_string();
+        assert!(!m.contains('\n'), "{name}: {m}");
+    }
+    assert!(PlanDocument::parse("{").is_err());
 }

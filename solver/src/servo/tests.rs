@@ -301,3 +301,150 @@ fn track_servo_predicts_simulation() {
     assert!(compared >= 18, "{compared}");
     assert!(lost <= 8, "{lost}");
 }
+
+fn motion_1_trajectory(robot: &Robot) -> crate::trajectory::Trajectory {
+    crate::trajectory::Trajectory::new(robot, &start(), &[], &goal(), 2.0).unwrap()
+}
+
+/// Started off the trajectory, the observed error decays as exp(-lambda t) while the desired
+/// directions move: the feed-forward cancels their motion.
+#[test]
+fn tracking_error_decays_on_a_trajectory() {
+    let robot = Robot::deltalab();
+    let tr = motion_1_trajectory(&robot);
+    let legs = LegSet::parse("1,3,5").unwrap();
+    let off = Pose::new(
+        start().position + Vector3::new(0.004, -0.003, 0.002),
+        nalgebra::UnitQuaternion::from_euler_angles(0.01, -0.008, 0.012),
+    );
+    let motion = Motion {
+        target: Target::Trajectory(&tr),
+        schedule: vec![(0.0, legs.clone())],
+        switching: Switching::Blend,
+    };
+    let o = SimOptions {
+        t_end: 3.0,
+        ignore_leg_range: true,
+        ..Default::default()
+    };
+    let sim = simulate_motion(&robot, &motion, &off, &o, &mut Exact).unwrap();
+    assert_eq!(sim.verdict, Verdict::ConvergedToGoal);
+    let e2 = |s: &Sample| legs.indices().iter().map(|&n| s.leg_errors[n]).sum::<f64>();
+    let e0 = e2(&sim.samples[0]);
+    let discrete = -(1.0 - o.lambda * o.dt).ln() / (o.lambda * o.dt);
+    for s in sim
+        .samples
+        .iter()
+        .skip(50)
+        .step_by(50)
+        .take_while(|s| s.t <= 0.5)
+    {
+        let rate = (e2(s) / e0).ln() / (-2.0 * o.lambda * s.t);
+        assert!((rate - discrete).abs() < 0.02, "t = {}: rate {rate}", s.t);
+    }
+    // The tracking error (pose distance to the desired pose) decays with it, to the floor of
+    // the zero-order hold: first order in dt.
+    let late = sim.samples.iter().filter(|s| s.t > 1.2 && s.t < 2.0);
+    assert!(late.clone().all(|s| s.tracking_error < 5e-5));
+    let fine = SimOptions {
+        dt: 1e-4,
+        record_every: 0,
+        ..o
+    };
+    let a = track_trajectory(
+        &robot,
+        &legs,
+        &tr,
+        &SimOptions {
+            record_every: 0,
+            ..o
+        },
+    )
+    .unwrap();
+    let b = track_trajectory(&robot, &legs, &tr, &fine).unwrap();
+    let ratio = a.max_tracking_error.unwrap() / b.max_tracking_error.unwrap();
+    assert!((ratio - 10.0).abs() < 0.5, "{ratio}");
+    assert_eq!(
+        sim.max_tracking_error.unwrap(),
+        sim.samples[0].tracking_error
+    );
+}
+
+/// A switch of the observed legs with the blend commands the old law's twist at the switch:
+/// the commanded rates change there no more than between ordinary periods. A hard switch
+/// jumps by the laws' difference.
+#[test]
+fn switching_keeps_the_commanded_joint_rates_continuous() {
+    let robot = Robot::deltalab();
+    let tr = motion_1_trajectory(&robot);
+    let off = Pose::new(
+        start().position + Vector3::new(0.004, -0.003, 0.002),
+        nalgebra::UnitQuaternion::identity(),
+    );
+    let schedule = vec![
+        (0.0, LegSet::parse("1,3,5").unwrap()),
+        (0.15, LegSet::parse("2,3,6").unwrap()),
+    ];
+    let o = SimOptions {
+        t_end: 3.0,
+        ignore_leg_range: true,
+        ..Default::default()
+    };
+    let run = |switching| {
+        let motion = Motion {
+            target: Target::Trajectory(&tr),
+            schedule: schedule.clone(),
+            switching,
+        };
+        simulate_motion(&robot, &motion, &off, &o, &mut Exact).unwrap()
+    };
+    let blend = run(Switching::Blend);
+    let hard = run(Switching::Hard);
+    for sim in [&blend, &hard] {
+        assert_eq!(sim.verdict, Verdict::ConvergedToGoal);
+        assert_eq!(sim.switches.len(), 1);
+        assert!((sim.switches[0].t - 0.15).abs() < 1e-12);
+    }
+    let (b, h) = (&blend.switches[0], &hard.switches[0]);
+    assert_eq!(b.law_difference, h.law_difference);
+    assert!(
+        b.rate_jump <= blend.max_rate_step,
+        "{b:?} {}",
+        blend.max_rate_step
+    );
+    assert!(h.law_difference > 10.0 * blend.max_rate_step, "{h:?}");
+    assert!(h.rate_jump > 0.5 * h.law_difference);
+    eprintln!(
+        "switch at t = {}: blended jump {:.3e} m/s (ordinary steps up to {:.3e}), hard jump \
+         {:.3e}, laws' difference {:.3e}",
+        b.t, b.rate_jump, blend.max_rate_step, h.rate_jump, h.law_difference
+    );
+}
+
+#[test]
+fn schedules_and_short_runs_are_refused() {
+    let robot = Robot::deltalab();
+    let tr = motion_1_trajectory(&robot);
+    let legs = LegSet::parse("1,3,5").unwrap();
+    let short = SimOptions {
+        t_end: 1.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        track_trajectory(&robot, &legs, &tr, &short),
+        Err(SolverError::InvalidParameter(_))
+    ));
+    let o = SimOptions::default();
+    for schedule in [
+        vec![],
+        vec![(0.1, legs.clone())],
+        vec![(0.0, legs.clone()), (0.0, legs.clone())],
+        vec![(0.0, legs.clone()), (f64::NAN, legs.clone())],
+    ] {
+        let r = execute_schedule(&robot, &tr, &schedule, &o, Switching::Blend);
+        assert!(
+            matches!(r, Err(SolverError::InvalidParameter(_))),
+            "{schedule:?}"
+        );
+    }
+}
