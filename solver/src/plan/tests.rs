@@ -227,7 +227,8 @@ fn the_document_round_trips_and_malformed_ones_are_refused() {
         f(&mut w);
         PlanDocument::parse(&w.to_string()).and_then(|d| d.schedule(&robot).map(|_| ()))
     };
-    let cases: [(&str, &dyn Fn(&mut serde_json::Value)); 7] = [
+    type Edit<'a> = &'a dyn Fn(&mut serde_json::Value);
+    let cases: [(&str, Edit); 7] = [
         ("unknown field", &|w| w["extra"] = 1.into()),
         ("missing field", &|w| {
             w.as_object_mut().unwrap().remove("duration");
