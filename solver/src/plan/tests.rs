@@ -249,3 +249,38 @@ fn the_document_round_trips_and_malformed_ones_are_refused() {
     }
     assert!(PlanDocument::parse("{").is_err());
 }
+
+#[test]
+#[ignore]
+fn timing_parts() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let o = PlanOptions::default();
+    let t0 = std::time::Instant::now();
+    for _ in 0..5 {
+        plan(&robot, &tr, &o).unwrap();
+    }
+    eprintln!("plan {:?}", t0.elapsed() / 5);
+    let triples: Vec<LegTriple> = LegSet::all_of_size(3).unwrap().iter().filter_map(LegSet::as_triple).collect();
+    let t0 = std::time::Instant::now();
+    for &t in &triples {
+        safety::check_branch(&robot, &tr, t);
+    }
+    eprintln!("20 continuations {:?}", t0.elapsed());
+    let poses: Vec<Pose> = (0..=200).map(|i| tr.pose_at(i as f64 / 200.0)).collect();
+    let t0 = std::time::Instant::now();
+    for p in &poses {
+        for &t in &triples {
+            let _ = crate::hidden::solve_at_pose(&robot, t, p);
+        }
+    }
+    eprintln!("4020 solves {:?}", t0.elapsed());
+    let sets = LegSet::all_of_size(3).unwrap();
+    let t0 = std::time::Instant::now();
+    for p in &poses {
+        for s in &sets {
+            let _ = crate::accuracy::accuracy(&robot, s, p, o.phi);
+        }
+    }
+    eprintln!("4020 accuracies {:?}", t0.elapsed());
+}
