@@ -48,6 +48,8 @@ pub enum Command {
     Simulate(crate::commands::simulate::SimulateArgs),
     /// Leg-set selection for a motion: feasibility, accuracy, singularity margin, leg range.
     Select(crate::commands::select::SelectArgs),
+    /// Which legs to observe along a trajectory, and where to switch.
+    Plan(crate::commands::plan::PlanArgs),
     /// The main job: the paper's Section V analyses, tables and figures.
     Demo(crate::commands::demo::DemoArgs),
 }

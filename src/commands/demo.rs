@@ -74,6 +74,63 @@ fn run_sim(
     Ok(sim)
 }
 
+/// Motion 1 with legs {1,2,4} as a set-point at four sampling periods, against the planned
+/// trajectory at the same periods; writes the plan document and its schedule figure.
+fn trajectory_demo(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
+    use legsight_solver::plan::{PlanDocument, PlanOptions, plan};
+    use legsight_solver::servo::{Switching, execute_schedule};
+    use legsight_solver::trajectory::Trajectory;
+    let trajectory = Trajectory::new(robot, &start(), &[], &goal_1(), 2.0)?;
+    let p = plan(robot, &trajectory, &PlanOptions::default())?;
+    write_text(
+        dir,
+        "plan-motion1.json",
+        &serde_json::to_string_pretty(&PlanDocument::from_plan(&p))?,
+    )?;
+    if p.feasible {
+        crate::plot::plan::schedule_figure(&p, &dir.join("plan-motion1.png"))?;
+    }
+    let _ = writeln!(
+        summary,
+        "\nmotion 1, set-point with legs {{1,2,4}} against the planned 2 s trajectory \
+         (lambda 5, 4 s, leg ranges ignored):\n{}",
+        crate::commands::plan::table(&p).trim_end()
+    );
+    let schedule: Vec<(f64, LegSet)> = p
+        .segments
+        .iter()
+        .map(|g| (g.s_start, g.legs.clone()))
+        .collect();
+    let legs = LegSet::parse("1,2,4")?;
+    for dt in [1e-3, 1e-4, 5e-5, 2e-5] {
+        let o = SimOptions {
+            dt,
+            t_end: 4.0,
+            ignore_leg_range: true,
+            record_every: 0,
+            ..SimOptions::default()
+        };
+        let set = simulate(robot, &legs, &start(), &goal_1(), &o)?;
+        let planned = if p.feasible {
+            let sim = execute_schedule(robot, &trajectory, &schedule, &o, Switching::Blend)?;
+            format!(
+                "{} (tracking error up to {:.4} mm)",
+                sim.verdict.name(),
+                1e3 * sim.max_tracking_error.unwrap_or(f64::NAN)
+            )
+        } else {
+            "no plan".into()
+        };
+        let _ = writeln!(
+            summary,
+            "  dt {dt:<7e} set-point {:<19} final {}  |  planned trajectory {planned}",
+            set.verdict.name(),
+            set.final_pose()
+        );
+    }
+    Ok(())
+}
+
 fn sim_line(name: &str, sim: &Simulation) -> String {
     let end = sim.final_pose();
     format!(
@@ -217,7 +274,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         let _ = writeln!(summary, "{}", sim_line(name, &sim));
     }
 
-    // 4. Fig. 4 maps.
+    // 4. A planned trajectory against the set-point (docs/trajectory.md).
+    trajectory_demo(&robot, dir, &mut summary)?;
+
+    // 5. Fig. 4 maps.
     for legs in ["1,2,5", "1,3,5"] {
         let spec = MapSpec::fig4(LegSet::parse(legs)?);
         let map = accuracy_map(&robot, &spec, None)?;
@@ -230,8 +290,9 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     let _ = writeln!(
         summary,
         "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
-         sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7); tables: \
-         fk-section-v.txt, select-motion1.txt, select-motion2.txt; done in {:.1} s",
+         sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7), plan-motion1.png \
+         (schedule); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
+         plan-motion1.json; done in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
     emit(&summary)

@@ -4,6 +4,7 @@ pub mod accuracy;
 pub mod demo;
 pub mod fk;
 pub mod map;
+pub mod plan;
 pub mod select;
 pub mod simulate;
 pub mod track;
@@ -20,6 +21,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Track(a) => track::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Select(a) => select::run(&a),
+        Command::Plan(a) => plan::run(&a),
         Command::Demo(a) => demo::run(&a),
     }
 }

@@ -1,12 +1,18 @@
-//! `legsight simulate`: the visual servo of the real robot (SPEC 2.8), JSON/summary, CSV time
-//! series and Figs. 5-7 style PNGs.
+//! `legsight simulate`: the visual servo of the real robot to a set-point, along a trajectory
+//! (`--trajectory`) or along a plan (`--plan FILE`), JSON/summary, CSV time series and
+//! Figs. 5-7 style PNGs (and the tracking error along a trajectory).
 
 use crate::args::{Common, check_output_path, parse_legs, parse_pose};
 use crate::atomic_file::write_atomic;
+use crate::commands::plan::parse_trajectory;
 use crate::output::emit;
+use crate::plot::plan::{tracking_figure, tracking_path};
 use crate::plot::servo::{figure_paths, write_figures};
 use anyhow::{Context, Result};
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
+use legsight_solver::plan::PlanDocument;
+use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching, Verdict};
+use legsight_solver::trajectory::Trajectory;
+use legsight_solver::{LegSet, Pose, Robot};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -14,15 +20,29 @@ use std::path::Path;
 /// Arguments of `simulate`.
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
-    /// Observed legs (3 to 6), e.g. `1,2,4`.
+    /// Observed legs (3 to 6), e.g. `1,2,4` (not with `--plan`, which chooses them).
     #[arg(long)]
-    pub legs: String,
-    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    pub legs: Option<String>,
+    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz` (with `--plan`: optional, must match).
     #[arg(long, allow_hyphen_values = true)]
-    pub from: String,
-    /// Desired pose.
+    pub from: Option<String>,
+    /// Desired pose (with `--plan`: optional, must match).
     #[arg(long, allow_hyphen_values = true)]
-    pub to: String,
+    pub to: Option<String>,
+    /// Track the quintic pose trajectory from `--from` through `--via` to `--to` instead of
+    /// servoing to the set-point `--to`.
+    #[arg(long)]
+    pub trajectory: bool,
+    /// Duration (s) of the trajectory (default 2; with `--plan`: optional, must match).
+    #[arg(long, allow_hyphen_values = true)]
+    pub duration: Option<f64>,
+    /// A waypoint of the trajectory (repeatable, in order).
+    #[arg(long, allow_hyphen_values = true)]
+    pub via: Vec<String>,
+    /// Execute a plan (the JSON document of `legsight plan --json`): its trajectory, switching
+    /// the observed legs at its instants.
+    #[arg(long)]
+    pub plan: Option<String>,
     /// Controller gain lambda (1/s).
     #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub lambda: f64,
@@ -77,6 +97,114 @@ struct SimJson {
     leg_range_exit: Option<ExitJson>,
     min_rcond: f64,
     figures: Vec<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    max_tracking_error_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    switches: Option<Vec<SwitchJson>>,
+}
+
+#[derive(Serialize)]
+struct SwitchJson {
+    t: f64,
+    from_legs: Vec<usize>,
+    to_legs: Vec<usize>,
+    rate_jump_m_s: f64,
+    law_difference_m_s: f64,
+}
+
+/// What to simulate, from the flags.
+enum Mode {
+    SetPoint {
+        legs: LegSet,
+        from: Pose,
+        to: Pose,
+    },
+    Schedule {
+        trajectory: Trajectory,
+        schedule: Vec<(f64, LegSet)>,
+        plan: bool,
+    },
+}
+
+/// Largest plan file read (bytes).
+const MAX_PLAN_BYTES: u64 = 1 << 24;
+
+fn same_pose(a: &Pose, b: &Pose) -> bool {
+    a.distance_to(b) <= 1e-9 && a.angle_to(b) <= 1e-9
+}
+
+/// Reads `--plan FILE` and checks the flags given beside it against it.
+fn plan_mode(a: &SimulateArgs, robot: &Robot, file: &str) -> Result<Mode> {
+    if a.legs.is_some() {
+        anyhow::bail!("--legs cannot be used with --plan (the plan chooses the observed legs)");
+    }
+    if !a.via.is_empty() {
+        anyhow::bail!("--via cannot be used with --plan (the plan holds its via points)");
+    }
+    let len = std::fs::metadata(file)
+        .with_context(|| format!("--plan {file}"))?
+        .len();
+    if len > MAX_PLAN_BYTES {
+        anyhow::bail!("--plan {file}: the file is too large ({len} bytes)");
+    }
+    let text = std::fs::read_to_string(file).with_context(|| format!("--plan {file}"))?;
+    let doc = PlanDocument::parse(&text).with_context(|| format!("--plan {file}"))?;
+    let (trajectory, schedule) = doc
+        .schedule(robot)
+        .with_context(|| format!("--plan {file}"))?;
+    for (flag, given, planned) in [
+        ("--from", &a.from, trajectory.from()),
+        ("--to", &a.to, trajectory.to()),
+    ] {
+        if let Some(text) = given {
+            let p = parse_pose(text).context(flag)?;
+            if !same_pose(&p, &planned) {
+                anyhow::bail!("{flag} {p} does not match the plan's {planned}");
+            }
+        }
+    }
+    if let Some(d) = a.duration
+        && (d - trajectory.duration()).abs() > 1e-9 * trajectory.duration()
+    {
+        anyhow::bail!(
+            "--duration {d} does not match the plan's {} s",
+            trajectory.duration()
+        );
+    }
+    Ok(Mode::Schedule {
+        trajectory,
+        schedule,
+        plan: true,
+    })
+}
+
+/// The motion the flags ask for.
+fn mode(a: &SimulateArgs, robot: &Robot) -> Result<Mode> {
+    if let Some(file) = &a.plan {
+        return plan_mode(a, robot, file);
+    }
+    let need = |v: &Option<String>, flag: &str| {
+        v.clone()
+            .with_context(|| format!("{flag} is required (or --plan FILE)"))
+    };
+    let legs = parse_legs(&need(&a.legs, "--legs")?)?;
+    let (from, to) = (need(&a.from, "--from")?, need(&a.to, "--to")?);
+    if !a.trajectory {
+        if !a.via.is_empty() || a.duration.is_some() {
+            anyhow::bail!("--via and --duration need --trajectory");
+        }
+        return Ok(Mode::SetPoint {
+            legs,
+            from: parse_pose(&from).context("--from")?,
+            to: parse_pose(&to).context("--to")?,
+        });
+    }
+    let trajectory = parse_trajectory(robot, &from, &a.via, &to, a.duration.unwrap_or(2.0))?;
+    Ok(Mode::Schedule {
+        trajectory,
+        schedule: vec![(0.0, legs)],
+        plan: false,
+    })
 }
 
 /// Writes the time series atomically (temporary file beside `path`, renamed on success).
@@ -88,9 +216,7 @@ pub fn write_csv(sim: &Simulation, path: &Path) -> Result<()> {
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs) -> Result<()> {
     let robot = a.common.robot()?;
-    let legs = parse_legs(&a.legs)?;
-    let from = parse_pose(&a.from).context("--from")?;
-    let to = parse_pose(&a.to).context("--to")?;
+    let mode = mode(a, &robot)?;
     let joint_map: JointMap = a.joint_map.parse()?;
     if !a.noise_deg.is_finite() {
         anyhow::bail!("--noise-deg must be finite, got {}", a.noise_deg);
@@ -102,7 +228,10 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         if Path::new(png).is_dir() {
             anyhow::bail!("--png {png} is a directory, not a file");
         }
-        for f in figure_paths(Path::new(png)) {
+        for f in figure_paths(Path::new(png))
+            .into_iter()
+            .chain([tracking_path(Path::new(png))])
+        {
             check_output_path("--png", &f.display().to_string(), &["png", "svg"])?;
         }
     }
@@ -116,11 +245,24 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         ignore_leg_range: a.ignore_leg_range,
         ..Default::default()
     };
-    let sim = servo::simulate(&robot, &legs, &from, &to, &options)?;
+    let (sim, is_plan) = match &mode {
+        Mode::SetPoint { legs, from, to } => {
+            (servo::simulate(&robot, legs, from, to, &options)?, false)
+        }
+        Mode::Schedule {
+            trajectory,
+            schedule,
+            plan,
+        } => (
+            servo::execute_schedule(&robot, trajectory, schedule, &options, Switching::Blend)?,
+            *plan,
+        ),
+    };
+    let legs = sim.legs.clone();
     if let Some(csv) = &a.csv {
         write_csv(&sim, Path::new(csv))?;
     }
-    let figures = match &a.png {
+    let mut figures: Vec<String> = match &a.png {
         Some(png) => write_figures(&sim, Path::new(png))
             .with_context(|| format!("cannot write figures {png}"))?
             .iter()
@@ -128,6 +270,11 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
             .collect(),
         None => Vec::new(),
     };
+    if let (Some(png), Some(_)) = (&a.png, sim.max_tracking_error) {
+        let f = tracking_path(Path::new(png));
+        tracking_figure(&sim, &f).with_context(|| format!("cannot write {}", f.display()))?;
+        figures.push(f.display().to_string());
+    }
     let detail = match &sim.verdict {
         Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
         Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
@@ -161,6 +308,19 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         }),
         min_rcond: sim.min_rcond,
         figures,
+        max_tracking_error_m: sim.max_tracking_error,
+        switches: is_plan.then(|| {
+            sim.switches
+                .iter()
+                .map(|e| SwitchJson {
+                    t: e.t,
+                    from_legs: e.from.one_based(),
+                    to_legs: e.to.one_based(),
+                    rate_jump_m_s: e.rate_jump,
+                    law_difference_m_s: e.law_difference,
+                })
+                .collect()
+        }),
     };
     if a.common.json {
         return emit(&serde_json::to_string_pretty(&doc)?);
@@ -177,6 +337,17 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         detail.map(|d| format!(" ({d})")).unwrap_or_default()
     )?;
     writeln!(o, "final pose at t = {:.3} s: {end}", sim.last.t)?;
+    if let Some(e) = sim.max_tracking_error {
+        writeln!(o, "largest tracking error: {:.4} mm", 1e3 * e)?;
+    }
+    for e in &sim.switches {
+        writeln!(
+            o,
+            "switched {} -> {} at t = {:.4} s: joint rates changed by {:.2e} m/s (ordinary \
+             periods up to {:.2e}; a hard switch: {:.2e})",
+            e.from, e.to, e.t, e.rate_jump, sim.max_rate_step, e.law_difference
+        )?;
+    }
     writeln!(
         o,
         "error to the goal: {:.3} mm, {:.4} deg",

@@ -9,13 +9,15 @@
 //!   marked points (e.g. a singularity locus);
 //! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis;
 //! - [`map`]: the accuracy-map heatmap (the paper's Fig. 4);
-//! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7).
+//! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7);
+//! - [`plan`]: a plan's schedule and a trajectory run's tracking error.
 //!
 //! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
 
 mod heatmap;
 mod lines;
 pub mod map;
+pub mod plan;
 pub mod servo;
 
 pub use heatmap::{ColourScale, Heatmap, draw_heatmap};

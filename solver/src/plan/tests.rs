@@ -261,7 +261,11 @@ fn timing_parts() {
         plan(&robot, &tr, &o).unwrap();
     }
     eprintln!("plan {:?}", t0.elapsed() / 5);
-    let triples: Vec<LegTriple> = LegSet::all_of_size(3).unwrap().iter().filter_map(LegSet::as_triple).collect();
+    let triples: Vec<LegTriple> = LegSet::all_of_size(3)
+        .unwrap()
+        .iter()
+        .filter_map(LegSet::as_triple)
+        .collect();
     let t0 = std::time::Instant::now();
     for &t in &triples {
         safety::check_branch(&robot, &tr, t);
