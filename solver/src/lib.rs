@@ -23,6 +23,8 @@
 //! - [`map`]: accuracy maps over an (x, y) grid (Fig. 4);
 //! - [`select`]: which legs to observe for a motion (Section IV.B);
 //! - [`servo`]: the visual servo simulated on the real robot (Sections II.C, V);
+//! - [`trajectory`]: quintic pose trajectories through waypoints and the leg directions they
+//!   ask for; [`plan`]: which legs to observe along a trajectory, and where to switch;
 //! - [`error`]: the error type of every fallible call.
 //!
 //! The user's path is re-exported at the root: [`Robot`], [`Pose`], [`LegSet`],
@@ -44,6 +46,7 @@ pub mod hidden;
 pub mod kinematics;
 pub mod legs;
 pub mod map;
+pub mod plan;
 pub(crate) mod poly;
 pub mod pose;
 pub mod rigid;
@@ -53,6 +56,7 @@ pub mod select;
 pub mod servo;
 pub mod singularity;
 pub mod track;
+pub mod trajectory;
 
 #[cfg(test)]
 mod testutil;
