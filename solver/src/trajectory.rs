@@ -290,7 +290,7 @@ impl ObservationPath for TrajectoryPath<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testutil::Lcg;
+    use crate::testutil::{Lcg, RandomPose};
 
     fn via_trajectory(robot: &Robot) -> Trajectory {
         let mut g = Lcg(5);

@@ -1,6 +1,6 @@
 use super::*;
 use crate::servo::{self, SimOptions, Switching, Verdict};
-use crate::testutil::Lcg;
+use crate::testutil::{Lcg, RandomPose};
 use crate::track::{self, TrackOptions};
 use crate::trajectory::TrajectoryPath;
 
