@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::{LegSet, Pose, Robot};
 use nalgebra::Vector3;
 use std::path::Path;
@@ -50,6 +51,36 @@ pub enum Command {
     Select(crate::commands::select::SelectArgs),
     /// The main job: the paper's Section V analyses, tables and figures.
     Demo(crate::commands::demo::DemoArgs),
+    /// The legs as a camera sees them: limb lines, visibility, rebuilt directions and their
+    /// error covariance; `--png` draws the synthetic camera image.
+    Observe(crate::commands::observe::ObserveArgs),
+}
+
+/// The robot of `--robot` and the camera of `--camera`: `deltalab` (the default DeltaLab
+/// camera) or a camera file; without `--camera`, the `[camera]` table of the robot file, else
+/// (with `--robot deltalab`) the default DeltaLab camera.
+pub fn robot_and_camera(common: &Common, camera: Option<&str>) -> Result<(Robot, Camera)> {
+    let (robot, table) = Robot::from_spec_with_camera(&common.robot)?;
+    let camera = match camera {
+        Some(spec) => Camera::from_spec(spec)?,
+        None => match table {
+            Some(c) => c,
+            None if common.robot.eq_ignore_ascii_case("deltalab") => Camera::deltalab(),
+            None => anyhow::bail!(
+                "no camera: give --camera FILE (or --camera deltalab), or a [camera] table in the robot file {}",
+                common.robot
+            ),
+        },
+    };
+    Ok((robot, camera))
+}
+
+/// The edge-noise model of `--sigma-px` and `--points`.
+pub fn edge_noise(sigma_px: f64, points: usize) -> Result<EdgeNoise> {
+    if !sigma_px.is_finite() || sigma_px < 0.0 {
+        anyhow::bail!("--sigma-px must be finite and non-negative, got {sigma_px}");
+    }
+    Ok(EdgeNoise::new(sigma_px, points)?)
 }
 
 /// Parses a leg set `1,2,4`.

@@ -94,6 +94,30 @@ collinear = {"base": BASE, "platform": [[0.1 * i, 0.0, 0.0] for i in range(6)]}
 write("robot_file", "bad_collinear.json", json.dumps(collinear))
 write("robot_file", "bad_range.toml", sym_toml.replace("[0.345, 0.485]", "[0.5, 0.4]"))
 write("robot_file", "bad_two_forms.json", json.dumps({**sym_json, **arrays_json}))
+# Camera files (solver/src/camera/model.rs): top level, under [camera], in a robot file, bad ones.
+camera_toml = (
+    "width = 1280\nheight = 1024\nfx = 1000.0\nfy = 1000.0\ncx = 639.5\ncy = 511.5\n"
+    "eye = [-0.95, 0.0, 0.5]\ntarget = [0.0, 0.0, 0.2]\nup = [0.0, 0.0, 1.0]\nleg_radius = 0.015\n"
+)
+camera_json = {
+    "width": 1280, "height": 1024, "fx": 1000.0, "eye": [-0.95, 0.0, 0.5],
+    "target": [0.0, 0.0, 0.2], "leg_radii": [0.015, 0.015, 0.02, 0.02, 0.015, 0.015],
+    "visible_extent": [0.1, 0.9], "min_segment_px": 10.0,
+}
+write("robot_file", "camera.toml", camera_toml)
+write("robot_file", "camera_table.toml", "[camera]\n" + camera_toml)
+write("robot_file", "camera.json", json.dumps(camera_json))
+write("robot_file", "robot_with_camera.toml", sym_toml + "\n[camera]\n" + camera_toml)
+write("robot_file", "robot_with_camera.json", json.dumps({**legs_json, "camera": camera_json}))
+write(
+    "robot_file",
+    "camera_quaternion.toml",
+    "width = 640\nheight = 480\nfx = 500.0\nposition = [-1.0, 0.0, 0.3]\n"
+    "quaternion = [0.5, -0.5, 0.5, -0.5]\nleg_radius = 0.02\n",
+)
+write("robot_file", "bad_camera_focal.toml", camera_toml.replace("fx = 1000.0", "fx = -1.0"))
+write("robot_file", "bad_camera_up.toml", camera_toml.replace("up = [0.0, 0.0, 1.0]", "up = [0.95, 0.0, -0.3]"))
+write("robot_file", "bad_camera_inside.toml", camera_toml.replace("eye = [-0.95, 0.0, 0.5]", "eye = [0.694075, 0.358264, -0.822459]"))
 
 # --- batch_line: the lines of tests/cli_fk.rs (good and bad) ---
 pose = {"position": POSE, "quaternion": [1.0, 0.0, 0.0, 0.0]}
@@ -113,6 +137,22 @@ lines = {
     "bad_quaternion": {"id": 10, "legs": [1, 2, 4], "pose": {"position": POSE, "quaternion": [1.0, 1.0, 0.0, 0.0]}},
     "other_triple": {"id": 11, "legs": [2, 3, 5], "pose": {"position": [0.05, -0.02, 0.35], "quaternion": [0.9950041652780258, 0.09983341664682815, 0.0, 0.0]}},
 }
+# Limbs of legs 1, 2, 4 at the Section V pose, seen by the DeltaLab camera (legsight observe
+# --pose=-0.1,0.1,0.3 --json), and bad ones.
+LIMBS_124 = [
+    [[-0.9774947894479431, -0.21095956153282452, 754.094695972023],
+     [0.9680575051772571, 0.2507282725780739, -794.4372102280274]],
+    [[-0.5880898316298995, 0.8087956169104259, -125.56454119452053],
+     [0.6082739146969154, -0.7937271853094674, 81.0868864313276]],
+    [[-0.97276503473242, -0.2317934149237929, 545.8494457136378],
+     [0.9628492183278821, 0.27003959481044, -604.8220968134752]],
+]
+lines["limbs"] = {"id": "limbs", "legs": [1, 2, 4], "limbs": LIMBS_124}
+lines["limbs_robot_camera"] = {
+    "id": "rc", "robot": {**arrays_json, "camera": camera_json}, "legs": [1, 2, 4], "limbs": LIMBS_124,
+}
+lines["bad_limbs_not_a_line"] = {"id": 15, "legs": [1, 2, 4], "limbs": [[[0, 0, 1], LIMBS_124[0][1]]] + LIMBS_124[1:]}
+lines["bad_limbs_two"] = {"id": 16, "legs": [1, 2, 4], "limbs": LIMBS_124[:2]}
 for name, v in lines.items():
     write("batch_line", name + ".json", json.dumps(v))
 write("batch_line", "bad_malformed.json", '{"id": 12, "legs": [1,2,4], "pose": ')

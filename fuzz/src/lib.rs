@@ -12,6 +12,7 @@ use legsight_certify::{
     IntervalSystem, RealForm, boxes_disjoint, certify, certify_complex, check_solution_set,
     complex_boxes_disjoint,
 };
+use legsight_solver::camera::{Camera, EdgeNoise, NoiseMode};
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::legs::parse_directions;
 use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, companion, kinematics, laguerre};
@@ -91,23 +92,81 @@ impl<'a> Bytes<'a> {
 }
 
 /// `robot_file`: the bytes as a robot file, in TOML, in JSON and with format detection; a robot
-/// that loads is then solved and certified at a pose above its base.
+/// that loads is then solved and certified at a pose above its base. The same bytes are read
+/// as a camera file (keys at top level, under `camera`, or in a robot file's `[camera]` table);
+/// a camera that loads observes the robot (or DeltaLab) there: see [`check_camera`].
 pub fn robot_file(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
     for hint in [Some("toml"), Some("json"), None] {
-        if let Ok(robot) = Robot::from_str_with_format(&text, hint) {
+        let robot = Robot::from_str_with_format(&text, hint);
+        if let Ok(robot) = &robot {
             let legs = LegTriple::from_one_based([1, 2, 4]).expect("valid triple");
             let up = robot.scale();
             let pose = Pose::from_position(0.0, 0.0, up);
-            if let Ok(fk) = hidden::solve_at_pose(&robot, legs, &pose) {
+            if let Ok(fk) = hidden::solve_at_pose(robot, legs, &pose) {
                 check_fk(&fk);
             }
+        }
+        if let Ok(camera) = Camera::from_str_with_format(&text, hint) {
+            let robot = robot.unwrap_or_else(|_| Robot::deltalab());
+            check_camera(&robot, &camera);
         }
     }
 }
 
+/// Observes `robot` with `camera` at a pose above its base and checks what must hold: visible
+/// pieces inside the in-image range, fractions in `[0, 1]`, finite symmetric covariances
+/// orthogonal to the direction; then rebuilds the legs from their noiseless limbs, takes a
+/// noisy measurement and solves the hidden robot from the limbs of legs 1, 2, 4.
+pub fn check_camera(robot: &Robot, camera: &Camera) {
+    let pose = Pose::from_position(0.0, 0.0, robot.scale());
+    let Ok(scene) = camera.scene(robot, &pose) else {
+        return;
+    };
+    let noise = EdgeNoise::default();
+    let mut lines = Vec::new();
+    for leg in 0..6 {
+        let obs = scene.observe_leg(leg, &noise);
+        let f = obs.visibility.visible_fraction;
+        assert!((0.0..=1.0).contains(&f), "PROPERTY: visible fraction {f}");
+        for limb in &obs.visibility.limbs {
+            if let Some((a, b)) = limb.in_image {
+                for &(x, y) in limb.visible.as_slice() {
+                    assert!(
+                        x >= a - 1e-9 * (1.0 + a.abs()) && y <= b + 1e-9 * (1.0 + b.abs()) && x <= y,
+                        "PROPERTY: visible piece ({x}, {y}) outside ({a}, {b})"
+                    );
+                }
+            } else {
+                assert!(limb.visible.is_empty(), "PROPERTY: visible outside the image");
+            }
+        }
+        if let Some(c) = obs.stats.covariance {
+            assert!(obs.stats.observable, "PROPERTY: covariance of an unobservable leg");
+            if c.iter().all(|v| v.is_finite()) {
+                assert!((c - c.transpose()).norm() <= 1e-9 * c.norm(), "PROPERTY: symmetric");
+            }
+        }
+        lines.push(obs.lines);
+        let mut rng = <rand::rngs::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(leg as u64);
+        let _ = scene.measure_direction(leg, &noise, NoiseMode::EdgePoints, &mut rng);
+        let _ = scene.measure_direction(leg, &noise, NoiseMode::Linearised, &mut rng);
+    }
+    let legs = LegTriple::from_one_based([1, 2, 4]).expect("valid triple");
+    let limbs = legs.0.map(|l| match lines[l] {
+        [Some(a), Some(b)] => Some([a.to_array(), b.to_array()]),
+        _ => None,
+    });
+    if let [Some(a), Some(b), Some(c)] = limbs
+        && let Ok(fk) = camera.solve_from_limbs(robot, legs, &[a, b, c])
+    {
+        check_fk(&fk);
+    }
+}
+
 /// `batch_line`: the bytes as one `fk --batch` line; a line that parses is solved (on its own
-/// robot or DeltaLab) and certified, as `fk --batch --certify` does.
+/// robot or DeltaLab; `limbs` through its robot's camera or the DeltaLab camera) and certified,
+/// as `fk --batch --certify` does.
 pub fn batch_line(data: &[u8]) {
     let Ok(line) = std::str::from_utf8(data) else {
         return;
@@ -116,7 +175,9 @@ pub fn batch_line(data: &[u8]) {
     let _ = serde_json::to_string(&id);
     if let Ok(problem) = problem {
         let deltalab = Robot::deltalab();
-        if let Ok(fk) = problem.solve(&deltalab) {
+        // `limbs` lines without a camera of their own are rebuilt by the DeltaLab camera, as
+        // `fk --batch` does.
+        if let Ok(fk) = problem.solve_with(&deltalab, Some(&Camera::deltalab())) {
             check_fk(&fk);
         }
     }
@@ -555,6 +616,32 @@ mod tests {
             assert!(!s.is_empty(), "no seeds for {t}");
             for (_, data) in s {
                 f(&data);
+            }
+        }
+    }
+
+    /// The camera seeds load (the bad ones are refused, the camera inside a leg at the
+    /// scene), and the `limbs` seeds solve to the Section V problem (2 real solutions).
+    #[test]
+    fn camera_seeds_decode() {
+        let deltalab = Robot::deltalab();
+        for (name, data) in seeds("robot_file") {
+            let text = String::from_utf8_lossy(&data);
+            let cam = Camera::from_str_with_format(&text, None);
+            if name.starts_with("camera") || name.starts_with("robot_with_camera") {
+                assert!(cam.is_ok(), "{name}: {cam:?}");
+            } else if name == "bad_camera_inside.toml" {
+                let pose = Pose::from_position(0.0, 0.0, 0.3);
+                assert!(cam.unwrap().scene(&deltalab, &pose).is_err(), "{name}");
+            } else if name.starts_with("bad_camera") {
+                assert!(cam.is_err(), "{name}");
+            }
+        }
+        for (name, data) in seeds("batch_line") {
+            if name.starts_with("limbs") {
+                let (_, p) = batch::parse_line(std::str::from_utf8(&data).unwrap());
+                let fk = p.unwrap().solve_with(&deltalab, Some(&Camera::deltalab())).unwrap();
+                assert_eq!(fk.n_real(), 2, "{name}");
             }
         }
     }

@@ -2,10 +2,14 @@
 //!
 //! `{"id": any, "robot": {"base": [[x,y,z] x6], "platform": [[x,y,z] x6]} (optional),
 //!   "legs": [i,j,k], "directions": [[x,y,z] x3]}`, or `"pose": {"position": [..],
-//!   "quaternion": [..]}` instead of `directions`.
+//!   "quaternion": [..]}` instead of `directions`, or `"limbs": [[[a,b,c], [a,b,c]] x3]` (the
+//!   pixel lines of the two limbs of each observed leg, any scale and sign, seen by a camera:
+//!   the `camera` table of the line's robot, or the caller's camera, see
+//!   [`BatchProblem::solve_with`]).
 //!
 //! Parsing never panics; a bad line gives an error message and, when it could be read, its id.
 
+use crate::camera::Camera;
 use crate::error::{Result, SolverError};
 use crate::hidden::{self, HiddenFk};
 use crate::legs::LegTriple;
@@ -21,6 +25,9 @@ pub enum Observation {
     Directions([Vector3<f64>; 3]),
     /// A pose of the real robot; the directions come from inverse kinematics.
     Pose(Pose),
+    /// The pixel lines of the two limbs of each observed leg, rebuilt into directions by a
+    /// camera.
+    Limbs([[[f64; 3]; 2]; 3]),
 }
 
 /// One parsed batch problem.
@@ -28,6 +35,8 @@ pub enum Observation {
 pub struct BatchProblem {
     /// The line's robot, when it gives one.
     pub robot: Option<Robot>,
+    /// The camera of the line's robot (its `camera` table), when it gives one.
+    pub camera: Option<Camera>,
     /// The observed legs.
     pub legs: LegTriple,
     /// What is observed.
@@ -43,6 +52,7 @@ struct Line {
     legs: Vec<i64>,
     directions: Option<Vec<[f64; 3]>>,
     pose: Option<PoseJson>,
+    limbs: Option<Vec<[[f64; 3]; 2]>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -93,6 +103,10 @@ fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
     let line: Line = serde_json::from_value(value)
         .map_err(|e| SolverError::InvalidInput(format!("invalid batch line: {e}")))?;
     let robot = line.robot.as_ref().map(RobotFile::build).transpose()?;
+    let camera = match &line.robot {
+        Some(r) => r.build_camera()?,
+        None => None,
+    };
     if line.legs.len() != 3 {
         return Err(SolverError::InvalidLegs(format!(
             "expected 3 legs, got {}",
@@ -100,8 +114,8 @@ fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
         )));
     }
     let legs = LegTriple::from_one_based([line.legs[0], line.legs[1], line.legs[2]])?;
-    let observation = match (&line.directions, &line.pose) {
-        (Some(d), None) => {
+    let observation = match (&line.directions, &line.pose, &line.limbs) {
+        (Some(d), None, None) => {
             if d.len() != 3 {
                 return Err(SolverError::InvalidDirection(format!(
                     "expected 3 directions, got {}",
@@ -110,27 +124,54 @@ fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
             }
             Observation::Directions([0, 1, 2].map(|m| Vector3::from(d[m])))
         }
-        (None, Some(p)) => Observation::Pose(Pose::try_from_parts(p.position, p.quaternion)?),
+        (None, Some(p), None) => {
+            Observation::Pose(Pose::try_from_parts(p.position, p.quaternion)?)
+        }
+        (None, None, Some(l)) => {
+            if l.len() != 3 {
+                return Err(SolverError::InvalidLimbs(format!(
+                    "expected the limbs of 3 legs, got {}",
+                    l.len()
+                )));
+            }
+            Observation::Limbs([l[0], l[1], l[2]])
+        }
         _ => {
             return Err(SolverError::InvalidInput(
-                "a batch line needs exactly one of `directions` and `pose`".into(),
+                "a batch line needs exactly one of `directions`, `pose` and `limbs`".into(),
             ));
         }
     };
     Ok(BatchProblem {
         robot,
+        camera,
         legs,
         observation,
     })
 }
 
 impl BatchProblem {
-    /// Solves the problem on its own robot, or on `default` when the line gives none.
+    /// Solves the problem on its own robot, or on `default` when the line gives none (a
+    /// `limbs` line needs its robot's `camera` table here; see [`BatchProblem::solve_with`]).
     pub fn solve(&self, default: &Robot) -> Result<HiddenFk> {
+        self.solve_with(default, None)
+    }
+
+    /// Solves the problem on its own robot (or `default`); `limbs` are rebuilt by the camera
+    /// of the line's robot, else by `camera`.
+    pub fn solve_with(&self, default: &Robot, camera: Option<&Camera>) -> Result<HiddenFk> {
         let robot = self.robot.as_ref().unwrap_or(default);
         match &self.observation {
             Observation::Directions(d) => hidden::solve(robot, self.legs, d),
             Observation::Pose(p) => hidden::solve_at_pose(robot, self.legs, p),
+            Observation::Limbs(l) => {
+                let camera = self.camera.as_ref().or(camera).ok_or_else(|| {
+                    SolverError::InvalidInput(
+                        "a `limbs` line needs a camera: a `camera` table in the line's robot, or --camera".into(),
+                    )
+                })?;
+                camera.solve_from_limbs(robot, self.legs, l)
+            }
         }
     }
 

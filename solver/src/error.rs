@@ -20,6 +20,17 @@ pub enum SolverError {
     /// A robot description that is malformed or geometrically degenerate.
     #[error("invalid robot: {0}")]
     InvalidRobot(String),
+    /// A camera description that is malformed or degenerate, or image lines that are not
+    /// lines (see [`crate::camera`]).
+    #[error("invalid camera: {0}")]
+    InvalidCamera(String),
+    /// Image lines given as limbs that are not usable: not lines, or two limbs that cannot
+    /// make a leg direction.
+    #[error("invalid limbs: {0}")]
+    InvalidLimbs(String),
+    /// A leg that the camera cannot observe (hidden, outside the image, behind the camera).
+    #[error("not observable: {0}")]
+    Unobservable(String),
     /// A malformed input record (batch line, file).
     #[error("{0}")]
     InvalidInput(String),

@@ -14,6 +14,8 @@
 //! - [`hidden`]: the hidden 3-UPS forward model (octic, back-substitution, polishing);
 //! - [`rigid`]: rigid fits of platform points;
 //! - [`batch`]: the JSON-lines batch input format;
+//! - [`camera`]: legs seen by a camera as image lines: projection, visibility, reconstruction of
+//!   the directions from limbs, and the edge-noise covariance of the rebuilt directions;
 //! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
@@ -22,6 +24,7 @@
 
 pub mod accuracy;
 pub mod batch;
+pub mod camera;
 pub mod companion;
 pub mod error;
 pub mod hidden;

@@ -256,23 +256,22 @@ impl Robot {
     /// Parses a robot file in TOML or JSON (see [`RobotFile`]); `hint` may name the format
     /// (`"toml"` or `"json"`), otherwise JSON is tried when the text starts with `{`.
     pub fn from_str_with_format(text: &str, hint: Option<&str>) -> Result<Self> {
-        let is_json = match hint {
-            Some("json") => true,
-            Some("toml") => false,
-            _ => text.trim_start().starts_with('{'),
-        };
-        let file: RobotFile = if is_json {
-            serde_json::from_str(text)
-                .map_err(|e| SolverError::InvalidRobot(format!("malformed JSON robot file: {e}")))?
-        } else {
-            toml::from_str(text).map_err(|e| {
-                let msg = e.to_string();
-                let first = msg.lines().next().unwrap_or("").trim().to_string();
-                let detail = msg.lines().last().unwrap_or("").trim().to_string();
-                SolverError::InvalidRobot(format!("malformed TOML robot file: {first} {detail}"))
-            })?
-        };
-        file.build()
+        parse_robot_file(text, hint)?.build()
+    }
+
+    /// `deltalab` (the preset, no camera) or a robot file, with the camera of the file's
+    /// `[camera]` table when it has one.
+    pub fn from_spec_with_camera(spec: &str) -> Result<(Self, Option<crate::camera::Camera>)> {
+        if spec.eq_ignore_ascii_case("deltalab") {
+            return Ok((Self::deltalab(), None));
+        }
+        let (text, hint) = crate::camera::model::read_bounded(
+            Path::new(spec),
+            "robot file",
+            SolverError::InvalidRobot,
+        )?;
+        let file = parse_robot_file(&text, hint)?;
+        Ok((file.build()?, file.build_camera()?))
     }
 
     /// Reads a robot file (TOML, or JSON when the extension is `.json` or the text is a JSON object).
@@ -316,6 +315,27 @@ impl Robot {
     }
 }
 
+/// Parses the text of a robot file (no validation of the geometry).
+fn parse_robot_file(text: &str, hint: Option<&str>) -> Result<RobotFile> {
+    let is_json = match hint {
+            Some("json") => true,
+            Some("toml") => false,
+            _ => text.trim_start().starts_with('{'),
+        };
+        let file: RobotFile = if is_json {
+            serde_json::from_str(text)
+                .map_err(|e| SolverError::InvalidRobot(format!("malformed JSON robot file: {e}")))?
+        } else {
+            toml::from_str(text).map_err(|e| {
+                let msg = e.to_string();
+                let first = msg.lines().next().unwrap_or("").trim().to_string();
+                let detail = msg.lines().last().unwrap_or("").trim().to_string();
+                SolverError::InvalidRobot(format!("malformed TOML robot file: {first} {detail}"))
+            })?
+        };
+    Ok(file)
+}
+
 /// One leg of an explicit robot file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -330,19 +350,19 @@ pub struct LegEntry {
 
 // Fixed-size arrays read through `Vec<f64>` with an exact length check: the TOML reader would
 // otherwise drop extra numbers (`leg_range = [0.1, 0.3, 0.5]`) without a word.
-fn to_exact<E: serde::de::Error, const N: usize>(v: Vec<f64>) -> std::result::Result<[f64; N], E> {
+pub(crate) fn to_exact<E: serde::de::Error, const N: usize>(v: Vec<f64>) -> std::result::Result<[f64; N], E> {
     let n = v.len();
     v.try_into()
         .map_err(|_| E::invalid_length(n, &format!("an array of {N} numbers").as_str()))
 }
 
-fn exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+pub(crate) fn exact<'de, D: serde::Deserializer<'de>, const N: usize>(
     d: D,
 ) -> std::result::Result<[f64; N], D::Error> {
     to_exact(Vec::<f64>::deserialize(d)?)
 }
 
-fn opt_exact<'de, D: serde::Deserializer<'de>, const N: usize>(
+pub(crate) fn opt_exact<'de, D: serde::Deserializer<'de>, const N: usize>(
     d: D,
 ) -> std::result::Result<Option<[f64; N]>, D::Error> {
     Option::<Vec<f64>>::deserialize(d)?
@@ -378,11 +398,21 @@ pub struct RobotFile {
     /// Leg range `[min, max]` (m).
     #[serde(default, deserialize_with = "opt_exact")]
     pub leg_range: Option<[f64; 2]>,
+    /// A camera observing the robot (the keys of a camera file, [`crate::camera`]), read by
+    /// [`crate::camera::Camera::from_file`] and [`RobotFile::build_camera`].
+    pub camera: Option<crate::camera::CameraFile>,
 }
 
 impl RobotFile {
-    /// Builds and validates the robot.
+    /// Builds and validates the camera of the file's `camera` table, when it has one.
+    pub fn build_camera(&self) -> Result<Option<crate::camera::Camera>> {
+        self.camera.as_ref().map(|c| c.build()).transpose()
+    }
+
+    /// Builds and validates the robot (and validates the `camera` table, when there is one:
+    /// a robot file with a bad camera is refused whichever command reads it).
     pub fn build(&self) -> Result<Robot> {
+        self.build_camera()?;
         let range = self.leg_range.map(|r| (r[0], r[1]));
         let forms = [
             self.legs.is_some(),

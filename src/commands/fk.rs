@@ -1,8 +1,9 @@
 //! `legsight fk`: the hidden-robot forward geometry, single or batch.
 
-use crate::args::{Common, parse_directions, parse_legs, parse_pose};
+use crate::args::{Common, parse_directions, parse_legs, parse_pose, robot_and_camera};
 use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
+use legsight_solver::camera::{Camera, parse_limbs};
 use legsight_solver::hidden::{self, CertifiedFk, HiddenFk};
 use legsight_solver::{Robot, batch};
 use rayon::prelude::*;
@@ -19,10 +20,20 @@ pub struct FkArgs {
     #[arg(long, allow_hyphen_values = true, conflicts_with = "directions")]
     pub pose: Option<String>,
     /// Observed directions `ux,uy,uz;ux,uy,uz;ux,uy,uz`, in the order of `--legs`.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "limbs")]
     pub directions: Option<String>,
+    /// Observed limbs, the pixel lines `a u + b v + c = 0` of both limbs of each leg (any scale
+    /// and sign): `a,b,c;a,b,c|a,b,c;a,b,c|a,b,c;a,b,c`, in the order of `--legs`; rebuilt into
+    /// directions by the camera.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "pose")]
+    pub limbs: Option<String>,
+    /// `deltalab` or a camera file (TOML or JSON) that rebuilds `--limbs` (and batch `limbs`);
+    /// default: the `[camera]` table of the robot file, else the DeltaLab camera for
+    /// `--robot deltalab`.
+    #[arg(long)]
+    pub camera: Option<String>,
     /// JSON-lines input file (or /dev/stdin): one problem a line, one JSON line out a line.
-    #[arg(long, conflicts_with_all = ["legs", "pose", "directions"])]
+    #[arg(long, conflicts_with_all = ["legs", "pose", "directions", "limbs"])]
     pub batch: Option<String>,
     /// Prove each solution with an interval (Krawczyk) certificate and the solution set complete.
     #[arg(long)]
@@ -51,16 +62,38 @@ pub fn run(a: &FkArgs) -> Result<()> {
             set.len()
         )
     })?;
-    let fk = match (&a.pose, &a.directions) {
-        (Some(p), None) => hidden::solve_at_pose(&robot, triple, &parse_pose(p)?)?,
-        (None, Some(d)) => {
+    if a.camera.is_some() && a.directions.is_some() {
+        bail!("--camera rebuilds --limbs; --directions are leg directions already (drop --camera)");
+    }
+    let fk = match (&a.pose, &a.directions, &a.limbs) {
+        (Some(p), None, None) => {
+            let pose = parse_pose(p)?;
+            if a.camera.is_some() {
+                // Through the camera: the noiseless limbs at the pose, rebuilt.
+                let (robot, camera) = robot_and_camera(&a.common, a.camera.as_deref())?;
+                let scene = camera.scene(&robot, &pose)?;
+                let mut limbs = [[[0.0; 3]; 2]; 3];
+                for (m, &l) in triple.0.iter().enumerate() {
+                    limbs[m] = scene.pixel_lines(l)?.map(|x| x.to_array());
+                }
+                camera.solve_from_limbs(&robot, triple, &limbs)?
+            } else {
+                hidden::solve_at_pose(&robot, triple, &pose)?
+            }
+        }
+        (None, Some(d), None) => {
             let dirs = parse_directions(d)?;
             if dirs.len() != 3 {
                 bail!("expected 3 directions (one per leg), got {}", dirs.len());
             }
             hidden::solve(&robot, triple, &[dirs[0], dirs[1], dirs[2]])?
         }
-        _ => bail!("give either --pose or --directions"),
+        (None, None, Some(l)) => {
+            let limbs = parse_limbs(l)?;
+            let (robot, camera) = robot_and_camera(&a.common, a.camera.as_deref())?;
+            camera.solve_from_limbs(&robot, triple, &[limbs[0], limbs[1], limbs[2]])?
+        }
+        _ => bail!("give one of --pose, --directions and --limbs"),
     };
     let cert = a.certify.then(|| hidden::certify(&fk));
     if a.common.json {
@@ -171,10 +204,24 @@ pub fn table(fk: &HiddenFk, cert: Option<&CertifiedFk>) -> String {
     o
 }
 
-/// One output line for one input line (`None`: the line was not UTF-8).
-fn render_line(line: &str, deltalab: &Robot, certify: bool) -> String {
+/// The camera of a batch run: resolved once, or why there is none (reported on the lines
+/// that need one).
+type BatchCamera = std::result::Result<Camera, String>;
+
+/// One output line for one input line.
+fn render_line(line: &str, deltalab: &Robot, camera: &BatchCamera, certify: bool) -> String {
     let (id, problem) = batch::parse_line(line);
-    match problem.and_then(|p| p.solve(deltalab)) {
+    let solved = problem.and_then(|p| {
+        let needs_camera =
+            matches!(p.observation, batch::Observation::Limbs(_)) && p.camera.is_none();
+        match (camera, needs_camera) {
+            (Err(why), true) => Err(legsight_solver::SolverError::InvalidInput(format!(
+                "a `limbs` line needs a camera: {why}"
+            ))),
+            _ => p.solve_with(deltalab, camera.as_ref().ok()),
+        }
+    });
+    match solved {
         Ok(fk) => {
             let cert = certify.then(|| hidden::certify(&fk));
             serde_json::to_string(&fk_json(id, &fk, cert.as_ref()))
@@ -240,6 +287,12 @@ pub fn read_bounded_line<R: BufRead>(
 
 fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
     let deltalab = a.common.robot()?;
+    // An explicit --camera must load (a bad one is a command-line error); otherwise the robot
+    // file's camera or the DeltaLab default, needed only by `limbs` lines.
+    let camera: BatchCamera = match &a.camera {
+        Some(_) => Ok(robot_and_camera(&a.common, a.camera.as_deref())?.1),
+        None => robot_and_camera(&a.common, None).map(|(_, c)| c).map_err(|e| format!("{e:#}")),
+    };
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open batch file {path}"))?;
     let mut reader = BufReader::new(file);
@@ -279,7 +332,7 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
         let rendered: Vec<String> = chunk
             .par_iter()
             .map(|item| match item {
-                BatchItem::Text(l) => render_line(l, &deltalab, a.certify),
+                BatchItem::Text(l) => render_line(l, &deltalab, &camera, a.certify),
                 BatchItem::Unreadable(why) => {
                     serde_json::json!({"id": null, "error": why}).to_string()
                 }

@@ -4,6 +4,7 @@ pub mod accuracy;
 pub mod demo;
 pub mod fk;
 pub mod map;
+pub mod observe;
 pub mod select;
 pub mod simulate;
 pub mod track;
@@ -21,5 +22,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Simulate(a) => simulate::run(&a),
         Command::Select(a) => select::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Observe(a) => observe::run(&a),
     }
 }

@@ -9,10 +9,12 @@
 //!   marked points (e.g. a singularity locus);
 //! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis;
 //! - [`map`]: the accuracy-map heatmap (the paper's Fig. 4);
-//! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7).
+//! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7);
+//! - [`camera`]: the synthetic camera image of `observe --png`.
 //!
 //! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
 
+pub mod camera;
 mod heatmap;
 mod lines;
 pub mod map;

@@ -1,0 +1,644 @@
+//! Visibility (SPEC 2.9): limb segments clipped to the half-space in front of the camera and to
+//! the image, occlusion of a limb by a nearer leg cylinder, and observability.
+//!
+//! A limb is parameterised by the axis coordinate `s` (m from the base joint) of the leg:
+//! its point is `P(s) = A + s u + r n_j` for `s` in the visible extent `[a q, b q]`.
+//!
+//! - **Front and image.** Every bound is linear in `s`: `Z(s) >= NEAR_PLANE_M`, and for the
+//!   pixel column `f_x X(s) + (c_x + 1/2) Z(s) >= 0` and `(width - 1/2 - c_x) Z(s) - f_x X(s) >= 0`
+//!   (likewise for the row). Their intersection is one interval of `s`, found exactly.
+//! - **Occlusion.** `P(s)` is hidden by leg `k` when the segment from the optical centre to
+//!   `P(s)` meets the solid finite cylinder of leg `k` (radius `r_k` around `A_k B_k`, the whole
+//!   leg between its joints): a quadratic in the ray parameter for the radial bound and a linear
+//!   one for the axial bound. The points hidden by one convex body form a convex set (the union
+//!   of its copies scaled by `lambda >= 1` about the optical centre), so along a limb they form
+//!   one interval of `s`. Legs whose axis stays farther than `r_k` from the limb plane on one
+//!   side cannot hide it and are skipped. For the others the range of `s` whose rays meet the
+//!   occluder at all is computed exactly (seen from the optical centre a finite cylinder is the
+//!   union of its two end discs and the rectangle between its contour generators: linear
+//!   bounds and two quadratics); inside it the limb is sampled (at least 12 samples, at most
+//!   half the occluder's apparent width apart) and each change between seen and hidden is
+//!   located by bisection to 0.01 px.
+//! - **Observability.** A leg is observable when both limbs keep a visible piece of at least
+//!   `min_segment_px`. `visible_fraction` is the visible share of the two limbs' extents
+//!   (in `s`).
+//!
+//! Not modelled: occlusion by the base and platform plates, and by the joints.
+
+use super::model::{Camera, Intrinsics, NEAR_PLANE_M};
+use super::projection::LegProjection;
+use crate::legs::LEG_COUNT;
+use nalgebra::{Vector2, Vector3};
+
+/// Most visible pieces kept per limb (more would need more than 7 occluders).
+pub const MAX_PIECES: usize = 8;
+
+/// Sorted disjoint intervals of the axis coordinate `s` (m), at most [`MAX_PIECES`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pieces {
+    len: usize,
+    items: [(f64, f64); MAX_PIECES],
+}
+
+impl Default for Pieces {
+    fn default() -> Self {
+        Self {
+            len: 0,
+            items: [(0.0, 0.0); MAX_PIECES],
+        }
+    }
+}
+
+impl Pieces {
+    /// The intervals.
+    pub fn as_slice(&self) -> &[(f64, f64)] {
+        &self.items[..self.len]
+    }
+
+    /// Number of intervals.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// No interval.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Appends an interval (ignored when full: the caller keeps them sorted and disjoint).
+    fn push(&mut self, a: f64, b: f64) {
+        if self.len < MAX_PIECES {
+            self.items[self.len] = (a, b);
+            self.len += 1;
+        }
+    }
+
+    /// Total length (m).
+    pub fn total(&self) -> f64 {
+        self.as_slice().iter().map(|(a, b)| b - a).sum()
+    }
+}
+
+/// What the camera sees of one limb.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimbVisibility {
+    /// The `s` interval of the limb (within the visible extent) in front of the camera and on
+    /// the image; `None` when there is none.
+    pub in_image: Option<(f64, f64)>,
+    /// Its pieces that no other leg hides.
+    pub visible: Pieces,
+    /// Bit `k` set: leg `k` (0-based) hides part of the limb.
+    pub occluded_by: u8,
+    /// Pixel length of the longest visible piece.
+    pub longest_px: f64,
+    /// Total pixel length of the visible pieces.
+    pub visible_px: f64,
+    /// Pixel length of the `in_image` segment.
+    pub in_image_px: f64,
+}
+
+/// What the camera sees of one leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegVisibility {
+    /// Both limbs.
+    pub limbs: [LimbVisibility; 2],
+    /// Both limbs keep a visible piece of at least `min_segment_px`.
+    pub observable: bool,
+    /// Visible share of the two limbs' extents, in `[0, 1]`.
+    pub visible_fraction: f64,
+}
+
+/// The pixels of the ends of a piece `(s0, s1)` of limb `j`.
+pub fn piece_pixels(
+    k: &Intrinsics,
+    p: &LegProjection,
+    j: usize,
+    piece: (f64, f64),
+) -> [Vector2<f64>; 2] {
+    [
+        k.pixel(&p.limb_point(j, piece.0)),
+        k.pixel(&p.limb_point(j, piece.1)),
+    ]
+}
+
+/// Pixel length of a piece of limb `j`.
+pub fn piece_length_px(k: &Intrinsics, p: &LegProjection, j: usize, piece: (f64, f64)) -> f64 {
+    let [a, b] = piece_pixels(k, p, j, piece);
+    (b - a).norm()
+}
+
+/// The sub-interval of `[s0, s1]` where limb `j` is in front of the camera and inside the
+/// image enlarged by `margin_px` on every side (`margin_px = 0`: the image itself).
+pub fn clip_to_image(
+    k: &Intrinsics,
+    p: &LegProjection,
+    j: usize,
+    (s0, s1): (f64, f64),
+    margin_px: f64,
+) -> Option<(f64, f64)> {
+    let p0 = p.limb_point(j, 0.0);
+    let du = p.direction;
+    let (mut lo, mut hi) = (s0, s1);
+    // alpha + beta s >= 0.
+    let mut bound = |alpha: f64, beta: f64| {
+        if beta > 0.0 {
+            lo = lo.max(-alpha / beta);
+        } else if beta < 0.0 {
+            hi = hi.min(-alpha / beta);
+        } else if alpha < 0.0 {
+            hi = f64::NEG_INFINITY;
+        }
+    };
+    let (w, h) = (f64::from(k.width), f64::from(k.height));
+    let m = margin_px;
+    bound(p0.z - NEAR_PLANE_M, du.z);
+    bound(
+        k.fx * p0.x + (k.cx + 0.5 + m) * p0.z,
+        k.fx * du.x + (k.cx + 0.5 + m) * du.z,
+    );
+    bound(
+        (w - 0.5 + m - k.cx) * p0.z - k.fx * p0.x,
+        (w - 0.5 + m - k.cx) * du.z - k.fx * du.x,
+    );
+    bound(
+        k.fy * p0.y + (k.cy + 0.5 + m) * p0.z,
+        k.fy * du.y + (k.cy + 0.5 + m) * du.z,
+    );
+    bound(
+        (h - 0.5 + m - k.cy) * p0.z - k.fy * p0.y,
+        (h - 0.5 + m - k.cy) * du.z - k.fy * du.y,
+    );
+    (lo < hi).then_some((lo, hi))
+}
+
+/// Whether the segment from the optical centre to `x` (excluding `x` itself) meets the solid
+/// finite cylinder of `occ` (radius `occ.radius` around the axis from its base joint over its
+/// length).
+#[inline]
+pub fn ray_hits_cylinder(x: &Vector3<f64>, occ: &LegProjection) -> bool {
+    let u = occ.direction;
+    let a = occ.base_joint;
+    let xu = x.dot(&u);
+    let au = a.dot(&u);
+    let xp = x - u * xu;
+    let ap = a - u * au;
+    // Radial: |lambda xp - ap|^2 <= r^2, i.e. alpha l^2 - 2 beta l + gamma <= 0.
+    let alpha = xp.norm_squared();
+    let beta = xp.dot(&ap);
+    let gamma = ap.norm_squared() - occ.radius * occ.radius;
+    if beta <= 0.0 || alpha <= 0.0 {
+        return false; // gamma > 0 (camera outside): both roots positive needs beta > 0
+    }
+    let disc = beta * beta - alpha * gamma;
+    if disc < 0.0 {
+        return false;
+    }
+    let sq = disc.sqrt();
+    let mut l1 = gamma / (beta + sq);
+    let mut l2 = (beta + sq) / alpha;
+    // Axial: 0 <= lambda xu - au <= length.
+    if xu > 0.0 {
+        l1 = l1.max(au / xu);
+        l2 = l2.min((au + occ.length) / xu);
+    } else if xu < 0.0 {
+        l1 = l1.max((au + occ.length) / xu);
+        l2 = l2.min(au / xu);
+    } else if !(-au >= 0.0 && -au <= occ.length) {
+        return false;
+    }
+    let l2 = l2.min(1.0 - 1e-9);
+    l1.max(0.0) <= l2
+}
+
+/// Whether the leg `occ` can hide anything of limb `j` of `p`: its axis does not stay farther
+/// than its radius from the limb plane on one side, and it is not wholly behind the camera.
+fn may_occlude(p: &LegProjection, j: usize, occ: &LegProjection) -> bool {
+    let n = p.normals[j];
+    let a = occ.base_joint;
+    let b = occ.base_joint + occ.direction * occ.length;
+    let (da, db) = (n.dot(&a), n.dot(&b));
+    let r = occ.radius;
+    if (da > r && db > r) || (da < -r && db < -r) {
+        return false;
+    }
+    !(a.z < -r && b.z < -r)
+}
+
+/// `alpha + beta s >= 0` on an interval `[lo, hi]`.
+#[inline]
+fn bound(lo: &mut f64, hi: &mut f64, alpha: f64, beta: f64) {
+    if beta > 0.0 {
+        *lo = lo.max(-alpha / beta);
+    } else if beta < 0.0 {
+        *hi = hi.min(-alpha / beta);
+    } else if alpha < 0.0 {
+        *hi = f64::NEG_INFINITY;
+    }
+}
+
+/// The hull of the parts of `[lo, hi]` where `a s^2 + b s + c <= 0` (`None`: nowhere).
+fn quadratic_le0(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
+    let clip = |x: f64, y: f64| {
+        let (x, y) = (x.max(lo), y.min(hi));
+        (x <= y).then_some((x, y))
+    };
+    if a == 0.0 {
+        let (mut l, mut h) = (lo, hi);
+        bound(&mut l, &mut h, -c, -b);
+        return (l <= h).then_some((l, h));
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return if a > 0.0 { None } else { clip(lo, hi) };
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    let (mut r1, mut r2) = (q / a, if q != 0.0 { c / q } else { q / a });
+    if r1 > r2 {
+        std::mem::swap(&mut r1, &mut r2);
+    }
+    if a > 0.0 {
+        clip(r1, r2)
+    } else {
+        // Outside the roots: the hull of the two half-lines within [lo, hi].
+        let left = clip(f64::NEG_INFINITY, r1);
+        let right = clip(r2, f64::INFINITY);
+        match (left, right) {
+            (Some(l), Some(r)) => Some((l.0, r.1)),
+            (x, None) | (None, x) => x,
+        }
+    }
+}
+
+/// The range of `[s0, s1]` where the ray from the optical centre through `P(s)` (limb `j` of
+/// `p`, beyond `P(s)` as well) meets the finite cylinder of `occ`: a convex set's cone cut by a
+/// line, one interval. Seen from the optical centre the cylinder is the union of its two end
+/// discs and the rectangle joining its two contour generators, so the range is the hull of
+/// three exact parts: linear bounds for the rectangle, a quadratic for each disc. When part of
+/// the occluder lies behind the camera the whole `[s0, s1]` is returned (to be sampled).
+fn shadow_range(
+    p: &LegProjection,
+    j: usize,
+    occ: &LegProjection,
+    (s0, s1): (f64, f64),
+) -> Option<(f64, f64)> {
+    let a = occ.base_joint;
+    let b = a + occ.direction * occ.length;
+    let r = occ.radius;
+    if a.z - r <= NEAR_PLANE_M || b.z - r <= NEAR_PLANE_M {
+        return Some((s0, s1));
+    }
+    let p0 = p.limb_point(j, 0.0);
+    let d = p.direction;
+    let mut hull: Option<(f64, f64)> = None;
+    let mut add = |x: Option<(f64, f64)>| {
+        if let Some((l, h)) = x {
+            hull = Some(match hull {
+                Some((hl, hh)) => (hl.min(l), hh.max(h)),
+                None => (l, h),
+            });
+        }
+    };
+    // The rectangle C00 + alpha e1 + beta e2, alpha, beta in [0, 1].
+    let [m1, m2] = occ.normals;
+    let c00 = a + m1 * r;
+    let e1 = occ.direction * occ.length;
+    let e2 = (m2 - m1) * r;
+    let m = e1.cross(&e2);
+    let c = c00.dot(&m);
+    if c != 0.0 {
+        let sigma = c.signum();
+        // D(s) = P(s).m, N(s) = c P(s) - D(s) C00.
+        let (d0, d1) = (p0.dot(&m), d.dot(&m));
+        let (n0, n1) = (p0 * c - c00 * d0, d * c - c00 * d1);
+        let f1 = e2.cross(&m);
+        let g1 = e1.dot(&f1);
+        let f2 = m.cross(&e1);
+        let g2 = e2.dot(&f2);
+        let (mut lo, mut hi) = (s0, s1);
+        bound(&mut lo, &mut hi, sigma * d0, sigma * d1);
+        for (f, g) in [(f1, g1), (f2, g2)] {
+            let (x0, x1) = (n0.dot(&f) / g, n1.dot(&f) / g);
+            bound(&mut lo, &mut hi, sigma * x0, sigma * x1);
+            bound(&mut lo, &mut hi, sigma * (d0 - x0), sigma * (d1 - x1));
+        }
+        add((lo <= hi).then_some((lo, hi)));
+    }
+    // The end discs (centre e, normal u, radius r): the ray meets the cap plane at
+    // lambda = (e.u) / (P(s).u), inside the disc when |(e.u) P(s) - (P(s).u) e| <= r |P(s).u|.
+    for e in [a, b] {
+        let ce = e.dot(&occ.direction);
+        if ce == 0.0 {
+            continue;
+        }
+        let sigma = ce.signum();
+        let (e0, e1s) = (p0.dot(&occ.direction), d.dot(&occ.direction));
+        let (v0, v1) = (p0 * ce - e * e0, d * ce - e * e1s);
+        let (mut lo, mut hi) = (s0, s1);
+        bound(&mut lo, &mut hi, sigma * e0, sigma * e1s);
+        if lo > hi {
+            continue;
+        }
+        let qa = v1.norm_squared() - r * r * e1s * e1s;
+        let qb = 2.0 * (v0.dot(&v1) - r * r * e0 * e1s);
+        let qc = v0.norm_squared() - r * r * e0 * e0;
+        add(quadratic_le0(qa, qb, qc, lo, hi));
+    }
+    hull
+}
+
+/// Precision (px) of the ends of hidden pieces.
+pub const BISECTION_PX: f64 = 1e-2;
+
+/// The `s` intervals of `[s0, s1]` where limb `j` of `p` is hidden by `occ` (one interval in
+/// exact arithmetic). Inside the exact [`shadow_range`] the limb is sampled (at least 12
+/// samples, at most half the occluder's apparent width apart) and each change between seen and
+/// hidden is located by bisection to [`BISECTION_PX`].
+fn hidden_by(
+    k: &Intrinsics,
+    p: &LegProjection,
+    j: usize,
+    occ: &LegProjection,
+    range: (f64, f64),
+    out: &mut Vec16,
+) {
+    let Some((s0, s1)) = shadow_range(p, j, occ, range) else {
+        return;
+    };
+    let len_px = piece_length_px(k, p, j, (s0, s1));
+    if !(len_px.is_finite() && len_px > 1e-6) {
+        return;
+    }
+    let za = occ.base_joint.z;
+    let zb = (occ.base_joint + occ.direction * occ.length).z;
+    let zmax = za.max(zb).max(NEAR_PLANE_M);
+    let width_px = 2.0 * occ.radius * k.f_min() / zmax;
+    // Uniform steps in s are not uniform in pixels: allow for the depth ratio along the piece.
+    let z0 = p.limb_point(j, s0).z.max(NEAR_PLANE_M);
+    let z1 = p.limb_point(j, s1).z.max(NEAR_PLANE_M);
+    let ratio = (z0 / z1).max(z1 / z0).min(16.0);
+    let spacing = (0.5 * width_px).clamp(0.5, 8.0).min(len_px / 12.0);
+    let n = ((len_px * ratio / spacing).ceil() as usize).clamp(2, 4096) + 1;
+    let ds = (s1 - s0) / (n - 1) as f64;
+    let bisections = ((spacing * ratio / BISECTION_PX).log2().ceil() as usize).clamp(1, 40);
+    let hidden = |s: f64| ray_hits_cylinder(&p.limb_point(j, s), occ);
+    // Boundary between a seen/hidden pair of samples.
+    let edge = |mut a: f64, mut b: f64, a_hidden: bool| {
+        for _ in 0..bisections {
+            let m = 0.5 * (a + b);
+            if hidden(m) == a_hidden {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        0.5 * (a + b)
+    };
+    let mut prev = hidden(s0);
+    let mut start = if prev { Some(s0) } else { None };
+    let mut sp = s0;
+    for i in 1..n {
+        let s = if i == n - 1 { s1 } else { s0 + ds * i as f64 };
+        let h = hidden(s);
+        if h != prev {
+            let e = edge(sp, s, prev);
+            if h {
+                start = Some(e);
+            } else if let Some(st) = start.take() {
+                out.push(st, e);
+            }
+            prev = h;
+        }
+        sp = s;
+    }
+    if let Some(st) = start {
+        out.push(st, s1);
+    }
+}
+
+/// A small fixed-capacity list of intervals (no allocation).
+struct Vec16 {
+    len: usize,
+    items: [(f64, f64); 16],
+}
+
+impl Vec16 {
+    fn new() -> Self {
+        Self {
+            len: 0,
+            items: [(0.0, 0.0); 16],
+        }
+    }
+    fn push(&mut self, a: f64, b: f64) {
+        if self.len < 16 {
+            self.items[self.len] = (a, b);
+            self.len += 1;
+        } else {
+            // Full (never on real scenes): merge into the last interval, hiding too much
+            // rather than too little.
+            let last = &mut self.items[15];
+            *last = (last.0.min(a), last.1.max(b));
+        }
+    }
+}
+
+/// The visibility of limb `j` of leg `leg` among the six projected legs.
+pub fn limb_visibility(
+    camera: &Camera,
+    legs: &[LegProjection; LEG_COUNT],
+    leg: usize,
+    j: usize,
+) -> LimbVisibility {
+    let k = &camera.intrinsics;
+    let p = &legs[leg];
+    let (a, b) = camera.visible_extent;
+    let extent = (a * p.length, b * p.length);
+    let mut vis = LimbVisibility {
+        in_image: None,
+        visible: Pieces::default(),
+        occluded_by: 0,
+        longest_px: 0.0,
+        visible_px: 0.0,
+        in_image_px: 0.0,
+    };
+    let Some(range) = clip_to_image(k, p, j, extent, 0.0) else {
+        return vis;
+    };
+    vis.in_image = Some(range);
+    vis.in_image_px = piece_length_px(k, p, j, range);
+    let mut hidden = Vec16::new();
+    for (o, occ) in legs.iter().enumerate() {
+        if o == leg || !may_occlude(p, j, occ) {
+            continue;
+        }
+        let before = hidden.len;
+        hidden_by(k, p, j, occ, range, &mut hidden);
+        if hidden.len > before {
+            vis.occluded_by |= 1 << o;
+        }
+    }
+    let hs = &mut hidden.items[..hidden.len];
+    hs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut cursor = range.0;
+    let mut pieces: [(f64, f64); 17] = [(0.0, 0.0); 17];
+    let mut np = 0;
+    for &(h0, h1) in hs.iter() {
+        if h0 > cursor {
+            pieces[np] = (cursor, h0.min(range.1));
+            np += 1;
+        }
+        cursor = cursor.max(h1);
+        if cursor >= range.1 {
+            break;
+        }
+    }
+    if cursor < range.1 {
+        pieces[np] = (cursor, range.1);
+        np += 1;
+    }
+    // Keep the longest MAX_PIECES pieces (in their order along the limb).
+    let mut lens: [f64; 17] = [0.0; 17];
+    for i in 0..np {
+        lens[i] = piece_length_px(k, p, j, pieces[i]);
+    }
+    let mut keep = [true; 17];
+    let mut count = np;
+    while count > MAX_PIECES {
+        let (drop, _) = (0..np)
+            .filter(|&i| keep[i])
+            .map(|i| (i, lens[i]))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .expect("pieces left");
+        keep[drop] = false;
+        count -= 1;
+    }
+    for i in 0..np {
+        if keep[i] && pieces[i].1 > pieces[i].0 {
+            vis.visible.push(pieces[i].0, pieces[i].1);
+            vis.visible_px += lens[i];
+            vis.longest_px = vis.longest_px.max(lens[i]);
+        }
+    }
+    vis
+}
+
+/// The visibility of leg `leg` among the six projected legs.
+pub fn leg_visibility(
+    camera: &Camera,
+    legs: &[LegProjection; LEG_COUNT],
+    leg: usize,
+) -> LegVisibility {
+    let limbs = [
+        limb_visibility(camera, legs, leg, 0),
+        limb_visibility(camera, legs, leg, 1),
+    ];
+    let (a, b) = camera.visible_extent;
+    let extent = (b - a) * legs[leg].length;
+    let observable = limbs
+        .iter()
+        .all(|l| !l.visible.is_empty() && l.longest_px >= camera.min_segment_px);
+    let visible_fraction =
+        ((limbs[0].visible.total() + limbs[1].visible.total()) / (2.0 * extent)).clamp(0.0, 1.0);
+    LegVisibility {
+        limbs,
+        observable,
+        visible_fraction,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn proj(a: [f64; 3], u: [f64; 3], q: f64, r: f64) -> LegProjection {
+        LegProjection::new(
+            0,
+            Vector3::from(a),
+            Vector3::from(u).normalize(),
+            q,
+            r,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn ray_cylinder() {
+        // A vertical cylinder (along y) at z = 1, radius 0.1, from y = -0.5 to 0.5.
+        let occ = proj([0.0, -0.5, 1.0], [0.0, 1.0, 0.0], 1.0, 0.1);
+        assert!(ray_hits_cylinder(&Vector3::new(0.0, 0.0, 2.0), &occ));
+        assert!(ray_hits_cylinder(&Vector3::new(0.09, 0.0, 2.0), &occ));
+        // Beyond the radius (at depth 1 the ray is at x = 0.12).
+        assert!(!ray_hits_cylinder(&Vector3::new(0.24, 0.0, 2.0), &occ));
+        // In front of the cylinder: not hidden.
+        assert!(!ray_hits_cylinder(&Vector3::new(0.0, 0.0, 0.85), &occ));
+        // Beyond the axial extent (ray at y = 0.6 at depth 1).
+        assert!(!ray_hits_cylinder(&Vector3::new(0.0, 1.2, 2.0), &occ));
+        // Through the end cap region: y = 0.45 at depth 1.
+        assert!(ray_hits_cylinder(&Vector3::new(0.0, 0.9, 2.0), &occ));
+        // A ray parallel to the axis outside the cylinder.
+        let along = proj([0.5, 0.0, 1.0], [0.0, 0.0, 1.0], 1.0, 0.1);
+        assert!(!ray_hits_cylinder(&Vector3::new(0.0, 0.0, 5.0), &along));
+    }
+
+    /// Every limb point whose ray (beyond the point too) meets another leg lies in the
+    /// computed shadow range.
+    #[test]
+    fn shadow_range_holds_every_shadowed_point() {
+        use crate::camera::model::CameraPose;
+        use crate::testutil::Lcg;
+        use crate::{Pose, Robot};
+        let robot = Robot::deltalab();
+        let mut rng = Lcg(8);
+        let mut inside = 0;
+        for _ in 0..100 {
+            let az = rng.range(0.0, std::f64::consts::TAU);
+            let eye = [1.2 * az.cos(), 1.2 * az.sin(), rng.range(0.0, 1.0)];
+            let camera = Camera::new(
+                Intrinsics::new(1280, 1024, 1000.0, 1000.0, 639.5, 511.5).unwrap(),
+                CameraPose::look_at(eye, [0.0, 0.0, 0.2], [0.0, 0.0, 1.0]).unwrap(),
+                [rng.range(0.005, 0.04); 6],
+                (0.0, 1.0),
+                20.0,
+            )
+            .unwrap();
+            let pose: Pose = rng.pose_within(0.12, (0.27, 0.43), 0.2, 0.3);
+            let scene = camera.scene(&robot, &pose).unwrap();
+            for leg in 0..6 {
+                let p = scene.projection(leg);
+                for j in 0..2 {
+                    for o in (0..6).filter(|&o| o != leg) {
+                        let occ = scene.projection(o);
+                        let range = (0.0, p.length);
+                        let sr = shadow_range(p, j, occ, range);
+                        for i in 0..400 {
+                            let s = p.length * (i as f64 + 0.5) / 400.0;
+                            let far = p.limb_point(j, s) * 1e4;
+                            if ray_hits_cylinder(&far, occ) {
+                                let (lo, hi) = sr.expect("shadowed point without a range");
+                                assert!(s >= lo - 1e-9 && s <= hi + 1e-9, "{s} not in {lo} {hi}");
+                                inside += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(inside > 1000, "{inside}");
+    }
+
+    #[test]
+    fn pieces_and_clipping() {
+        let k = Intrinsics::new(640, 480, 500.0, 500.0, 319.5, 239.5).unwrap();
+        // A leg along +x at depth 2, crossing the whole image.
+        let p = proj([-5.0, 0.0, 2.0], [1.0, 0.0, 0.0], 10.0, 0.01);
+        let (lo, hi) = clip_to_image(&k, &p, 0, (0.0, 10.0), 0.0).unwrap();
+        let [a, b] = piece_pixels(&k, &p, 0, (lo, hi));
+        assert!((a.x + 0.5).abs() < 1e-9 && (b.x - 639.5).abs() < 1e-9, "{a} {b}");
+        // A leg behind the camera.
+        let back = proj([-5.0, 0.0, -2.0], [1.0, 0.0, 0.0], 10.0, 0.01);
+        assert!(clip_to_image(&k, &back, 0, (0.0, 10.0), 0.0).is_none());
+        // A leg going from behind to in front: clipped at the near plane, then by the image.
+        let through = proj([0.0, 0.1, -1.0], [0.0, 0.0, 1.0], 3.0, 0.01);
+        let (lo, _) = clip_to_image(&k, &through, 0, (0.0, 3.0), 0.0).unwrap();
+        assert!(through.limb_point(0, lo).z > 0.0);
+    }
+}
