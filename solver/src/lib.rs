@@ -17,6 +17,8 @@
 //! - [`rigid`]: the pose that carries platform points onto measured points;
 //! - [`batch`]: the JSON-lines batch input of `legsight fk --batch`;
 //! - [`track`]: assembly modes followed along a motion (continuation, collisions);
+//! - [`camera`]: legs seen by a camera as image lines: projection, visibility, reconstruction of
+//!   the directions from limbs, and the edge-noise covariance of the rebuilt directions;
 //! - [`singularity`]: Type 1 / Type 2 singularities of an observed leg set and a unit-free
 //!   proximity measure;
 //! - [`accuracy`]: maximal pose errors under observation errors (eq. 15);
@@ -41,6 +43,7 @@
 
 pub mod accuracy;
 pub mod batch;
+pub mod camera;
 pub mod error;
 pub mod hidden;
 pub mod kinematics;

@@ -4,6 +4,7 @@ pub mod accuracy;
 pub mod demo;
 pub mod fk;
 pub mod map;
+pub mod observe;
 pub mod plan;
 pub mod select;
 pub mod simulate;
@@ -23,5 +24,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Select(a) => select::run(&a),
         Command::Plan(a) => plan::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Observe(a) => observe::run(&a),
     }
 }

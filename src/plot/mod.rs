@@ -10,10 +10,12 @@
 //! - [`LinePlot`] / [`draw_line_plot`]: time series and other curves, optional log `y` axis;
 //! - [`map`]: the accuracy-map heatmap (the paper's Fig. 4);
 //! - [`servo`]: the figures of a servo simulation (the paper's Figs. 5-7);
+//! - [`camera`]: the synthetic camera image of `observe --png`.
 //! - [`plan`]: a plan's schedule and a trajectory run's tracking error.
 //!
 //! The backend is chosen from the file name: `.svg` gives SVG, anything else PNG.
 
+pub mod camera;
 mod heatmap;
 mod lines;
 pub mod map;

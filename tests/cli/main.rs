@@ -11,6 +11,7 @@ mod certify;
 mod demo;
 mod fk;
 mod map;
+mod observe;
 mod plan;
 mod select;
 mod simulate;
