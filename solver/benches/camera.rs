@@ -1,4 +1,4 @@
-//! The camera (SPEC 2.9): project and rebuild one leg (target <= 200 ns), a scene, visibility
+//! The camera: project and rebuild one leg (target <= 200 ns), a scene, visibility
 //! and covariance per leg, a noisy measurement.
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -1,4 +1,4 @@
-//! `legsight observe`: the six legs as the camera sees them at one pose (SPEC 2.9, 4): limb
+//! `legsight observe`: the six legs as the camera sees them at one pose (docs/camera.md): limb
 //! lines, visibility, the directions rebuilt from the limbs and their error covariance, and
 //! with `--png` the synthetic camera image.
 
@@ -60,7 +60,7 @@ pub struct LimbJson {
     pub hidden_by: Vec<usize>,
 }
 
-/// One leg in the `observe --json` document (SPEC 4 keys first).
+/// One leg in the `observe --json` document (the keys of docs/cli.md first).
 #[derive(Debug, Serialize)]
 pub struct LegJson {
     /// 1-based leg number.

@@ -1,4 +1,4 @@
-//! The camera (SPEC 2.9): legs seen as image lines, from pixels to directions and back.
+//! The camera (docs/camera.md): legs seen as image lines, from pixels to directions and back.
 //!
 //! A camera does not measure the leg directions `u_n`: it sees the two *limbs* of each leg (the
 //! contour lines of its cylinder), and `u_n` is rebuilt from them. This module models that

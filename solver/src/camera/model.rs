@@ -1,8 +1,8 @@
 //! The camera model: pinhole intrinsics, the eye-to-hand pose, the leg cylinders, and the
-//! camera file of SPEC 4 (TOML or JSON; keys at top level, under a `[camera]` table, or in a
+//! camera file of docs/camera.md (TOML or JSON; keys at top level, under a `[camera]` table, or in a
 //! `[camera]` table of a robot file).
 //!
-//! Conventions (SPEC 2.9): camera frame `c` with its origin at the optical centre, `z` along the
+//! Conventions (docs/camera.md): camera frame `c` with its origin at the optical centre, `z` along the
 //! optical axis, `x` to the right and `y` down in the image. A point `X_c` projects to the pixel
 //! `(u, v) = (c_x + f_x X/Z, c_y + f_y Y/Z)`; pixel centres are at integer coordinates with
 //! `(0, 0)` the top-left pixel, so the image covers `[-0.5, width - 0.5] x [-0.5, height - 0.5]`.
@@ -23,13 +23,13 @@ pub const MAX_IMAGE_SIDE: u32 = 100_000;
 /// Largest accepted focal length or principal-point coordinate magnitude (px).
 pub const MAX_PIXEL_VALUE: f64 = 1e9;
 
-/// Default number of edge points per limb (SPEC 2.9).
+/// Default number of edge points per limb (docs/camera.md).
 pub const DEFAULT_POINTS: usize = 50;
 
-/// Default edge noise (px, SPEC 2.9).
+/// Default edge noise (px, docs/camera.md).
 pub const DEFAULT_SIGMA_PX: f64 = 0.1;
 
-/// Default shortest limb segment that counts as seen (px, SPEC 2.9).
+/// Default shortest limb segment that counts as seen (px, docs/camera.md).
 pub const DEFAULT_MIN_SEGMENT_PX: f64 = 20.0;
 
 /// Distance in front of the optical centre (m) below which a point counts as behind the camera.
@@ -150,7 +150,7 @@ fn finite_point(name: &str, v: &[f64; 3]) -> Result<Vector3<f64>> {
 }
 
 impl CameraPose {
-    /// The look-at pose: `z = unit(target - eye)`, `x = unit(z x up)`, `y = z x x` (SPEC 2.9).
+    /// The look-at pose: `z = unit(target - eye)`, `x = unit(z x up)`, `y = z x x` (docs/camera.md).
     /// Refuses `eye = target` and an `up` that is zero or parallel to the optical axis.
     ///
     /// ```
@@ -483,7 +483,7 @@ fn opt_extent<'de, D: serde::Deserializer<'de>>(
     opt_exact(d)
 }
 
-/// The camera file format (SPEC 4), in TOML or JSON.
+/// The camera file format (docs/camera.md), in TOML or JSON.
 ///
 /// Keys: `width`, `height` (px), `fx` (px), optional `fy` (default `fx`), `cx`, `cy` (px,
 /// default the image centre `((width - 1) / 2, (height - 1) / 2)`); the pose as `eye`,

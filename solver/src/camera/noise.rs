@@ -1,4 +1,4 @@
-//! The edge-noise model (SPEC 2.9): the covariance of a rebuilt leg direction, and a sampler of
+//! The edge-noise model (docs/camera.md): the covariance of a rebuilt leg direction, and a sampler of
 //! noisy limbs for simulation.
 //!
 //! **Edge points.** `N` points per limb (default 50), evenly spaced over its visible pieces of
@@ -8,7 +8,7 @@
 //! line, to first order the fitted angle has variance `sigma^2 / sum (x_k - x_bar)^2` and the
 //! offset at the centroid `sigma^2 / N`, uncorrelated; on one segment of length `L` the
 //! centroid is the midpoint and `sum (x_k - x_bar)^2 = N (N + 1) L^2 / (12 (N - 1))`, which gives
-//! SPEC's `12 sigma^2 (N - 1) / (N (N + 1) L^2)`.
+//! the `12 sigma^2 (N - 1) / (N (N + 1) L^2)`.
 //!
 //! **Propagation.** With `l = (nu, -nu . m)` (unit normal `nu` of the pixel line, centroid `m`,
 //! tangent `t`), a rotation `dphi` about `m` and a shift `do` along `nu` give
@@ -48,7 +48,7 @@ pub struct EdgeNoise {
 }
 
 impl Default for EdgeNoise {
-    /// 50 points per limb, 0.1 px (SPEC 2.9).
+    /// 50 points per limb, 0.1 px (docs/camera.md).
     fn default() -> Self {
         Self {
             sigma_px: DEFAULT_SIGMA_PX,
@@ -409,7 +409,7 @@ mod tests {
         }
     }
 
-    /// The closed-form spread and SPEC's angle variance agree with the points themselves.
+    /// The closed-form spread and the angle variance agree with the points themselves.
     #[test]
     fn spread_formula() {
         for (l, n) in [(100.0, 50), (37.0, 2), (250.0, 7)] {

@@ -1,4 +1,4 @@
-//! Projection (SPEC 2.9): a leg cylinder to its two limb planes through the optical centre,
+//! Projection (docs/camera.md): a leg cylinder to its two limb planes through the optical centre,
 //! their pixel lines and ViSP's `(rho, theta)`.
 //!
 //! In the camera frame, with `A` the base joint and `u` the unit leg direction:
@@ -200,7 +200,7 @@ impl Intrinsics {
     }
 }
 
-/// ViSP's `(rho, theta)` of the limb plane with normal `n` (SPEC 2.9): the normalised image
+/// ViSP's `(rho, theta)` of the limb plane with normal `n` (docs/camera.md): the normalised image
 /// line `x cos theta + y sin theta - rho = 0`, with `(cos theta, sin theta, -rho) ~ n`. The
 /// sign is ViSP's: `vpCylinder` orients its line vectors away from the cylinder, that is
 /// `(cos theta, sin theta, -rho) = -n / |(n_x, n_y)|` for legsight's normals (`n . A < 0`), so
@@ -243,7 +243,7 @@ mod tests {
         }
     }
 
-    /// The identities of SPEC 2.9 to 1e-12: `n . u = 0`, `n . X = -r` on the axis, `|n| = 1`,
+    /// The identities of docs/camera.md to 1e-12: `n . u = 0`, `n . X = -r` on the axis, `|n| = 1`,
     /// `n1 x n2 = sin(2 th) u`, `h = r (n2 - n1) / |n1 x n2| = A x u`.
     #[test]
     fn limb_plane_identities() {

@@ -1,4 +1,4 @@
-//! Reconstruction (SPEC 2.9): two limb lines of a leg to its direction `u` and its Plucker line.
+//! Reconstruction (docs/camera.md): two limb lines of a leg to its direction `u` and its Plucker line.
 //!
 //! With unit limb-plane normals `n1`, `n2` (from the pixel lines, `n ~ K^T l`),
 //! `n1 x n2 = (-c h^ - s w) x (c h^ - s w) = 2 s c (h^ x w) = sin(2 th) u`, so
@@ -22,7 +22,7 @@ use crate::legs::LegTriple;
 use crate::robot::Robot;
 use nalgebra::{Matrix3, Vector3};
 
-/// `|u . z_base|` below which the sign of a rebuilt direction is undetermined (SPEC 2.9).
+/// `|u . z_base|` below which the sign of a rebuilt direction is undetermined (docs/camera.md).
 pub const HORIZONTAL_TOLERANCE: f64 = 1e-9;
 
 /// A Plucker line: unit direction and moment about the frame origin (`m = X x u` for any point
@@ -180,7 +180,7 @@ impl Camera {
 }
 
 /// `du/d(n1, n2)` at unit normals with `u = (n1 x n2)/|n1 x n2|`:
-/// `du = (I - u u^T)(-[n2]x dn1 + [n1]x dn2) / |n1 x n2|` (SPEC 2.9). Returns the blocks
+/// `du = (I - u u^T)(-[n2]x dn1 + [n1]x dn2) / |n1 x n2|` (docs/camera.md). Returns the blocks
 /// `(J1, J2)`.
 pub fn direction_jacobian(n1: &Vector3<f64>, n2: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
     let c = n1.cross(n2);

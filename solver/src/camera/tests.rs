@@ -188,7 +188,7 @@ fn observe_matches_the_geometry() {
     }
 }
 
-/// The numpy reference of SPEC 2.9: camera 1.75 m away, f = 1000 px, r = 15 mm, 0.1 px on 50
+/// The numpy reference of docs/camera.md: camera 1.75 m away, f = 1000 px, r = 15 mm, 0.1 px on 50
 /// points: about 10 mrad, almost all in depth; in the image about 1/(2 kappa cos th) of it.
 #[test]
 fn numpy_reference_magnitudes() {

@@ -1,4 +1,4 @@
-//! Visibility (SPEC 2.9): limb segments clipped to the half-space in front of the camera and to
+//! Visibility (docs/camera.md): limb segments clipped to the half-space in front of the camera and to
 //! the image, occlusion of a limb by a nearer leg cylinder, and observability.
 //!
 //! A limb is parameterised by the axis coordinate `s` (m from the base joint) of the leg:
