@@ -255,11 +255,12 @@ impl<'a> Law<'a> {
         let t = run.t;
         let now = run.now;
         let due = self.due(t);
-        let observed: Vec<usize> = match due {
-            Some(next) => union(self.legs(), &self.schedule[next].1),
-            None => self.legs().indices().to_vec(),
+        let mut both = [0usize; LEG_COUNT];
+        let observed: &[usize] = match due {
+            Some(next) => union(self.legs(), &self.schedule[next].1, &mut both),
+            None => self.legs().indices(),
         };
-        let measured = match measurement.measure(&now.pose, &now.legs, &observed) {
+        let measured = match measurement.measure(&now.pose, &now.legs, observed) {
             Ok(m) => m,
             Err(e) => {
                 run.stop(Verdict::Diverged {
@@ -312,11 +313,14 @@ impl<'a> Law<'a> {
     }
 }
 
-/// The 0-based legs of two sets, each once, in order.
-fn union(a: &LegSet, b: &LegSet) -> Vec<usize> {
-    (0..LEG_COUNT)
-        .filter(|n| a.indices().contains(n) || b.indices().contains(n))
-        .collect()
+/// The 0-based legs of two sets, each once, in order (written into `buf`).
+fn union<'b>(a: &LegSet, b: &LegSet, buf: &'b mut [usize; LEG_COUNT]) -> &'b [usize] {
+    let mut k = 0;
+    for n in (0..LEG_COUNT).filter(|n| a.indices().contains(n) || b.indices().contains(n)) {
+        buf[k] = n;
+        k += 1;
+    }
+    &buf[..k]
 }
 
 /// The state of a simulation loop and what it records.
