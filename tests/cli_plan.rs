@@ -300,10 +300,8 @@ const ROWS: &[(&str, &[&str], &str)] = &[
     ("simulate_no_legs", &["simulate", FROM, TO], "--legs"),
 ];
 
-#[test]
-fn bad_input_gives_one_line_and_exit_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
+/// Writes the files the rows use into `d`.
+fn setup(d: &Path) {
     let plan = write_plan(d);
     std::fs::write(d.join("hex.toml"), HEX).unwrap();
     std::fs::write(d.join("bad.json"), "{").unwrap();
@@ -328,6 +326,13 @@ fn bad_input_gives_one_line_and_exit_2() {
         v["segments"] = serde_json::json!([first, second]);
         v["switches"] = 1.into();
     });
+}
+
+#[test]
+fn bad_input_gives_one_line_and_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(d);
     for (name, args, key) in ROWS {
         let out = legsight_in(d, args);
         let err = String::from_utf8_lossy(&out.stderr);
@@ -346,8 +351,7 @@ fn bad_input_gives_one_line_and_exit_2() {
 fn print_rows() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    write_plan(d);
-    std::fs::write(d.join("hex.toml"), HEX).unwrap();
+    setup(d);
     for (name, args, _) in ROWS {
         let out = legsight_in(d, args);
         let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
