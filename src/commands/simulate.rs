@@ -325,6 +325,18 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
     if a.common.json {
         return emit(&serde_json::to_string_pretty(&doc)?);
     }
+    emit(&summary(a, &sim, &doc, detail)?)
+}
+
+/// The human-readable summary of a run.
+fn summary(
+    a: &SimulateArgs,
+    sim: &Simulation,
+    doc: &SimJson,
+    detail: Option<String>,
+) -> Result<String> {
+    let legs = &sim.legs;
+    let end = sim.final_pose();
     let mut o = String::new();
     writeln!(
         o,
@@ -381,5 +393,5 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
     for f in &doc.figures {
         writeln!(o, "wrote {f}")?;
     }
-    emit(&o)
+    Ok(o)
 }
