@@ -18,7 +18,7 @@ pub fn schedule_figure(plan: &Plan, path: &Path) -> Result<()> {
         let points = |f: &dyn Fn(&legsight_solver::plan::ScheduleSample) -> f64| {
             plan.samples
                 .iter()
-                .filter(|s| s.segment == k || (s.t == g.t_end && s.segment == k + 1))
+                .filter(|s| s.segment == k)
                 .map(|s| (s.t, f(s)))
                 .collect()
         };
