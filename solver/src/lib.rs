@@ -45,6 +45,9 @@ pub mod accuracy;
 pub mod batch;
 pub mod camera;
 pub mod error;
+// Index loops over small fixed-size arrays read as the formulas do (docs/gs.md).
+#[allow(clippy::needless_range_loop, clippy::manual_memcpy)]
+pub mod gs;
 pub mod hidden;
 pub mod kinematics;
 pub mod legs;
