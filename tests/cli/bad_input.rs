@@ -316,7 +316,7 @@ rows! {
     fk_limbs_nan: Fail, "fk --limbs", "NaN", ["fk", "--legs", "1,2,4", "--limbs=nan,0,1;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "not finite";
     fk_limbs_same_line: Fail, "fk --limbs", "the same line twice", ["fk", "--legs", "1,2,4", "--limbs=1,0,-700;2,0,-1400|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "same line";
     fk_limbs_two_legs: Fail, "fk --limbs", "limbs of 2 legs", ["fk", "--legs", "1,2,4", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950"], [], "limbs of 3 legs";
-    fk_limbs_one_line: Fail, "fk --limbs", "one line for a leg", ["fk", "--legs", "1,2,4", "--limbs=1,0,-600|1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "needs 2 limb lines";
+    fk_limbs_one_line: Fail, "fk --limbs", "one line for a leg", ["fk", "--legs", "1,2,4", "--limbs=1,0,-600|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "needs 2 limb lines";
     fk_limbs_two_numbers: Fail, "fk --limbs", "a line of 2 numbers", ["fk", "--legs", "1,2,4", "--limbs=1,0;1,0,-600|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "needs 3 coefficients";
     fk_limbs_not_a_number: Fail, "fk --limbs", "not a number", ["fk", "--legs", "1,2,4", "--limbs=1,x,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "not a number";
     fk_limbs_and_directions: Fail, "fk", "--limbs and --directions", ["fk", "--legs", "1,2,4", "--directions=0,0,1;0,0,1;0,0,1", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "cannot be used with";

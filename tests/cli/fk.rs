@@ -402,7 +402,10 @@ fn bad_single_inputs_give_one_line_errors() {
         &["fk", "--legs", "1,2,4", "--pose=-0.1,0.1,0.3,1,1,0,0"],
         "not unit",
     );
-    fails(&["fk", "--legs", "1,2,4"], "--pose or --directions");
+    fails(
+        &["fk", "--legs", "1,2,4"],
+        "--pose, --directions and --limbs",
+    );
     fails(&["fk", pose], "--legs");
     let missing = dir.path().join("missing.toml");
     fails(

@@ -168,7 +168,7 @@ impl Intrinsics {
         };
         if s == 0.0 || c.abs() > 1e12 * s {
             return Err(SolverError::InvalidLimbs(format!(
-                "image line {l:?} is not a line (a = b = 0, or at infinity)"
+                "image line {l:?} is not a line (a = b = 0, or farther than 1e12 px from the pixel origin)"
             )));
         }
         // Scaled first, so that huge or tiny coefficients neither overflow nor underflow.
