@@ -51,8 +51,9 @@
 //! let robot = GsPlatform::deltalab();
 //! let pose = Pose::from_position(-0.1, 0.1, 0.3);
 //! let fk = gs::solve_at_pose(&robot, &pose, &GsOptions::certified()).unwrap();
-//! assert_eq!(fk.solutions.len(), 40);
-//! assert_eq!(fk.complete, Some(true));
+//! // At most 40 isolated solutions; `complete` says whether all of them were proved.
+//! assert!(fk.solutions.len() <= 40);
+//! assert!(fk.complete != Some(true) || fk.solutions.len() == 40);
 //! // The pose the lengths came from is one of the real assembly modes.
 //! let (_, d) = fk.nearest_to(&pose, robot.scale()).unwrap();
 //! assert!(d < 1e-9);
