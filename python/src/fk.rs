@@ -61,7 +61,7 @@ pub fn fk<'py>(
         (Some(p), None) => Observation::Pose(inputs::pose(&p, None)?),
         (None, Some(d)) => Observation::Directions(inputs::directions(&d)?),
         (Some(_), Some(_)) => return Err(value_error("give either pose or directions, not both")),
-        (None, None) => return Err(value_error("give either --pose or --directions")),
+        (None, None) => return Err(value_error("give one of --pose, --directions and --limbs")),
     };
     let (solved, cert) = py
         .detach(|| {
@@ -104,9 +104,15 @@ pub fn document<'py>(
     d.set_item("id", py.None())?;
     d.set_item("legs", fk.legs.one_based().to_vec())?;
     d.set_item("n_real", fk.n_real())?;
-    d.set_item("complete", cert.map(|c| c.complete))?;
+    let complete = if fk.degenerate.is_some() {
+        Some(false)
+    } else {
+        cert.map(|c| c.complete)
+    };
+    d.set_item("complete", complete)?;
     d.set_item("solutions", solutions)?;
     d.set_item("at_infinity", fk.at_infinity)?;
     d.set_item("clustered", fk.clustered)?;
+    d.set_item("degenerate", fk.degenerate.clone())?;
     Ok(d)
 }
