@@ -16,7 +16,7 @@ use legsight_solver::camera::{Camera, EdgeNoise, NoiseMode};
 use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::legs::parse_directions;
 use legsight_solver::roots::{companion, laguerre};
-use legsight_solver::{LegSet, LegTriple, Pose, Robot, batch, kinematics};
+use legsight_solver::{LegSet, LegTriple, Pose, Robot, RootFinder, batch, kinematics};
 use nalgebra::{UnitQuaternion, Vector3};
 use num_complex::Complex64;
 
@@ -134,18 +134,29 @@ pub fn check_camera(robot: &Robot, camera: &Camera) {
             if let Some((a, b)) = limb.in_image {
                 for &(x, y) in limb.visible.as_slice() {
                     assert!(
-                        x >= a - 1e-9 * (1.0 + a.abs()) && y <= b + 1e-9 * (1.0 + b.abs()) && x <= y,
+                        x >= a - 1e-9 * (1.0 + a.abs())
+                            && y <= b + 1e-9 * (1.0 + b.abs())
+                            && x <= y,
                         "PROPERTY: visible piece ({x}, {y}) outside ({a}, {b})"
                     );
                 }
             } else {
-                assert!(limb.visible.is_empty(), "PROPERTY: visible outside the image");
+                assert!(
+                    limb.visible.is_empty(),
+                    "PROPERTY: visible outside the image"
+                );
             }
         }
         if let Some(c) = obs.stats.covariance {
-            assert!(obs.stats.observable, "PROPERTY: covariance of an unobservable leg");
+            assert!(
+                obs.stats.observable,
+                "PROPERTY: covariance of an unobservable leg"
+            );
             if c.iter().all(|v| v.is_finite()) {
-                assert!((c - c.transpose()).norm() <= 1e-9 * c.norm(), "PROPERTY: symmetric");
+                assert!(
+                    (c - c.transpose()).norm() <= 1e-9 * c.norm(),
+                    "PROPERTY: symmetric"
+                );
             }
         }
         lines.push(obs.lines);
@@ -178,8 +189,10 @@ pub fn batch_line(data: &[u8]) {
         let deltalab = Robot::deltalab();
         // `limbs` lines without a camera of their own are rebuilt by the DeltaLab camera, as
         // `fk --batch` does.
-        if let Ok(fk) = problem.solve_with(&deltalab, Some(&Camera::deltalab())) {
-            check_fk(&fk);
+        for finder in [RootFinder::Laguerre, RootFinder::Companion] {
+            if let Ok(fk) = problem.solve_with(&deltalab, Some(&Camera::deltalab()), finder) {
+                check_fk(&fk);
+            }
         }
     }
 }
@@ -641,7 +654,10 @@ mod tests {
         for (name, data) in seeds("batch_line") {
             if name.starts_with("limbs") {
                 let (_, p) = batch::parse_line(std::str::from_utf8(&data).unwrap());
-                let fk = p.unwrap().solve_with(&deltalab, Some(&Camera::deltalab())).unwrap();
+                let fk = p
+                    .unwrap()
+                    .solve_with(&deltalab, Some(&Camera::deltalab()), RootFinder::default())
+                    .unwrap();
                 assert_eq!(fk.n_real(), 2, "{name}");
             }
         }
