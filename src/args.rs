@@ -2,6 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::{LegSet, Pose, Robot};
 use nalgebra::Vector3;
 use std::path::Path;
@@ -33,6 +34,47 @@ impl Common {
     }
 }
 
+/// A set-point motion: the start pose and the desired pose.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MotionArgs {
+    /// Start pose `x,y,z` or `x,y,z,qw,qx,qy,qz`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: String,
+    /// Desired pose.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+}
+
+impl MotionArgs {
+    /// The two poses, each error naming its flag.
+    pub fn poses(&self) -> Result<(Pose, Pose)> {
+        use anyhow::Context;
+        Ok((
+            parse_pose(&self.from).context("--from")?,
+            parse_pose(&self.to).context("--to")?,
+        ))
+    }
+}
+
+/// The observation path a motion is judged on, and the controller gain.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PathArgs {
+    /// Observation path: `servo` (what the ideal controller does) or `pose-line`.
+    #[arg(long, default_value = "servo")]
+    pub path: String,
+    /// Controller gain (1/s): converts the path parameter into time on the servo path (and
+    /// drives the simulations).
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+    pub lambda: f64,
+}
+
+impl PathArgs {
+    /// The validated path.
+    pub fn kind(&self) -> Result<legsight_solver::track::PathKind> {
+        parse_path(&self.path, self.lambda)
+    }
+}
+
 /// The commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -51,8 +93,40 @@ pub enum Command {
     Simulate(crate::commands::simulate::SimulateArgs),
     /// Leg-set selection for a motion: feasibility, accuracy, singularity margin, leg range.
     Select(crate::commands::select::SelectArgs),
+    /// Which legs to observe along a trajectory, and where to switch.
+    Plan(crate::commands::plan::PlanArgs),
     /// The main job: the paper's Section V analyses, tables and figures.
     Demo(crate::commands::demo::DemoArgs),
+    /// The legs as a camera sees them: limb lines, visibility, rebuilt directions and their
+    /// error covariance; `--png` draws the synthetic camera image.
+    Observe(crate::commands::observe::ObserveArgs),
+}
+
+/// The robot of `--robot` and the camera of `--camera`: `deltalab` (the default DeltaLab
+/// camera) or a camera file; without `--camera`, the `[camera]` table of the robot file, else
+/// (with `--robot deltalab`) the default DeltaLab camera.
+pub fn robot_and_camera(common: &Common, camera: Option<&str>) -> Result<(Robot, Camera)> {
+    let (robot, table) = Robot::from_spec_with_camera(&common.robot)?;
+    let camera = match camera {
+        Some(spec) => Camera::from_spec(spec)?,
+        None => match table {
+            Some(c) => c,
+            None if common.robot.eq_ignore_ascii_case("deltalab") => Camera::deltalab(),
+            None => anyhow::bail!(
+                "no camera: give --camera FILE (or --camera deltalab), or a [camera] table in the robot file {}",
+                common.robot
+            ),
+        },
+    };
+    Ok((robot, camera))
+}
+
+/// The edge-noise model of `--sigma-px` and `--points`.
+pub fn edge_noise(sigma_px: f64, points: usize) -> Result<EdgeNoise> {
+    if !sigma_px.is_finite() || sigma_px < 0.0 {
+        anyhow::bail!("--sigma-px must be finite and non-negative, got {sigma_px}");
+    }
+    Ok(EdgeNoise::new(sigma_px, points)?)
 }
 
 /// Parses a leg set `1,2,4`.

@@ -1,4 +1,4 @@
-//! Accuracy of the platform pose under leg-observation errors (eq. 15, SPEC 2.6).
+//! Accuracy of the platform pose under leg-observation errors (the paper's eq. 15).
 //!
 //! To first order, an error `du` on the observed directions gives the pose error
 //! `dp = M^{T+} du` (eq. 15). Each `du_n` is tangent to the unit sphere at `u_n` (a direction
@@ -17,7 +17,7 @@
 //! - the **true maximum** `max |sum_n G_n c_n|` over the product of discs. The norm is convex, so
 //!   the maximum lies on the product of circles `|c_n| = rho`; it is found by coordinate ascent in
 //!   which each per-leg step is the *exact global* maximiser over its circle given the others
-//!   ([`maximise_on_circle`]), from several starts (each block's top right singular vector, and
+//!   (`maximise_on_circle`), from several starts (each block's top right singular vector, and
 //!   alignments with the three left singular directions of the whole row block), iterated to
 //!   convergence ([`max_norm_over_discs`]). Starts usually end on the same maximiser (up to the
 //!   sign of `c`); an ascent that is visibly converging to a maximiser already found is stopped
@@ -34,7 +34,7 @@ use crate::singularity::{ObservedJacobian, TYPE2_TOLERANCE, analyse};
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
 
 /// Most blocks [`max_norm_over_discs`] accepts (one per leg).
-pub const MAX_BLOCKS: usize = 6;
+pub(crate) const MAX_BLOCKS: usize = 6;
 
 /// Below this singularity distance the first-order figures are flagged as unreliable.
 pub const NEAR_SINGULAR_DISTANCE: f64 = 1e-6;
@@ -58,7 +58,8 @@ pub fn cone_radius(phi: f64) -> Result<f64> {
 }
 
 /// Spectral norm of a 3x2 block: `sqrt(lambda_max(B^T B))`, in closed form.
-pub fn spectral_norm(b: &Matrix3x2<f64>) -> f64 {
+#[cfg(test)]
+pub(crate) fn spectral_norm(b: &Matrix3x2<f64>) -> f64 {
     let s = b.transpose() * b;
     eig2(&s).0.max(0.0).sqrt()
 }
@@ -93,11 +94,13 @@ fn eig2(s: &Matrix2<f64>) -> Eig2 {
 /// `1/|c(s)| - 1/rho` (concave and increasing, so the iterates rise monotonically from the
 /// left end), safeguarded by bisection. The "hard case" (`gamma_1 = 0` and
 /// `|gamma_2|/(lambda_1 - lambda_2) <= rho`) is handled in closed form.
-pub fn maximise_on_circle(a: &Vector3<f64>, b: &Matrix3x2<f64>, rho: f64) -> Vector2<f64> {
+#[cfg(test)]
+pub(crate) fn maximise_on_circle(a: &Vector3<f64>, b: &Matrix3x2<f64>, rho: f64) -> Vector2<f64> {
     let s = b.transpose() * b;
     maximise_with_gram(&(b.transpose() * a), &s, rho)
 }
 
+#[cfg(test)]
 fn maximise_with_gram(g: &Vector2<f64>, s: &Matrix2<f64>, rho: f64) -> Vector2<f64> {
     maximise_with_eig(g, &eig2(s), rho, &mut 0.0)
 }
@@ -542,6 +545,7 @@ pub fn accuracy(robot: &Robot, legs: &LegSet, pose: &Pose, phi: f64) -> Result<A
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testutil::Lcg;
     use nalgebra::UnitQuaternion;
     use proptest::prelude::*;
 
@@ -562,13 +566,8 @@ mod tests {
     fn circle_step_is_global() {
         // Compare the exact step with a dense scan of the circle on random instances,
         // including hard and near-hard cases.
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut g = Lcg(12345);
+        let mut rnd = || g.range(-1.0, 1.0);
         for case in 0..400 {
             let b = block([rnd(), rnd(), rnd(), rnd(), rnd(), rnd()]);
             let mut a = Vector3::new(rnd(), rnd(), rnd()) * [0.0, 0.1, 1.0, 10.0][case % 4];
@@ -792,15 +791,10 @@ mod tests {
         }
     }
 
-    /// Uniform numbers in `[0, 1)` from a fixed-seed LCG.
+    /// Uniform numbers in `[0, 1)` from the test generator seeded with `seed`.
     fn uniform(seed: u64) -> impl FnMut() -> f64 {
-        let mut state = seed;
-        move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
+        let mut g = Lcg(seed);
+        move || g.next_f64()
     }
 
     /// `count` random poses of the workspace (every fifth with a larger rotation).

@@ -5,6 +5,8 @@ pub mod demo;
 pub mod fk;
 pub mod gsfk;
 pub mod map;
+pub mod observe;
+pub mod plan;
 pub mod select;
 pub mod simulate;
 pub mod track;
@@ -22,6 +24,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Track(a) => track::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Select(a) => select::run(&a),
+        Command::Plan(a) => plan::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Observe(a) => observe::run(&a),
     }
 }

@@ -177,6 +177,11 @@ fn mul<const A: usize, const B: usize, const C: usize>(a: &[f64; A], b: &[f64; B
 /// `Q = 2 beta_j - 2 c_jk beta_k + 2 g_j`, `R = 2 beta_k - 2 c_jk beta_j - 2 g_k`,
 /// `X = P^2 + S^2 D_j D_k - Q^2 D_j - R^2 D_k`, `Y = 2 S P - 2 Q R`, `N = X^2 - Y^2 D_j D_k`
 /// (`g_j`, `g_k`, `k`, `c_jk` of the quadric `(j, k)`, `S = -2 c_jk`).
+///
+/// Why twice: the generic [`parts`] serves the double-double and magnitude arithmetics (the
+/// extended octic and its error bound); this fixed-degree copy is the `f64` hot path of every
+/// solve, where the generic `Poly` loops over capacity-sized arrays do not unroll. The test
+/// `fixed_degree_pieces_are_bit_identical_to_the_generic_ones` pins the two bit for bit.
 fn parts_f64(ej: &Quadric, ek: &Quadric, jk: &Quadric) -> (Pieces, [f64; 9]) {
     let line = |q: &Quadric| -> ([f64; 2], [f64; 3]) {
         let beta = [q.gn, q.c];
@@ -424,6 +429,7 @@ impl Elimination {
     /// The nine pieces are evaluated from shared powers of `t_e` (in real arithmetic, as is the
     /// rational formula, when `t_e` is real), or by complex double-double Horner after
     /// [`Elimination::extend`].
+    #[cfg(test)]
     pub fn back_substitute(&self, te: Complex64) -> [Complex64; 3] {
         let mut t = [Complex64::new(0.0, 0.0); 3];
         self.back_substitute_into(te, &mut t);
@@ -490,13 +496,14 @@ impl Elimination {
 mod tests {
     use super::*;
     use crate::kinematics::inverse;
+    use crate::testutil::{Lcg, RandomPose};
     use crate::{LegTriple, Pose, Robot};
 
     #[test]
     fn leading_coefficient_matches_the_whole_octic() {
         use crate::poly::Mag;
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(11);
+        let mut g = Lcg(11);
         for case in 0..200 {
             let pose = g.pose_within(0.1, (0.25, 0.45), 0.35, 0.5);
             let legs = LegTriple::from_one_based([1 + case % 2, 3, 4 + case % 3]).unwrap();
@@ -557,7 +564,7 @@ mod tests {
     #[test]
     fn fixed_degree_pieces_are_bit_identical_to_the_generic_ones() {
         use crate::robot::SymmetricParams;
-        let mut g = crate::testutil::Lcg(2024);
+        let mut g = Lcg(2024);
         let mut checked = 0;
         for case in 0..400 {
             // A random symmetric robot, pose and leg triple.
@@ -573,8 +580,8 @@ mod tests {
             let scale = robot.scale();
             let pose = g.pose_within(0.3 * scale, (0.4 * scale, 2.0 * scale), 0.5, 1.0);
             let mut legs = [0i64; 3];
-            legs[0] = 1 + (g.next() * 6.0) as i64;
-            legs[1] = 1 + (legs[0] + (g.next() * 5.0) as i64) % 6;
+            legs[0] = 1 + (g.next_f64() * 6.0) as i64;
+            legs[1] = 1 + (legs[0] + (g.next_f64() * 5.0) as i64) % 6;
             legs[2] = (1..=6).find(|l| !legs[..2].contains(l)).unwrap();
             let Ok(legs) = LegTriple::from_one_based(legs) else {
                 continue;
@@ -591,7 +598,7 @@ mod tests {
             // The same system with random quadric coefficients, some of them exactly
             // 0, +-1 or -0.0 (signed zeros and exact cancellations must agree too).
             for m in 0..3 {
-                let mut pick = |v: f64| match (g.next() * 10.0) as u32 {
+                let mut pick = |v: f64| match (g.next_f64() * 10.0) as u32 {
                     0 => 0.0,
                     1 => -0.0,
                     2 => 1.0,
@@ -613,7 +620,7 @@ mod tests {
     #[test]
     fn shared_power_evaluation_matches_horner() {
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(77);
+        let mut g = Lcg(77);
         for case in 0..200 {
             let pose = g.pose();
             let legs = LegTriple::from_one_based([1 + case % 3, 4, 5 + case % 2]).unwrap();
@@ -663,8 +670,8 @@ mod tests {
         }
     }
 
-    /// The back-substitution as it was before the shared powers: each piece by Horner's
-    /// rule on the generic `f64` pieces, the rational formula in complex arithmetic.
+    /// The textbook back-substitution, the reference for the shared-powers one: each piece by
+    /// Horner's rule on the generic `f64` pieces, the rational formula in complex arithmetic.
     fn horner_back_substitute(
         sys: &HiddenSystem,
         el: &Elimination,
@@ -688,7 +695,7 @@ mod tests {
     #[test]
     fn back_substitution_agrees_with_horner_at_every_root() {
         let robot = Robot::deltalab();
-        let mut g = crate::testutil::Lcg(99);
+        let mut g = Lcg(99);
         let (mut worst, mut reals, mut complexes) = (0.0f64, 0, 0);
         for case in 0..300 {
             let pose = g.pose();
@@ -700,7 +707,7 @@ mod tests {
             for e in 0..3 {
                 let el = Elimination::new(&sys, e);
                 let mut roots = [Complex64::new(0.0, 0.0); 8];
-                let n = crate::companion::roots_into(el.octic.coeffs(), &mut roots).unwrap();
+                let n = crate::roots::companion::roots_into(el.octic.coeffs(), &mut roots).unwrap();
                 for &z in &roots[..n] {
                     let t = el.back_substitute(z);
                     let want = horner_back_substitute(&sys, &el, z);
