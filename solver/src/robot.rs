@@ -276,33 +276,10 @@ impl Robot {
 
     /// Reads a robot file (TOML, or JSON when the extension is `.json` or the text is a JSON object).
     pub fn from_file(path: &Path) -> Result<Self> {
-        use std::io::Read as _;
-        let cannot = |e: std::io::Error| {
-            SolverError::InvalidRobot(format!("cannot read robot file {}: {e}", path.display()))
-        };
         // Bounded read: a robot file is about 1 kB; `--robot /dev/zero` must not eat the memory.
-        let mut text = String::new();
-        std::fs::File::open(path)
-            .map_err(cannot)?
-            .take(MAX_ROBOT_FILE_BYTES + 1)
-            .read_to_string(&mut text)
-            .map_err(cannot)?;
-        if text.len() as u64 > MAX_ROBOT_FILE_BYTES {
-            return Err(SolverError::InvalidRobot(format!(
-                "robot file {} is larger than {MAX_ROBOT_FILE_BYTES} bytes",
-                path.display()
-            )));
-        }
-        let hint = path.extension().and_then(|e| e.to_str()).map(|e| {
-            if e.eq_ignore_ascii_case("json") {
-                "json"
-            } else if e.eq_ignore_ascii_case("toml") {
-                "toml"
-            } else {
-                ""
-            }
-        });
-        Self::from_str_with_format(&text, hint.filter(|h| !h.is_empty()))
+        let (text, hint) =
+            crate::camera::model::read_bounded(path, "robot file", SolverError::InvalidRobot)?;
+        Self::from_str_with_format(&text, hint)
     }
 
     /// `deltalab` (the preset) or a path to a robot file.

@@ -4,10 +4,11 @@
 
 use crate::args::Common;
 use crate::atomic_file::write_atomic;
-use crate::commands::{fk, select as select_cmd, simulate as simulate_cmd};
+use crate::commands::{fk, gsfk, select as select_cmd, simulate as simulate_cmd};
 use crate::output::emit;
 use crate::plot::servo::write_figures;
 use anyhow::{Context, Result};
+use legsight_solver::gs::{self, GsOptions};
 use legsight_solver::map::{MapSpec, accuracy_map};
 use legsight_solver::select::{self, SelectOptions};
 use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
@@ -155,6 +156,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         dir.display()
     );
     fk_section(&robot, dir, &mut summary)?;
+    gs_section(&robot, dir, &mut summary)?;
     selection_section(&robot, dir, &mut summary)?;
     simulation_section(&robot, dir, &mut summary)?;
     // A planned trajectory against the set-point (docs/trajectory.md).
@@ -164,7 +166,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         summary,
         "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
          sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7), plan-motion1.png \
-         (schedule); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
+         (schedule); tables: fk-section-v.txt, gs-section-v.txt, select-motion1.txt, select-motion2.txt, \
          plan-motion1.json; done in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
@@ -209,6 +211,58 @@ fn fk_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
             let _ = writeln!(summary, "  real assembly mode {p}  ({note})");
         }
     }
+    Ok(())
+}
+
+/// The GS platform's own assembly modes at the desired pose beside the hidden robots' of every
+/// leg triple (certified): which hidden modes are not GS modes, and by how much their leg
+/// lengths differ (docs/gs.md, docs/paper.md).
+fn gs_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
+    let c = gs::compare_at_pose(robot, &goal_1(), &GsOptions::certified())?;
+    write_text(dir, "gs-section-v.txt", &gsfk::compare_table(&c))?;
+    let certified =
+        c.gs.solutions
+            .iter()
+            .filter(|s| s.certified == Some(true))
+            .count();
+    let completeness = match c.gs.complete {
+        Some(true) => "proved complete".to_string(),
+        _ if c.gs.at_infinity > 0 => format!(
+            "{} of the {} paths at infinity, so not proved complete",
+            c.gs.at_infinity,
+            gs::ROOT_COUNT
+        ),
+        _ => "not proved complete".to_string(),
+    };
+    let _ = writeln!(
+        summary,
+        "
+GS platform at {}: {} real assembly modes of {} solutions, {certified} certified \
+         ({completeness})",
+        goal_1(),
+        c.gs.n_real(),
+        c.gs.solutions.len()
+    );
+    let modes: Vec<&gs::HiddenMode> = c.triples.iter().flat_map(|t| &t.modes).collect();
+    let differ: Vec<f64> = modes
+        .iter()
+        .filter(|m| !m.is_gs_mode)
+        .map(|m| 1e3 * m.max_length_difference)
+        .collect();
+    let (lo, hi) = differ.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &d| {
+        (lo.min(d), hi.max(d))
+    });
+    let shared = modes.iter().filter(|m| m.is_gs_mode).count();
+    let _ = writeln!(
+        summary,
+        "  hidden robots of the {} triples: {} real assembly modes, {shared} of them GS modes \
+         (the desired pose: {} of them), {} not GS modes (a leg length differs by {lo:.1} to \
+         {hi:.1} mm: the encoders tell them apart)",
+        c.triples.len(),
+        modes.len(),
+        modes.iter().filter(|m| m.is_given_pose).count(),
+        differ.len()
+    );
     Ok(())
 }
 

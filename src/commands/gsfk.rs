@@ -6,9 +6,10 @@ use crate::commands::fk::{MAX_LINE_BYTES, read_bounded_line};
 use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use legsight_solver::Robot;
-use legsight_solver::gs::{self, Comparison, GsFk, GsOptions, GsPlatform, batch};
+use legsight_solver::gs::{
+    self, Comparison, ComparisonDocument, GsFk, GsFkDocument, GsOptions, GsPlatform, batch,
+};
 use rayon::prelude::*;
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::{BufReader, BufWriter, Write};
 
@@ -37,74 +38,6 @@ pub struct GsfkArgs {
     pub chunk: usize,
     #[command(flatten)]
     pub common: Common,
-}
-
-/// One solution of the `gsfk` JSON document.
-#[derive(Debug, Serialize)]
-pub struct GsSolutionJson {
-    /// Real solution.
-    pub real: bool,
-    /// Position of a real solution (m).
-    pub position: Option<[f64; 3]>,
-    /// Quaternion `[w, x, y, z]`, `w >= 0`, of a real solution.
-    pub quaternion: Option<[f64; 4]>,
-    /// The (complex) position `[[re, im] x3]` (null for an isotropic Study point).
-    pub position_complex: Option<[[f64; 2]; 3]>,
-    /// Largest relative residual of the eight quadrics.
-    pub residual: f64,
-    /// Proved by a certificate with its realness (null without --certify).
-    pub certified: Option<bool>,
-}
-
-/// The `gsfk --json` document and a batch output line.
-#[derive(Debug, Serialize)]
-pub struct GsFkJson {
-    /// The caller's id (batch) or null.
-    pub id: serde_json::Value,
-    /// The leg lengths solved for (m).
-    pub lengths: [f64; 6],
-    /// Number of distinct solutions found.
-    pub n_solutions: usize,
-    /// Number of real solutions.
-    pub n_real: usize,
-    /// Proved complete (null without --certify).
-    pub complete: Option<bool>,
-    /// Why the platform was not solved (architecturally singular), or null.
-    pub singular: Option<String>,
-    /// Tracking runs made (a run repeats with a new random gamma when solutions are missing).
-    pub attempts: usize,
-    /// Paths of the last run that went to infinity (no pose).
-    pub at_infinity: usize,
-    /// The solutions: real first.
-    pub solutions: Vec<GsSolutionJson>,
-}
-
-impl GsFkJson {
-    /// The document of one solve.
-    pub fn new(id: serde_json::Value, fk: &GsFk) -> Self {
-        Self {
-            id,
-            lengths: fk.lengths,
-            n_solutions: fk.solutions.len(),
-            n_real: fk.n_real(),
-            complete: fk.complete,
-            singular: fk.singular.clone(),
-            attempts: fk.attempts,
-            at_infinity: fk.at_infinity,
-            solutions: fk
-                .solutions
-                .iter()
-                .map(|s| GsSolutionJson {
-                    real: s.real,
-                    position: s.pose.map(|p| p.position_array()),
-                    quaternion: s.pose.map(|p| p.canonical_quaternion()),
-                    position_complex: s.position_complex.map(|p| p.map(|z| [z.re, z.im])),
-                    residual: s.residual,
-                    certified: s.certified,
-                })
-                .collect(),
-        }
-    }
 }
 
 fn options(certify: bool) -> GsOptions {
@@ -143,7 +76,7 @@ pub fn run(a: &GsfkArgs) -> Result<()> {
         _ => bail!("give --lengths l1,..,l6 or --pose P (or --batch FILE)"),
     };
     if a.common.json {
-        emit(&serde_json::to_string_pretty(&GsFkJson::new(
+        emit(&serde_json::to_string_pretty(&GsFkDocument::new(
             serde_json::Value::Null,
             &fk,
         ))?)
@@ -261,68 +194,6 @@ pub fn table(fk: &GsFk) -> String {
     o
 }
 
-/// One mode of the comparison document.
-#[derive(Debug, Serialize)]
-struct ModeJson {
-    position: [f64; 3],
-    quaternion: [f64; 4],
-    lengths: [f64; 6],
-    max_length_difference_m: f64,
-    is_gs_mode: bool,
-    gs_mode: Option<usize>,
-    is_given_pose: bool,
-    physical: bool,
-}
-
-#[derive(Debug, Serialize)]
-struct TripleJson {
-    legs: [usize; 3],
-    n_real: usize,
-    not_gs_modes: usize,
-    modes: Vec<ModeJson>,
-}
-
-#[derive(Debug, Serialize)]
-struct CompareJson {
-    position: [f64; 3],
-    quaternion: [f64; 4],
-    lengths: [f64; 6],
-    gs: GsFkJson,
-    triples: Vec<TripleJson>,
-}
-
-fn compare_json(c: &Comparison) -> CompareJson {
-    CompareJson {
-        position: c.pose.position_array(),
-        quaternion: c.pose.canonical_quaternion(),
-        lengths: c.lengths,
-        gs: GsFkJson::new(serde_json::Value::Null, &c.gs),
-        triples: c
-            .triples
-            .iter()
-            .map(|t| TripleJson {
-                legs: t.legs.one_based(),
-                n_real: t.modes.len(),
-                not_gs_modes: t.not_gs_modes(),
-                modes: t
-                    .modes
-                    .iter()
-                    .map(|m| ModeJson {
-                        position: m.pose.position_array(),
-                        quaternion: m.pose.canonical_quaternion(),
-                        lengths: m.lengths,
-                        max_length_difference_m: m.max_length_difference,
-                        is_gs_mode: m.is_gs_mode,
-                        gs_mode: m.gs_mode.map(|i| i + 1),
-                        is_given_pose: m.is_given_pose,
-                        physical: m.physical,
-                    })
-                    .collect(),
-            })
-            .collect(),
-    }
-}
-
 /// The human-readable comparison.
 pub fn compare_table(c: &Comparison) -> String {
     let mut o = String::new();
@@ -333,9 +204,18 @@ pub fn compare_table(c: &Comparison) -> String {
         Some(false) => ", not proved complete",
         None => "",
     };
+    let infinity = if c.gs.at_infinity > 0 {
+        format!(
+            " ({} of the {} paths went to infinity: no pose)",
+            c.gs.at_infinity,
+            gs::ROOT_COUNT
+        )
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         o,
-        "GS platform: {} real assembly modes of {} solutions{proved}",
+        "GS platform: {} real assembly modes of {} solutions{proved}{infinity}",
         c.gs.n_real(),
         c.gs.solutions.len()
     );
@@ -345,12 +225,13 @@ pub fn compare_table(c: &Comparison) -> String {
         }
     }
     for t in &c.triples {
+        let n = t.not_gs_modes();
         let _ = writeln!(
             o,
-            "legs {}: {} real hidden modes, {} not GS modes",
+            "legs {}: {} real hidden modes, {n} not {}",
             t.legs,
             t.modes.len(),
-            t.not_gs_modes()
+            if n == 1 { "a GS mode" } else { "GS modes" }
         );
         for m in &t.modes {
             let what = match (m.is_gs_mode, m.gs_mode) {
@@ -373,7 +254,7 @@ fn run_compare(a: &GsfkArgs) -> Result<()> {
     let pose = parse_pose(a.pose.as_deref().context("--compare needs --pose")?)?;
     let c = gs::compare_at_pose(&robot, &pose, &options(a.certify))?;
     if a.common.json {
-        emit(&serde_json::to_string_pretty(&compare_json(&c))?)
+        emit(&serde_json::to_string_pretty(&ComparisonDocument::new(&c))?)
     } else {
         emit(&compare_table(&c))
     }
@@ -382,7 +263,7 @@ fn run_compare(a: &GsfkArgs) -> Result<()> {
 fn render_line(line: &str, default: &GsPlatform, certify: bool) -> String {
     let (id, problem) = batch::parse_line(line);
     match problem.and_then(|p| p.solve(default, &options(certify))) {
-        Ok(fk) => serde_json::to_string(&GsFkJson::new(id, &fk))
+        Ok(fk) => serde_json::to_string(&GsFkDocument::new(id, &fk))
             .unwrap_or_else(|e| format!("{{\"id\":null,\"error\":\"serialisation: {e}\"}}")),
         Err(e) => serde_json::json!({"id": id, "error": e.to_string()}).to_string(),
     }

@@ -13,6 +13,22 @@ fn demo_writes_its_figures_and_summary() {
         "{out}"
     );
     assert!(out.contains("the paper's second mode"), "{out}");
+    // The GS platform beside the hidden robots: the desired pose is a mode of every hidden
+    // robot; DeltaLab's paths to infinity keep the GS set from being claimed complete.
+    assert!(
+        out.contains("GS platform at p=(-0.1000, 0.1000, 0.3000)"),
+        "{out}"
+    );
+    assert!(out.contains("hidden robots of the 20 triples"), "{out}");
+    assert!(out.contains("(the desired pose: 20 of them)"), "{out}");
+    assert!(
+        out.contains("not GS modes (a leg length differs by"),
+        "{out}"
+    );
+    assert!(
+        out.contains("paths at infinity, so not proved complete"),
+        "{out}"
+    );
     assert!(
         out.contains("sim-124-centre           converged_elsewhere"),
         "{out}"
@@ -25,6 +41,7 @@ fn demo_writes_its_figures_and_summary() {
         "sim-125-noise-pose-error.png",
         "select-motion1.txt",
         "fk-section-v.txt",
+        "gs-section-v.txt",
     ] {
         let meta = std::fs::metadata(dir.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
         assert!(meta.len() > 0, "{f} empty");

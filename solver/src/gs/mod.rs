@@ -66,10 +66,10 @@
 //! assert!(d < 1e-9);
 //! ```
 
-
 pub mod batch;
 pub mod certified;
 pub mod compare;
+pub mod document;
 pub mod error;
 pub mod homotopy;
 pub mod lu;
@@ -87,6 +87,7 @@ pub mod study;
 pub mod track;
 
 pub use compare::{Comparison, HiddenMode, TripleComparison, compare_at_pose};
+pub use document::{ComparisonDocument, GsFkDocument, GsSolutionDocument};
 pub use error::{GsError, GsResult};
 pub use platform::{GsPlatform, check_lengths};
 pub use track::TrackOptions;

@@ -99,41 +99,7 @@ pub fn generate_from(
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
     let x0 = to_chart(&x0, &chart).ok_or("start solution at infinity of the chart")?;
-    let mut known = vec![x0];
-    let mut after = 0;
-    for _ in 0..max_loops {
-        let qa = random_params(&mut rng);
-        let qb = random_params(&mut rng);
-        let mut fresh = Vec::new();
-        for x in &known {
-            if let Some(y) = around(&q0, &qa, &qb, chart, x)
-                && !known
-                    .iter()
-                    .chain(fresh.iter())
-                    .any(|k| distance(k, &y) < 1e-8)
-            {
-                fresh.push(y);
-            }
-        }
-        known.extend(fresh);
-        if known.len() > ROOT_COUNT {
-            return Err(format!("monodromy found {} solutions", known.len()));
-        }
-        if known.len() == ROOT_COUNT {
-            after += 1;
-            if after > extra_loops {
-                return Ok(StartData {
-                    params: q0,
-                    chart,
-                    solutions: known,
-                });
-            }
-        }
-    }
-    Err(format!(
-        "monodromy found {} of {ROOT_COUNT} solutions",
-        known.len()
-    ))
+    loops(&mut rng, q0, chart, x0, max_loops, extra_loops)
 }
 
 /// Runs the monodromy of the module docs from `seed`: `extra_loops` loops after the 40th
@@ -148,11 +114,26 @@ pub fn generate(
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
     let (q0, x0) = random_problem_with_solution(&mut rng, &chart, imag);
+    loops(&mut rng, q0, chart, x0, max_loops, extra_loops)
+}
+
+/// The monodromy loops from the start problem `q0` with the known solution `x0` (in `chart`):
+/// each loop `q0 -> qa -> qb -> q0` through two random problems carries every known solution
+/// around and keeps the end points not yet known; stops `extra_loops` loops after the
+/// [`ROOT_COUNT`]-th solution.
+fn loops(
+    rng: &mut SplitMix,
+    q0: Params,
+    chart: [C; 4],
+    x0: Vec8,
+    max_loops: usize,
+    extra_loops: usize,
+) -> Result<StartData, String> {
     let mut known = vec![x0];
     let mut after = 0;
     for _ in 0..max_loops {
-        let qa = random_params(&mut rng);
-        let qb = random_params(&mut rng);
+        let qa = random_params(rng);
+        let qb = random_params(rng);
         let mut fresh = Vec::new();
         for x in &known {
             if let Some(y) = around(&q0, &qa, &qb, chart, x)

@@ -7,8 +7,10 @@
 //! its own, weaker validation and reads the same robot files.
 
 use super::error::{GsError, GsResult};
+use crate::camera::model::read_bounded;
+use crate::error::SolverError;
 use crate::pose::Pose;
-use crate::robot::{MAX_ROBOT_FILE_BYTES, Robot, RobotFile, SIZE_RANGE};
+use crate::robot::{Robot, RobotFile, SIZE_RANGE};
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -157,27 +159,13 @@ impl GsPlatform {
         Self::from_robot_file(&file)
     }
 
-    /// `deltalab` or the path of a robot file (read at most [`MAX_ROBOT_FILE_BYTES`] bytes).
+    /// `deltalab` or the path of a robot file (read at most
+    /// [`crate::robot::MAX_ROBOT_FILE_BYTES`] bytes).
     pub fn from_spec(spec: &str) -> GsResult<Self> {
-        use std::io::Read as _;
         if spec.eq_ignore_ascii_case("deltalab") {
             return Ok(Self::deltalab());
         }
-        let path = Path::new(spec);
-        let cannot = |e: std::io::Error| {
-            GsError::InvalidRobot(format!("cannot read robot file {spec}: {e}"))
-        };
-        let mut text = String::new();
-        std::fs::File::open(path)
-            .map_err(cannot)?
-            .take(MAX_ROBOT_FILE_BYTES + 1)
-            .read_to_string(&mut text)
-            .map_err(cannot)?;
-        if text.len() as u64 > MAX_ROBOT_FILE_BYTES {
-            return Err(GsError::InvalidRobot(format!(
-                "robot file {spec} is larger than {MAX_ROBOT_FILE_BYTES} bytes"
-            )));
-        }
+        let (text, _) = read_bounded(Path::new(spec), "robot file", SolverError::InvalidRobot)?;
         Self::from_text(&text)
     }
 
