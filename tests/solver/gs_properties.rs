@@ -1,7 +1,8 @@
 //! Properties of the GS platform's forward geometry (`legsight_solver::gs`, issue 18): on seeded
 //! random general platforms the pose the lengths came from is found among 40 distinct
 //! solutions, proved complete; the results do not depend on the base and platform frames;
-//! DeltaLab at random poses; the 1,000-platform run behind docs/gs.md (ignored: run with
+//! DeltaLab at random poses; planar three-fold symmetric platforms lose paths to infinity; the
+//! 1,000-platform run behind docs/gs.md (ignored: run with
 //! `cargo test --test solver gs_properties:: -- --ignored --nocapture`).
 
 use crate::common::{deltalab_pose, random_pose, random_robot};
@@ -169,6 +170,67 @@ fn deltalab_at_random_poses() {
             let (_, dm) = fk.nearest_to(&mirror, platform.scale()).unwrap();
             assert!(dm < 1e-8, "no mirror image ({dm:e})");
         }
+    }
+}
+
+/// A planar hexagon of three joint pairs: radius `r`, pair centres at `offset + 120 k` deg, the
+/// two joints of a pair `half` deg either side (DeltaLab's layout, other angles).
+fn three_fold_hexagon(r: f64, half: f64, offset: f64) -> [Vector3<f64>; 6] {
+    core::array::from_fn(|n| {
+        let side = if n % 2 == 0 { -half } else { half };
+        let t = (offset + 120.0 * (n / 2) as f64 + side).to_radians();
+        Vector3::new(r * t.cos(), r * t.sin(), 0.0)
+    })
+}
+
+/// Where paths go to infinity is set by the joint positions alone (docs/gs.md, "DeltaLab: fewer
+/// than 40 finite solutions"): two planar hexagons with the same three-fold symmetry lose paths
+/// at every pose and are never claimed complete; moving the platform points off their plane, or
+/// the base points in it, gives a general platform again (40 finite solutions, proved complete).
+#[test]
+fn planar_three_fold_platforms_lose_paths_to_infinity() {
+    let base = three_fold_hexagon(0.27, 20.0, 0.0);
+    let p = three_fold_hexagon(0.195, 35.0, 60.0);
+    // Leg n joins base joint n to the platform joint n - 1 (the DeltaLab pairing).
+    let platform: [Vector3<f64>; 6] = core::array::from_fn(|n| p[(n + 5) % 6]);
+    let symmetric = GsPlatform::new(base, platform).unwrap();
+    let mut rng = Lcg(0x3f01d);
+    let mut lost = Vec::new();
+    for _ in 0..2 {
+        let pose = random_pose(&rng.array::<6>(), 0.3, 0.3);
+        let pose = Pose::new(
+            pose.position + Vector3::new(0.0, 0.0, 0.35),
+            pose.orientation,
+        );
+        let fk = gs::solve_at_pose(&symmetric, &pose, &GsOptions::certified()).unwrap();
+        assert!(fk.at_infinity > 0, "no path at infinity");
+        assert_eq!(fk.solutions.len() + fk.at_infinity, gs::ROOT_COUNT);
+        assert_eq!(fk.complete, Some(false));
+        assert!(fk.nearest_to(&pose, symmetric.scale()).unwrap().1 < 1e-9);
+        lost.push(fk.at_infinity);
+    }
+    assert_eq!(
+        lost[0], lost[1],
+        "the count at infinity depends on the pose"
+    );
+    let off_plane: [Vector3<f64>; 6] = core::array::from_fn(|n| {
+        platform[n] + Vector3::new(0.0, 0.0, if n % 2 == 0 { 0.03 } else { -0.03 })
+    });
+    let moved: [Vector3<f64>; 6] = core::array::from_fn(|n| {
+        base[n]
+            + Vector3::new(
+                0.02 * (rng.next_f64() - 0.5),
+                0.02 * (rng.next_f64() - 0.5),
+                0.0,
+            )
+    });
+    for general in [
+        GsPlatform::new(base, off_plane).unwrap(),
+        GsPlatform::new(moved, platform).unwrap(),
+    ] {
+        let pose = Pose::from_position(0.01, 0.02, 0.35);
+        let fk = gs::solve_at_pose(&general, &pose, &GsOptions::certified()).unwrap();
+        assert_eq!((fk.at_infinity, fk.complete), (0, Some(true)));
     }
 }
 
