@@ -12,6 +12,7 @@ RobotLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 LegsLike = Union[str, Sequence[int], npt.ArrayLike]
 PoseLike = Union[str, Sequence[float], npt.ArrayLike]
 AxisLike = Union[str, Tuple[float, float, int]]
+CameraLike = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 
 def fk(
     legs: LegsLike,
@@ -19,6 +20,8 @@ def fk(
     directions: Optional[Union[str, npt.ArrayLike]] = None,
     robot: RobotLike = "deltalab",
     certify: bool = False,
+    limbs: Optional[Union[str, npt.ArrayLike]] = None,
+    camera: CameraLike = None,
 ) -> Dict[str, Any]:
     """All assembly modes of the hidden 3-UPS robot of three observed legs (eq. 14).
 
@@ -34,6 +37,14 @@ def fk(
     robot : ``"deltalab"``, a robot file path (TOML or JSON) or a dict of its keys.
     certify : prove each solution with an interval (Krawczyk) certificate and the solution
         set complete.
+    limbs : instead of ``pose`` or ``directions``: the observed limbs, the two pixel lines
+        ``a u + b v + c = 0`` of each leg (any scale and sign) in the order of ``legs``,
+        ``"a,b,c;a,b,c|a,b,c;a,b,c|a,b,c;a,b,c"`` or a (3, 2, 3) array, rebuilt into
+        directions by the camera (docs/camera.md).
+    camera : ``"deltalab"``, a camera file path or a dict of its keys: rebuilds ``limbs``;
+        with ``pose``, the legs are observed through it (its noiseless limbs at the pose,
+        rebuilt). Default for ``limbs``: the camera table of the robot file, else the DeltaLab
+        camera for the DeltaLab robot.
 
     Returns
     -------
@@ -44,8 +55,9 @@ def fk(
 
     Raises
     ------
-    ValueError : an unknown or repeated leg, not three legs, a bad pose or direction, a bad
-        robot, or neither or both of ``pose`` and ``directions``.
+    ValueError : an unknown or repeated leg, not three legs, a bad pose, direction, limb line,
+        camera or robot, ``camera`` with ``directions``, or not exactly one of ``pose``,
+        ``directions`` and ``limbs``.
     """
 
 def fk_batch(
@@ -190,9 +202,9 @@ def track(
     """
 
 def simulate(
-    legs: LegsLike,
-    from_: PoseLike,
-    to: PoseLike,
+    legs: Optional[LegsLike] = None,
+    from_: Optional[PoseLike] = None,
+    to: Optional[PoseLike] = None,
     lam: float = 5.0,
     dt: float = 1e-3,
     t_end: float = 10.0,
@@ -203,15 +215,20 @@ def simulate(
     record_every: int = 1,
     csv: Optional[Union[str, "os.PathLike[str]"]] = None,
     robot: RobotLike = "deltalab",
+    trajectory: bool = False,
+    duration: Optional[float] = None,
+    via: Optional[Union[PoseLike, Sequence[PoseLike]]] = None,
+    plan: Optional[Union[str, "os.PathLike[str]", Mapping[str, Any]]] = None,
 ) -> Dict[str, Any]:
-    """Visual-servo simulation of the real robot under leg observation.
+    """Visual-servo simulation of the real robot under leg observation: to a set-point, along a
+    trajectory (``trajectory=True``) or along a plan (``plan=``), docs/trajectory.md.
 
     The document of ``legsight simulate --json`` and the time series.
 
     Parameters
     ----------
-    legs : 3 to 6 observed legs.
-    from_, to : start and desired poses.
+    legs : 3 to 6 observed legs (not with ``plan``, which chooses them).
+    from_, to : start and desired poses (with ``plan``: optional, must match the plan's).
     lam : controller gain (1/s). dt : control period and integration step (s).
     t_end : simulated duration (s). noise_deg : half angle of the leg-direction noise cone
         (degrees). seed : seed of the noise generator.
@@ -219,6 +236,13 @@ def simulate(
     ignore_leg_range : keep going when a leg leaves the robot's leg range.
     record_every : record one sample every this many steps (0: first and last only).
     csv : also write the time series as CSV here.
+    robot : ``"deltalab"``, a robot file path or a dict of its keys.
+    trajectory : track the quintic pose trajectory from ``from_`` through ``via`` to ``to``
+        instead of servoing to the set-point ``to``.
+    duration : duration (s) of the trajectory (default 2; with ``plan``: optional, must
+        match). via : waypoints of the trajectory, one pose or a sequence of poses.
+    plan : execute a plan, switching the observed legs at its instants: the dict ``plan``
+        returns or a plan file path (the JSON of ``legsight plan --json``).
 
     Returns
     -------
@@ -230,12 +254,16 @@ def simulate(
     ``leg``, ``length_m``, or None), ``min_rcond``, ``figures`` (empty), and ``series``:
     ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
     ``joint_rates``, ``lengths`` (n, 6), ``position_error_m``, ``orientation_error_rad``
-    (n,).
+    (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
+    ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
+    ``schedule`` (dicts ``t``, ``legs``); along a plan also ``switches`` (dicts ``t``,
+    ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``).
 
     Raises
     ------
-    ValueError : a bad leg set, pose, gain, step, duration, noise, joint map, robot or CSV
-        path.
+    ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
+        plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
+        without ``trajectory``; ``legs`` or ``via`` with ``plan``.
     """
 
 def select(
@@ -275,6 +303,89 @@ def select(
     Raises
     ------
     ValueError : a bad pose, size, path, ``lam``, ``phi_deg`` or robot.
+    """
+
+def observe(
+    pose: PoseLike,
+    camera: CameraLike = None,
+    sigma_px: float = 0.1,
+    points: int = 50,
+    robot: RobotLike = "deltalab",
+) -> Dict[str, Any]:
+    """The legs as a camera sees them at one pose (docs/camera.md).
+
+    The document of ``legsight observe --json`` and the per-leg figures as arrays.
+
+    Parameters
+    ----------
+    pose : the platform pose, ``"x,y,z[,qw,qx,qy,qz]"`` or 3 or 7 numbers.
+    camera : ``"deltalab"``, a camera file path (TOML or JSON) or a dict of its keys; default:
+        the camera table of the robot file, else the DeltaLab camera for the DeltaLab robot.
+    sigma_px : edge noise of each edge point across its limb (px).
+    points : edge points per limb.
+    robot : ``"deltalab"``, a robot file path or a dict of its keys.
+
+    Returns
+    -------
+    dict with keys ``legs`` (six dicts: ``leg``, ``observable``, ``visible_fraction``,
+    ``distance_m``, ``kappa``, ``direction`` (3,) or None, ``limbs`` (two dicts: ``normal``
+    (3,), ``line_px`` (3,) ``[a, b, c]`` or None, ``rho``, ``theta``, ``segment_px`` (2, 2) or
+    None, ``visible_segments_px`` (k, 2, 2), ``visible_length_px``, ``hidden_by``),
+    ``sigma_in_image_rad``, ``sigma_depth_rad``, ``covariance`` (3, 3) or None),
+    ``n_observable``, ``position`` (3,), ``quaternion`` (4,), ``sigma_px``, ``points``,
+    ``camera`` (dict ``width``, ``height``, ``fx``, ``fy``, ``cx``, ``cy``, ``position``,
+    ``quaternion``, ``leg_radii`` (6,), ``visible_extent`` (2,), ``min_segment_px``), and
+    ``leg_arrays``: ``observable`` bool (6,), ``visible_fraction``, ``distance_m``, ``kappa``,
+    ``sigma_in_image_rad``, ``sigma_depth_rad`` (6,), ``direction`` (6, 3), ``line_px``
+    (6, 2, 3), ``covariance`` (6, 3, 3) (NaN where the document has None).
+
+    Raises
+    ------
+    ValueError : a bad pose (or one outside the robot's reach), camera, edge noise or robot.
+    """
+
+def plan(
+    from_: PoseLike,
+    to: PoseLike,
+    via: Optional[Union[PoseLike, Sequence[PoseLike]]] = None,
+    duration: float = 2.0,
+    sizes: Union[str, int, Sequence[int], None] = 3,
+    min_singularity: float = 1e-2,
+    min_separation: float = 0.02,
+    samples: int = 200,
+    phi_deg: float = 0.01,
+    robot: RobotLike = "deltalab",
+) -> Dict[str, Any]:
+    """Which legs to observe along a trajectory, and where to switch (docs/trajectory.md).
+
+    The document of ``legsight plan --json`` and the schedule as arrays. The returned dict is
+    itself a ``plan=`` argument of ``simulate``.
+
+    Parameters
+    ----------
+    from_, to : start and goal poses.
+    via : waypoints between them, in order: one pose, or a sequence of poses (an (k, 3) or
+        (k, 7) array).
+    duration : duration of the trajectory (s).
+    sizes : leg-set sizes to consider (3 to 6), ``3``, ``"3,4"`` or ``[3, 4]``.
+    min_singularity : smallest singularity distance allowed, in (0, 1).
+    min_separation : smallest distance (m) from the actual pose to another real solution.
+    samples : sampling intervals along the trajectory.
+    phi_deg : observation cone half angle (degrees) of the accuracy figures.
+
+    Returns
+    -------
+    dict with keys ``feasible``, ``reason`` (None when feasible), ``segments`` (list of
+    dicts: ``s_start``, ``s_end``, ``t_start``, ``t_end``, ``legs``,
+    ``min_singularity_distance``, ``min_separation`` (None: no other real solution),
+    ``max_position_error_m``), ``switches``, ``from``, ``to`` (7,), ``via`` (k, 7),
+    ``duration``, and ``schedule``: the planned set at every sample, ``s``, ``t`` (m,),
+    ``segment`` int (m,) (index into ``segments``), ``singularity_distance``, ``separation``
+    (inf: no other real solution), ``max_position_error_m`` (m,) (empty when infeasible).
+
+    Raises
+    ------
+    ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg`` or robot.
     """
 
 def inverse(

@@ -1,8 +1,8 @@
 //! Errors across the boundary: every refusal of the library becomes a Python `ValueError` whose
 //! message is the one line the command-line tool prints after `error: `.
 
-use pyo3::PyErr;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
 use std::fmt::Display;
 
 /// A `ValueError` carrying `e`'s one-line message.
@@ -31,4 +31,14 @@ impl<T, E: Display> OrValueError<T> for Result<T, E> {
     fn context(self, context: &str) -> pyo3::PyResult<T> {
         self.map_err(|e| with_context(context, e))
     }
+}
+
+/// A `TypeError` naming what an argument accepts and what it got.
+pub fn type_error(what: &str, accepts: &str, obj: &Bound<'_, PyAny>) -> PyErr {
+    let got = obj
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into());
+    PyTypeError::new_err(format!("{what} must be {accepts}, got {got}"))
 }

@@ -3,6 +3,7 @@
 use crate::error::{OrValueError, value_error};
 use crate::inputs;
 use crate::out::{arr1, complex3, dict, json_f64};
+use legsight_solver::camera::Camera;
 use legsight_solver::hidden::{self, CertifiedFk, HiddenFk};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -11,6 +12,10 @@ use pyo3::types::{PyDict, PyList};
 enum Observation {
     Pose(legsight_solver::Pose),
     Directions([nalgebra::Vector3<f64>; 3]),
+    /// The limbs and the camera that rebuilds them.
+    Limbs([[[f64; 3]; 2]; 3], Camera),
+    /// The noiseless limbs of the camera at the pose.
+    PoseThroughCamera(legsight_solver::Pose, Camera),
 }
 
 /// The three-leg refusal of `fk`.
@@ -32,6 +37,14 @@ pub fn three_legs(n: usize) -> String {
 /// robot : ``"deltalab"``, a robot file path (TOML or JSON) or a dict of its keys.
 /// certify : prove each solution with an interval (Krawczyk) certificate and the solution
 ///     set complete.
+/// limbs : instead of ``pose`` or ``directions``: the observed limbs, the two pixel lines
+///     ``a u + b v + c = 0`` of each leg (any scale and sign) in the order of ``legs``,
+///     ``"a,b,c;a,b,c|a,b,c;a,b,c|a,b,c;a,b,c"`` or a (3, 2, 3) array, rebuilt into
+///     directions by the camera (docs/camera.md).
+/// camera : ``"deltalab"``, a camera file path or a dict of its keys: rebuilds ``limbs``;
+///     with ``pose``, the legs are observed through it (its noiseless limbs at the pose,
+///     rebuilt). Default for ``limbs``: the camera table of the robot file, else the DeltaLab
+///     camera for the DeltaLab robot.
 ///
 /// Returns
 /// -------
@@ -42,10 +55,12 @@ pub fn three_legs(n: usize) -> String {
 ///
 /// Raises
 /// ------
-/// ValueError : an unknown or repeated leg, not three legs, a bad pose or direction, a bad
-///     robot, or neither or both of ``pose`` and ``directions``.
+/// ValueError : an unknown or repeated leg, not three legs, a bad pose, direction, limb line,
+///     camera or robot, ``camera`` with ``directions``, or not exactly one of ``pose``,
+///     ``directions`` and ``limbs``.
 #[pyfunction]
-#[pyo3(signature = (legs, pose=None, directions=None, robot=None, certify=false), text_signature = "(legs, pose=None, directions=None, robot='deltalab', certify=False)")]
+#[pyo3(signature = (legs, pose=None, directions=None, robot=None, certify=false, limbs=None, camera=None), text_signature = "(legs, pose=None, directions=None, robot='deltalab', certify=False, limbs=None, camera=None)")]
+#[allow(clippy::too_many_arguments)]
 pub fn fk<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
@@ -53,27 +68,68 @@ pub fn fk<'py>(
     directions: Option<&Bound<'py, PyAny>>,
     robot: Option<&Bound<'py, PyAny>>,
     certify: bool,
+    limbs: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot_given = robot;
     let robot = inputs::robot(robot)?;
     let triple = inputs::triple(legs, three_legs)?;
-    let given = |o: Option<&Bound<'py, PyAny>>| o.filter(|v| !v.is_none()).cloned();
-    let observation = match (given(pose), given(directions)) {
-        (Some(p), None) => Observation::Pose(inputs::pose(&p, None)?),
-        (None, Some(d)) => Observation::Directions(inputs::directions(&d)?),
-        (Some(_), Some(_)) => return Err(value_error("give either pose or directions, not both")),
-        (None, None) => return Err(value_error("give one of --pose, --directions and --limbs")),
-    };
+    let observation = observation(pose, directions, limbs, camera, robot_given)?;
     let (solved, cert) = py
         .detach(|| {
             let solved = match &observation {
                 Observation::Pose(p) => hidden::solve_at_pose(&robot, triple, p),
                 Observation::Directions(d) => hidden::solve(&robot, triple, d),
+                Observation::Limbs(l, c) => c.solve_from_limbs(&robot, triple, l),
+                Observation::PoseThroughCamera(p, c) => c.scene(&robot, p).and_then(|scene| {
+                    let mut limbs = [[[0.0; 3]; 2]; 3];
+                    for (m, &l) in triple.0.iter().enumerate() {
+                        limbs[m] = scene.pixel_lines(l)?.map(|x| x.to_array());
+                    }
+                    c.solve_from_limbs(&robot, triple, &limbs)
+                }),
             }?;
             let cert = certify.then(|| hidden::certify(&solved));
             Ok::<_, legsight_solver::SolverError>((solved, cert))
         })
         .or_value_error()?;
     document(py, &solved, cert.as_ref())
+}
+
+/// The one observation among `pose`, `directions` and `limbs`, read, with the camera of
+/// `camera` and `robot` where it is needed (`limbs`, or `pose` with `camera`).
+fn observation<'py>(
+    pose: Option<&Bound<'py, PyAny>>,
+    directions: Option<&Bound<'py, PyAny>>,
+    limbs: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
+    robot: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Observation> {
+    let given = |o: Option<&Bound<'py, PyAny>>| o.filter(|v| !v.is_none()).cloned();
+    let camera = given(camera);
+    if camera.is_some() && given(directions).is_some() {
+        return Err(value_error(
+            "--camera rebuilds --limbs; --directions are leg directions already (drop --camera)",
+        ));
+    }
+    let read_camera = || inputs::robot_and_camera(robot, camera.as_ref()).map(|(_, c)| c);
+    match (given(pose), given(directions), given(limbs)) {
+        (Some(p), None, None) => {
+            let pose = inputs::pose(&p, None)?;
+            Ok(match camera {
+                Some(_) => Observation::PoseThroughCamera(pose, read_camera()?),
+                None => Observation::Pose(pose),
+            })
+        }
+        (None, Some(d), None) => Ok(Observation::Directions(inputs::directions(&d)?)),
+        (None, None, Some(l)) => Ok(Observation::Limbs(inputs::limbs(&l)?, read_camera()?)),
+        (None, None, None) => Err(value_error("give one of --pose, --directions and --limbs")),
+        (p, d, _) => Err(value_error(match (p.is_some(), d.is_some()) {
+            (true, true) => "give either pose or directions, not both",
+            (true, false) => "give either pose or limbs, not both",
+            _ => "give either directions or limbs, not both",
+        })),
+    }
 }
 
 /// The `fk --json` document of a solve: `id` (None), `legs`, `n_real`, `complete`,

@@ -4,111 +4,117 @@
 //! or its natural Python form (a sequence of numbers, a numpy array, a dict for a robot), and a
 //! refusal carries the command line's message for the same input.
 
-use crate::error::{OrValueError, value_error, with_context};
+use crate::error::{OrValueError, type_error, value_error, with_context};
+use crate::pyjson;
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::map::GridAxis;
 use legsight_solver::track::PathKind;
 use legsight_solver::{LegSet, LegTriple, Pose, Robot, SolverError};
 use nalgebra::{UnitQuaternion, Vector3};
-use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-
-/// Deepest nesting of a robot dict (a robot file is three levels deep).
-const MAX_DEPTH: usize = 16;
+use pyo3::types::{PyDict, PyString};
 
 /// The text of `obj` when it is a `str`.
-fn text(obj: &Bound<'_, PyAny>) -> Option<String> {
+pub fn text(obj: &Bound<'_, PyAny>) -> Option<String> {
     obj.cast::<PyString>().ok().map(|s| s.to_string())
 }
 
-/// A `TypeError` naming what an argument accepts and what it got.
-fn type_error(what: &str, accepts: &str, obj: &Bound<'_, PyAny>) -> PyErr {
-    let got = obj
-        .get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "?".into());
-    PyTypeError::new_err(format!("{what} must be {accepts}, got {got}"))
+/// Where a robot, camera or plan comes from: a file (`str` or `os.PathLike`) or a dict.
+enum Source {
+    /// A path, or a name such as `deltalab`.
+    Spec(String),
+    /// A dict, as the JSON text of the same keys.
+    Json(String),
+}
+
+/// Reads `obj` as a file path or a dict of kind `what`; `None` when `obj` is `None`.
+fn source(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Option<Source>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    if let Some(spec) = text(obj) {
+        return Ok(Some(Source::Spec(spec)));
+    }
+    if obj.hasattr("__fspath__")? {
+        let path: String = obj.call_method0("__fspath__")?.extract()?;
+        return Ok(Some(Source::Spec(path)));
+    }
+    if obj.cast::<PyDict>().is_ok() {
+        let value = pyjson::to_json(obj, what)?;
+        return Ok(Some(Source::Json(value.to_string())));
+    }
+    let accepts = match what {
+        "plan" => "a plan file path or the dict returned by plan".to_string(),
+        _ => format!("'deltalab', a {what} file path or a dict"),
+    };
+    Err(type_error(what, &accepts, obj))
 }
 
 /// A robot: `None` or `"deltalab"` (the paper's robot), a robot file path (`str` or
 /// `os.PathLike`, TOML or JSON), or a dict of the robot file's keys (`base` + `platform`,
 /// `legs` or `symmetric`, optional `leg_range`), read exactly as a JSON robot file.
 pub fn robot(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        return Ok(Robot::deltalab());
-    };
-    if let Some(spec) = text(obj) {
-        return Robot::from_spec(&spec).or_value_error();
+    match source(obj, "robot")? {
+        None => Ok(Robot::deltalab()),
+        Some(Source::Spec(spec)) => Robot::from_spec(&spec).or_value_error(),
+        Some(Source::Json(json)) => {
+            Robot::from_str_with_format(&json, Some("json")).or_value_error()
+        }
     }
-    if obj.hasattr("__fspath__")? {
-        let path: String = obj.call_method0("__fspath__")?.extract()?;
-        return Robot::from_spec(&path).or_value_error();
-    }
-    if obj.cast::<PyDict>().is_ok() {
-        let value = to_json(obj, 0)?;
-        return Robot::from_str_with_format(&value.to_string(), Some("json")).or_value_error();
-    }
-    Err(type_error(
-        "robot",
-        "'deltalab', a robot file path or a dict",
-        obj,
-    ))
 }
 
-/// A Python value (dict, list, tuple, numpy array, number, bool, str, None) as JSON.
-fn to_json(obj: &Bound<'_, PyAny>, depth: usize) -> PyResult<serde_json::Value> {
-    use serde_json::Value;
-    let bad = |m: String| value_error(format!("invalid robot: {m}"));
-    if depth > MAX_DEPTH {
-        return Err(bad("robot dict nested too deeply".into()));
-    }
-    if obj.is_none() {
-        return Ok(Value::Null);
-    }
-    if obj.cast::<PyBool>().is_ok() {
-        return Ok(Value::Bool(obj.extract()?));
-    }
-    if obj.cast::<PyInt>().is_ok() {
-        if let Ok(v) = obj.extract::<i64>() {
-            return Ok(Value::from(v));
+/// The robot of `robot` and the camera of `camera` (docs/camera.md): `camera` is
+/// `"deltalab"` (the DeltaLab camera), a camera file path or a dict of a camera file's keys;
+/// without it, the camera table of the robot file (or the `camera` key of the robot dict),
+/// else the DeltaLab camera for the DeltaLab robot. The command line's `--robot` and
+/// `--camera`.
+pub fn robot_and_camera(
+    robot: Option<&Bound<'_, PyAny>>,
+    camera: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Robot, Camera)> {
+    let (robot, table, name) = match source(robot, "robot")? {
+        None => (Robot::deltalab(), None, "deltalab".to_string()),
+        Some(Source::Spec(spec)) => {
+            let (r, c) = Robot::from_spec_with_camera(&spec).or_value_error()?;
+            (r, c, spec)
         }
-        return Ok(Value::from(obj.extract::<f64>()?));
-    }
-    if obj.cast::<PyFloat>().is_ok() {
-        let v: f64 = obj.extract()?;
-        return serde_json::Number::from_f64(v)
-            .map(Value::Number)
-            .ok_or_else(|| bad(format!("robot dict holds the non-finite number {v}")));
-    }
-    if let Some(s) = text(obj) {
-        return Ok(Value::String(s));
-    }
-    if let Ok(d) = obj.cast::<PyDict>() {
-        let mut map = serde_json::Map::new();
-        for (k, v) in d.iter() {
-            let key = text(&k).ok_or_else(|| bad("robot dict keys must be strings".into()))?;
-            map.insert(key, to_json(&v, depth + 1)?);
+        Some(Source::Json(json)) => {
+            let r = Robot::from_str_with_format(&json, Some("json")).or_value_error()?;
+            let has_camera = serde_json::from_str::<serde_json::Value>(&json)
+                .is_ok_and(|v| v.get("camera").is_some());
+            let c = has_camera
+                .then(|| Camera::from_str_with_format(&json, Some("json")))
+                .transpose()
+                .or_value_error()?;
+            (r, c, "given as a dict".to_string())
         }
-        return Ok(Value::Object(map));
+    };
+    let camera = match source(camera, "camera")? {
+        Some(Source::Spec(spec)) => Camera::from_spec(&spec).or_value_error()?,
+        Some(Source::Json(json)) => {
+            Camera::from_str_with_format(&json, Some("json")).or_value_error()?
+        }
+        None => match table {
+            Some(c) => c,
+            None if name.eq_ignore_ascii_case("deltalab") => Camera::deltalab(),
+            None => {
+                return Err(value_error(format!(
+                    "no camera: give --camera FILE (or --camera deltalab), or a [camera] table in the robot file {name}"
+                )));
+            }
+        },
+    };
+    Ok((robot, camera))
+}
+
+/// The edge-noise model of `sigma_px` (finite, non-negative) and `points` per limb.
+pub fn edge_noise(sigma_px: f64, points: usize) -> PyResult<EdgeNoise> {
+    if !sigma_px.is_finite() || sigma_px < 0.0 {
+        return Err(value_error(format!(
+            "--sigma-px must be finite and non-negative, got {sigma_px}"
+        )));
     }
-    if obj.cast::<PyList>().is_ok() || obj.cast::<PyTuple>().is_ok() {
-        let items: Vec<Bound<'_, PyAny>> = obj.try_iter()?.collect::<PyResult<_>>()?;
-        return items
-            .iter()
-            .map(|v| to_json(v, depth + 1))
-            .collect::<PyResult<Vec<_>>>()
-            .map(Value::Array);
-    }
-    if obj.hasattr("tolist")? {
-        // numpy arrays and numpy scalars.
-        return to_json(&obj.call_method0("tolist")?, depth + 1);
-    }
-    Err(type_error(
-        "a robot dict value",
-        "a number, list or dict",
-        obj,
-    ))
+    EdgeNoise::new(sigma_px, points).or_value_error()
 }
 
 /// A leg set: `"1,2,4"` or a sequence of 1-based leg numbers.
@@ -193,6 +199,41 @@ pub fn directions(obj: &Bound<'_, PyAny>) -> PyResult<[Vector3<f64>; 3]> {
         _ => Err(value_error(format!(
             "expected 3 directions (one per leg), got {}",
             dirs.len()
+        ))),
+    }
+}
+
+/// Observed limbs: `"a,b,c;a,b,c|a,b,c;a,b,c|a,b,c;a,b,c"` or a (3, 2, 3) array-like, the two
+/// pixel lines `a u + b v + c = 0` of each of three legs in the order of the legs. An array is
+/// read as its text form, so that a refusal is the command line's.
+pub fn limbs(obj: &Bound<'_, PyAny>) -> PyResult<[[[f64; 3]; 2]; 3]> {
+    let text_form = match text(obj) {
+        Some(s) => s,
+        None => {
+            let legs: Vec<Vec<Vec<f64>>> = obj.extract().map_err(|_| {
+                type_error(
+                    "limbs",
+                    "a str 'a,b,c;a,b,c|...' or a (3, 2, 3) array of numbers",
+                    obj,
+                )
+            })?;
+            legs.iter()
+                .map(|leg| {
+                    leg.iter()
+                        .map(|line| joined(line))
+                        .collect::<Vec<_>>()
+                        .join(";")
+                })
+                .collect::<Vec<_>>()
+                .join("|")
+        }
+    };
+    let parsed = legsight_solver::camera::parse_limbs(&text_form).or_value_error()?;
+    match parsed.as_slice() {
+        [a, b, c] => Ok([*a, *b, *c]),
+        _ => Err(value_error(format!(
+            "--limbs needs the limbs of 3 legs, got {}",
+            parsed.len()
         ))),
     }
 }

@@ -19,10 +19,14 @@ mod files;
 mod fk;
 mod geometry;
 mod inputs;
+mod observe;
 mod out;
+mod plan;
+mod pyjson;
 mod select;
 mod simulate;
 mod track;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -37,6 +41,8 @@ fn _legsight(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(select::select, m)?)?;
+    m.add_function(wrap_pyfunction!(observe::observe, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::inverse, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::load_robot, m)?)?;
     Ok(())

@@ -4,18 +4,22 @@ use crate::error::{OrValueError, value_error};
 use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
+use crate::trajectory;
+use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching, Verdict};
+use legsight_solver::trajectory::Trajectory;
+use legsight_solver::{LegSet, Pose, Robot};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
-/// Visual-servo simulation of the real robot under leg observation.
+/// Visual-servo simulation of the real robot under leg observation: to a set-point, along a
+/// trajectory (``trajectory=True``) or along a plan (``plan=``), docs/trajectory.md.
 ///
 /// The document of ``legsight simulate --json`` and the time series.
 ///
 /// Parameters
 /// ----------
-/// legs : 3 to 6 observed legs.
-/// from_, to : start and desired poses.
+/// legs : 3 to 6 observed legs (not with ``plan``, which chooses them).
+/// from_, to : start and desired poses (with ``plan``: optional, must match the plan's).
 /// lam : controller gain (1/s). dt : control period and integration step (s).
 /// t_end : simulated duration (s). noise_deg : half angle of the leg-direction noise cone
 ///     (degrees). seed : seed of the noise generator.
@@ -23,6 +27,13 @@ use pyo3::types::PyDict;
 /// ignore_leg_range : keep going when a leg leaves the robot's leg range.
 /// record_every : record one sample every this many steps (0: first and last only).
 /// csv : also write the time series as CSV here.
+/// robot : ``"deltalab"``, a robot file path or a dict of its keys.
+/// trajectory : track the quintic pose trajectory from ``from_`` through ``via`` to ``to``
+///     instead of servoing to the set-point ``to``.
+/// duration : duration (s) of the trajectory (default 2; with ``plan``: optional, must
+///     match). via : waypoints of the trajectory, one pose or a sequence of poses.
+/// plan : execute a plan, switching the observed legs at its instants: the dict ``plan``
+///     returns or a plan file path (the JSON of ``legsight plan --json``).
 ///
 /// Returns
 /// -------
@@ -34,22 +45,26 @@ use pyo3::types::PyDict;
 /// ``leg``, ``length_m``, or None), ``min_rcond``, ``figures`` (empty), and ``series``:
 /// ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
 /// ``joint_rates``, ``lengths`` (n, 6), ``position_error_m``, ``orientation_error_rad``
-/// (n,).
+/// (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
+/// ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
+/// ``schedule`` (dicts ``t``, ``legs``); along a plan also ``switches`` (dicts ``t``,
+/// ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``).
 ///
 /// Raises
 /// ------
-/// ValueError : a bad leg set, pose, gain, step, duration, noise, joint map, robot or CSV
-///     path.
+/// ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
+///     plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
+///     without ``trajectory``; ``legs`` or ``via`` with ``plan``.
 #[pyfunction]
-#[pyo3(signature = (legs, from_, to, lam=5.0, dt=1e-3, t_end=10.0, noise_deg=0.0, seed=0,
-                    joint_map="base", ignore_leg_range=false, record_every=1, csv=None,
-                    robot=None), text_signature = "(legs, from_, to, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab')")]
+#[pyo3(signature = (legs=None, from_=None, to=None, lam=5.0, dt=1e-3, t_end=10.0, noise_deg=0.0,
+                    seed=0, joint_map="base", ignore_leg_range=false, record_every=1, csv=None,
+                    robot=None, trajectory=false, duration=None, via=None, plan=None), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
-    legs: &Bound<'py, PyAny>,
-    from_: &Bound<'py, PyAny>,
-    to: &Bound<'py, PyAny>,
+    legs: Option<&Bound<'py, PyAny>>,
+    from_: Option<&Bound<'py, PyAny>>,
+    to: Option<&Bound<'py, PyAny>>,
     lam: f64,
     dt: f64,
     t_end: f64,
@@ -60,11 +75,22 @@ pub fn simulate<'py>(
     record_every: usize,
     csv: Option<std::path::PathBuf>,
     robot: Option<&Bound<'py, PyAny>>,
+    trajectory: bool,
+    duration: Option<f64>,
+    via: Option<&Bound<'py, PyAny>>,
+    plan: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = inputs::robot(robot)?;
-    let legs = inputs::legs(legs)?;
-    let from = inputs::pose(from_, Some("--from"))?;
-    let to = inputs::pose(to, Some("--to"))?;
+    let motion = Motion {
+        legs: given(legs),
+        from: given(from_),
+        to: given(to),
+        trajectory,
+        duration,
+        via: given(via),
+        plan: given(plan),
+    };
+    let mode = motion.mode(&robot)?;
     let joint_map: JointMap = joint_map.parse().or_value_error()?;
     if !noise_deg.is_finite() {
         return Err(value_error(format!(
@@ -86,14 +112,134 @@ pub fn simulate<'py>(
         ..Default::default()
     };
     let sim = py
-        .detach(|| servo::simulate(&robot, &legs, &from, &to, &options))
+        .detach(|| match &mode {
+            Mode::SetPoint { legs, from, to } => servo::simulate(&robot, legs, from, to, &options),
+            Mode::Schedule {
+                trajectory,
+                schedule,
+                ..
+            } => servo::execute_schedule(&robot, trajectory, schedule, &options, Switching::Blend),
+        })
         .or_value_error()?;
     if let Some(path) = &csv {
         write_csv(path, |w| sim.write_csv(w))?;
     }
-    let d = document(py, &sim, joint_map)?;
+    let is_plan = matches!(mode, Mode::Schedule { plan: true, .. });
+    let d = document(py, &sim, joint_map, is_plan)?;
     d.set_item("series", series(py, &sim)?)?;
     Ok(d)
+}
+
+/// `obj` unless it is absent or `None`.
+fn given<'a, 'py>(obj: Option<&'a Bound<'py, PyAny>>) -> Option<&'a Bound<'py, PyAny>> {
+    obj.filter(|o| !o.is_none())
+}
+
+/// The motion arguments of a `simulate` call, as given.
+struct Motion<'a, 'py> {
+    legs: Option<&'a Bound<'py, PyAny>>,
+    from: Option<&'a Bound<'py, PyAny>>,
+    to: Option<&'a Bound<'py, PyAny>>,
+    trajectory: bool,
+    duration: Option<f64>,
+    via: Option<&'a Bound<'py, PyAny>>,
+    plan: Option<&'a Bound<'py, PyAny>>,
+}
+
+/// What to simulate: a set-point, or a trajectory with a schedule of observed legs.
+enum Mode {
+    SetPoint {
+        legs: LegSet,
+        from: Pose,
+        to: Pose,
+    },
+    Schedule {
+        trajectory: Trajectory,
+        schedule: Vec<(f64, LegSet)>,
+        plan: bool,
+    },
+}
+
+/// `obj`, or the command line's refusal of a missing `flag`.
+fn required<'a, 'py>(
+    obj: Option<&'a Bound<'py, PyAny>>,
+    flag: &str,
+) -> PyResult<&'a Bound<'py, PyAny>> {
+    obj.ok_or_else(|| value_error(format!("{flag} is required (or --plan FILE)")))
+}
+
+/// Two poses equal to 1e-9 (m and rad).
+fn same_pose(a: &Pose, b: &Pose) -> bool {
+    a.distance_to(b) <= 1e-9 && a.angle_to(b) <= 1e-9
+}
+
+impl Motion<'_, '_> {
+    /// The motion asked for, checked as the command line checks its flags.
+    fn mode(&self, robot: &Robot) -> PyResult<Mode> {
+        if let Some(plan) = self.plan {
+            return self.plan_mode(robot, plan);
+        }
+        let legs = inputs::legs(required(self.legs, "--legs")?)?;
+        let (from, to) = (required(self.from, "--from")?, required(self.to, "--to")?);
+        if !self.trajectory {
+            if self.via.is_some() || self.duration.is_some() {
+                return Err(value_error("--via and --duration need --trajectory"));
+            }
+            return Ok(Mode::SetPoint {
+                legs,
+                from: inputs::pose(from, Some("--from"))?,
+                to: inputs::pose(to, Some("--to"))?,
+            });
+        }
+        let duration = self.duration.unwrap_or(2.0);
+        let trajectory = trajectory::trajectory(robot, from, self.via, to, duration)?;
+        Ok(Mode::Schedule {
+            trajectory,
+            schedule: vec![(0.0, legs)],
+            plan: false,
+        })
+    }
+
+    /// The plan's motion, with the arguments given beside it checked against it.
+    fn plan_mode(&self, robot: &Robot, plan: &Bound<'_, PyAny>) -> PyResult<Mode> {
+        if self.legs.is_some() {
+            return Err(value_error(
+                "--legs cannot be used with --plan (the plan chooses the observed legs)",
+            ));
+        }
+        if self.via.is_some() {
+            return Err(value_error(
+                "--via cannot be used with --plan (the plan holds its via points)",
+            ));
+        }
+        let (trajectory, schedule) = trajectory::plan_schedule(robot, plan)?;
+        for (flag, given, planned) in [
+            ("--from", self.from, trajectory.from()),
+            ("--to", self.to, trajectory.to()),
+        ] {
+            if let Some(obj) = given {
+                let p = inputs::pose(obj, Some(flag))?;
+                if !same_pose(&p, &planned) {
+                    return Err(value_error(format!(
+                        "{flag} {p} does not match the plan's {planned}"
+                    )));
+                }
+            }
+        }
+        if let Some(d) = self.duration
+            && (d - trajectory.duration()).abs() > 1e-9 * trajectory.duration()
+        {
+            return Err(value_error(format!(
+                "--duration {d} does not match the plan's {} s",
+                trajectory.duration()
+            )));
+        }
+        Ok(Mode::Schedule {
+            trajectory,
+            schedule,
+            plan: true,
+        })
+    }
 }
 
 /// The `simulate --json` document (`figures` empty: figures are drawn with matplotlib here).
@@ -101,6 +247,7 @@ fn document<'py>(
     py: Python<'py>,
     sim: &Simulation,
     joint_map: JointMap,
+    is_plan: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let detail = match &sim.verdict {
         Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
@@ -147,13 +294,31 @@ fn document<'py>(
     d.set_item("leg_range_exit", exit)?;
     d.set_item("min_rcond", json_f64(sim.min_rcond))?;
     d.set_item("figures", Vec::<String>::new())?;
+    if let Some(e) = sim.max_tracking_error {
+        d.set_item("max_tracking_error_m", e)?;
+    }
+    if is_plan {
+        let switches = PyList::empty(py);
+        for e in &sim.switches {
+            let x = dict(py);
+            x.set_item("t", e.t)?;
+            x.set_item("from_legs", e.from.one_based())?;
+            x.set_item("to_legs", e.to.one_based())?;
+            x.set_item("rate_jump_m_s", e.rate_jump)?;
+            x.set_item("law_difference_m_s", e.law_difference)?;
+            switches.append(x)?;
+        }
+        d.set_item("switches", switches)?;
+    }
     Ok(d)
 }
 
 /// The recorded samples as arrays (the columns of the CSV time series): `t` (n,),
 /// `position` (n, 3), `quaternion` (n, 4) (`w >= 0`), `leg_errors` (n, 6) (`e_n^T e_n`, all six
 /// legs), `joint_rates` (n, 6), `lengths` (n, 6), `position_error_m` and
-/// `orientation_error_rad` (n,).
+/// `orientation_error_rad` (n,); along a trajectory also `tracking_error_m` and
+/// `tracking_orientation_error_rad` (n,) (to the desired pose at `t`), `segment` (n,) (index
+/// into `schedule`) and `schedule` (dicts `t`, `legs`: the legs observed from `t` on).
 fn series<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>> {
     let s = &sim.samples;
     let n = s.len();
@@ -197,5 +362,31 @@ fn series<'py>(py: Python<'py>, sim: &Simulation) -> PyResult<Bound<'py, PyDict>
         "orientation_error_rad",
         array(py, n, s.iter().map(|x| x.orientation_error).collect())?,
     )?;
+    if sim.max_tracking_error.is_some() {
+        d.set_item(
+            "tracking_error_m",
+            array(py, n, s.iter().map(|x| x.tracking_error).collect())?,
+        )?;
+        d.set_item(
+            "tracking_orientation_error_rad",
+            array(
+                py,
+                n,
+                s.iter().map(|x| x.tracking_orientation_error).collect(),
+            )?,
+        )?;
+        d.set_item(
+            "segment",
+            array(py, n, s.iter().map(|x| x.segment as i64).collect())?,
+        )?;
+        let schedule = PyList::empty(py);
+        for (t, legs) in &sim.schedule {
+            let x = dict(py);
+            x.set_item("t", t)?;
+            x.set_item("legs", legs.one_based())?;
+            schedule.append(x)?;
+        }
+        d.set_item("schedule", schedule)?;
+    }
     Ok(d)
 }
