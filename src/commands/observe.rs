@@ -8,7 +8,7 @@ use crate::plot::camera::{CameraImage, LegDrawing, draw_camera_image};
 use anyhow::Result;
 use legsight_solver::camera::visibility::{clip_to_image, piece_pixels};
 use legsight_solver::camera::{
-    Camera, DEFAULT_POINTS, DEFAULT_SIGMA_PX, EdgeNoise, LegObservation, rho_theta,
+    Camera, DEFAULT_POINTS, DEFAULT_SIGMA_PX, EdgeNoise, Intrinsics, LegObservation, rho_theta,
 };
 use legsight_solver::{Pose, Robot};
 use nalgebra::{Matrix3, Vector2, Vector3};
@@ -88,18 +88,10 @@ pub struct LegJson {
 /// The camera in the `observe --json` document.
 #[derive(Debug, Serialize)]
 pub struct CameraJson {
-    /// Image width (px).
-    pub width: u32,
-    /// Image height (px).
-    pub height: u32,
-    /// Focal lengths and principal point (px).
-    pub fx: f64,
-    /// Focal length along y (px).
-    pub fy: f64,
-    /// Principal point x (px).
-    pub cx: f64,
-    /// Principal point y (px).
-    pub cy: f64,
+    /// Image size, focal lengths and principal point (px): `width`, `height`, `fx`, `fy`,
+    /// `cx`, `cy`.
+    #[serde(flatten)]
+    pub intrinsics: Intrinsics,
     /// Optical centre (m, base frame).
     pub position: [f64; 3],
     /// Orientation `[w, x, y, z]` (camera-frame vectors to base-frame vectors).
@@ -201,12 +193,7 @@ pub fn observe_json(
         sigma_px: noise.sigma_px,
         points: noise.points,
         camera: CameraJson {
-            width: k.width,
-            height: k.height,
-            fx: k.fx,
-            fy: k.fy,
-            cx: k.cx,
-            cy: k.cy,
+            intrinsics: *k,
             position: arr(&camera.pose().position),
             quaternion: camera.pose().quaternion(),
             leg_radii: *camera.leg_radii(),
@@ -336,11 +323,11 @@ fn opt_mrad(v: Option<f64>) -> String {
 /// The human-readable table.
 fn table(doc: &ObserveJson, pose: &Pose, camera_name: &str) -> String {
     let mut o = String::new();
-    let c = &doc.camera;
+    let (c, k) = (&doc.camera, &doc.camera.intrinsics);
     let _ = writeln!(
         o,
         "camera {camera_name}: {}x{} px, f = ({}, {}) px, c = ({}, {}) px, at ({:.4}, {:.4}, {:.4}) m; platform at {pose}",
-        c.width, c.height, c.fx, c.fy, c.cx, c.cy, c.position[0], c.position[1], c.position[2]
+        k.width, k.height, k.fx, k.fy, k.cx, k.cy, c.position[0], c.position[1], c.position[2]
     );
     let _ = writeln!(
         o,

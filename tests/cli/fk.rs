@@ -351,7 +351,6 @@ fn robot_files_match_the_preset() {
 
 #[test]
 fn bad_single_inputs_give_one_line_errors() {
-    let dir = tempfile::tempdir().unwrap();
     let pose = "--pose=-0.1,0.1,0.3";
     fails(&["fk", "--legs", "1,2,7", pose], "unknown leg 7");
     fails(&["fk", "--legs", "1,1,2", pose], "repeated");
@@ -407,6 +406,12 @@ fn bad_single_inputs_give_one_line_errors() {
         "--pose, --directions and --limbs",
     );
     fails(&["fk", pose], "--legs");
+}
+
+#[test]
+fn bad_robot_and_batch_files_give_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let pose = "--pose=-0.1,0.1,0.3";
     let missing = dir.path().join("missing.toml");
     fails(
         &[

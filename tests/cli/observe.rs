@@ -268,6 +268,15 @@ fn camera_files_and_robot_files_with_a_camera() {
         "1,2,5",
         "--pose=0,0,0.4",
     ]);
+}
+
+/// `fk --batch` lines with limbs: rebuilt by the line's own robot camera, refused (and the
+/// batch goes on) when neither the line nor `--robot` has a camera.
+#[test]
+fn batch_lines_with_limbs_use_the_line_camera() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let reference = ok_json(&["observe", "--pose=-0.1,0.1,0.3", "--json"]);
     // A batch line whose robot carries a camera table.
     let base: Vec<[f64; 3]> = Robot::deltalab()
         .base_points()

@@ -14,7 +14,7 @@ use crate::legs::LEG_COUNT;
 use crate::pose::{MAX_COORDINATE, QUATERNION_NORM_TOLERANCE};
 use crate::robot::{MAX_ROBOT_FILE_BYTES, RobotFile, opt_exact};
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector2, Vector3};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// Largest accepted image side (px).
@@ -35,8 +35,9 @@ pub const DEFAULT_MIN_SEGMENT_PX: f64 = 20.0;
 /// Distance in front of the optical centre (m) below which a point counts as behind the camera.
 pub const NEAR_PLANE_M: f64 = 1e-6;
 
-/// Pinhole intrinsics: image size and `K = [[f_x, 0, c_x], [0, f_y, c_y], [0, 0, 1]]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Pinhole intrinsics: image size and `K = [[f_x, 0, c_x], [0, f_y, c_y], [0, 0, 1]]`
+/// (serialised with the keys of the camera file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Intrinsics {
     /// Image width (px).
     pub width: u32,
