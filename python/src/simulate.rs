@@ -4,7 +4,7 @@ use crate::error::{OrValueError, value_error};
 use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Verdict};
+use legsight_solver::servo::{self, JointMap, SimOptions, Simulation};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -102,16 +102,7 @@ fn document<'py>(
     sim: &Simulation,
     joint_map: JointMap,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let detail = match &sim.verdict {
-        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
-        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
-            format!(
-                "leg {} reached {:.4} m at t = {:.4} s",
-                e.leg, e.length, e.t
-            )
-        }),
-        _ => None,
-    };
+    let detail = sim.verdict_detail();
     let end = sim.final_pose();
     let d = dict(py);
     d.set_item("legs", sim.legs.one_based())?;

@@ -284,6 +284,22 @@ impl Simulation {
         self.last.pose
     }
 
+    /// What the verdict's name does not say (the `verdict_detail` of `simulate --json`): where
+    /// and why a diverged run stopped, or which leg left its range, where and when; `None`
+    /// otherwise.
+    pub fn verdict_detail(&self) -> Option<String> {
+        match &self.verdict {
+            Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
+            Verdict::LeftLegRange => self.leg_range_exit.map(|e| {
+                format!(
+                    "leg {} reached {:.4} m at t = {:.4} s",
+                    e.leg, e.length, e.t
+                )
+            }),
+            _ => None,
+        }
+    }
+
     /// Writes the recorded time series as CSV, one row per sample, columns
     /// `t,x,y,z,qw,qx,qy,qz,e1..e6,qdot1..qdot6,q1..q6,position_error_m,orientation_error_rad`
     /// (`e_n = e_n^T e_n` for every leg, observed or not, against the desired direction at

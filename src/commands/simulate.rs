@@ -10,7 +10,7 @@ use crate::plot::plan::{tracking_figure, tracking_path};
 use crate::plot::servo::{figure_paths, write_figures};
 use anyhow::{Context, Result};
 use legsight_solver::plan::PlanDocument;
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching, Verdict};
+use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching};
 use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
 use serde::Serialize;
@@ -275,16 +275,7 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         tracking_figure(&sim, &f).with_context(|| format!("cannot write {}", f.display()))?;
         figures.push(f.display().to_string());
     }
-    let detail = match &sim.verdict {
-        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
-        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
-            format!(
-                "leg {} reached {:.4} m at t = {:.4} s",
-                e.leg, e.length, e.t
-            )
-        }),
-        _ => None,
-    };
+    let detail = sim.verdict_detail();
     let end = sim.final_pose();
     let doc = SimJson {
         legs: legs.one_based(),
