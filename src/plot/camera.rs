@@ -51,12 +51,14 @@ pub struct CameraImage {
     pub platform: Vec<Option<Px>>,
 }
 
+/// Leg `n`'s colour in the camera image: [`super::PALETTE`] in the order red, blue, green,
+/// orange, purple, then cyan (not in the palette), so that neighbouring legs contrast.
 const LEG_COLOURS: [RGBColor; 6] = [
-    RGBColor(214, 39, 40),
-    RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
+    super::PALETTE[3],
+    super::PALETTE[0],
+    super::PALETTE[2],
+    super::PALETTE[1],
+    super::PALETTE[4],
     RGBColor(23, 190, 207),
 ];
 

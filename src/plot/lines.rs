@@ -1,6 +1,6 @@
 //! Line plots (time series), optional log `y` axis.
 
-use super::{FONT_FAMILY, draw_err, is_svg, register_font};
+use super::{FONT_FAMILY, PALETTE, draw_err, is_svg, register_font};
 use crate::atomic_file::with_temp_path;
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
@@ -32,17 +32,6 @@ pub struct LinePlot {
     /// Picture size in pixels.
     pub size: (u32, u32),
 }
-
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
 
 impl LinePlot {
     fn kept(&self, s: &Series) -> Vec<(f64, f64)> {

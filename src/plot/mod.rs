@@ -26,8 +26,20 @@ pub use heatmap::{ColourScale, Heatmap, draw_heatmap};
 pub use lines::{LinePlot, Series, draw_line_plot};
 
 use anyhow::{Result, anyhow};
-use plotters::style::FontStyle;
+use plotters::style::{FontStyle, RGBColor};
 use std::sync::OnceLock;
+
+/// The line colours of every figure (the first eight of the "tab10" palette).
+pub(crate) const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
 
 /// The shipped font (DejaVu Sans).
 static FONT_TTF: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
