@@ -5,7 +5,7 @@ use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use crate::trajectory;
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching, Verdict};
+use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching};
 use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
 use pyo3::prelude::*;
@@ -249,16 +249,7 @@ fn document<'py>(
     joint_map: JointMap,
     is_plan: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let detail = match &sim.verdict {
-        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
-        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
-            format!(
-                "leg {} reached {:.4} m at t = {:.4} s",
-                e.leg, e.length, e.t
-            )
-        }),
-        _ => None,
-    };
+    let detail = sim.verdict_detail();
     let end = sim.final_pose();
     let d = dict(py);
     d.set_item("legs", sim.legs.one_based())?;
