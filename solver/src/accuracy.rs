@@ -65,11 +65,11 @@ pub(crate) fn spectral_norm(b: &Matrix3x2<f64>) -> f64 {
 }
 
 /// `(lambda_1, lambda_2, v_1, v_2)` of a symmetric 2x2 matrix.
-type Eig2 = (f64, f64, Vector2<f64>, Vector2<f64>);
+pub(crate) type Eig2 = (f64, f64, Vector2<f64>, Vector2<f64>);
 
 /// Eigen-decomposition of a symmetric 2x2 matrix: `(lambda_1, lambda_2, v_1, v_2)` with
 /// `lambda_1 >= lambda_2` and orthonormal `v_1`, `v_2`.
-fn eig2(s: &Matrix2<f64>) -> Eig2 {
+pub(crate) fn eig2(s: &Matrix2<f64>) -> Eig2 {
     let (a, b, d) = (s[(0, 0)], s[(0, 1)], s[(1, 1)]);
     let mean = 0.5 * (a + d);
     let rad = (0.5 * (a - d)).hypot(b);
@@ -222,7 +222,7 @@ pub fn max_norm_over_discs(blocks: &[Matrix3x2<f64>]) -> Result<DiscMax> {
 }
 
 /// The solver behind [`max_norm_over_discs`], allocation free: `(max, maximiser, bound)`.
-fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
+pub(crate) fn maximise_blocks(blocks: &[Matrix3x2<f64>]) -> (f64, [Vector2<f64>; MAX_BLOCKS], f64) {
     maximise_blocks_with(blocks, true)
 }
 

@@ -10,6 +10,7 @@
 //! | [`projection`] | a leg to its two limb planes (normals `n1`, `n2`), pixel lines, ViSP's `(rho, theta)` |
 //! | [`visibility`] | limb segments clipped to the front half-space and the image; occlusion by nearer legs; observability |
 //! | [`reconstruction`] | two limb lines to `u` and the leg's Plucker line; FK from limbs |
+//! | [`accuracy`] | eq. 15 over the k-sigma ellipses of the direction covariances; unweighted and weighted 1-sigma pose spreads |
 //! | [`noise`] | the edge-noise model: covariance of `u`, principal standard deviations, noisy-limb sampler |
 //!
 //! # The mapping in brief
@@ -63,6 +64,7 @@
 //! assert!((u.norm() - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod accuracy;
 pub mod model;
 pub mod noise;
 pub mod projection;
