@@ -197,3 +197,58 @@ pub fn check_output_path(flag: &str, path: &str, exts: &[&str]) -> Result<()> {
     }
     Ok(())
 }
+
+/// The camera error model of `accuracy`, `map` and `select` (docs/camera.md): without
+/// `--camera` the cone of `--phi-deg` is used and the other flags are refused.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CameraArgs {
+    /// `deltalab` (the default DeltaLab camera) or a camera file: each leg's error region is
+    /// the k-sigma ellipse of its direction covariance instead of the cone.
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Edge noise of each edge point across its limb (px; default 0.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sigma_px: Option<f64>,
+    /// Edge points per limb (default 50).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<i64>,
+    /// `k` of the k-sigma error ellipses (default 3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub k_sigma: Option<f64>,
+}
+
+impl CameraArgs {
+    /// The camera and its error model, `None` without `--camera`; `--sigma-px`, `--points` and
+    /// `--k-sigma` without `--camera` are refused.
+    pub fn model(
+        &self,
+        common: &Common,
+    ) -> Result<Option<(Camera, legsight_solver::camera::accuracy::CameraErrorModel)>> {
+        use legsight_solver::camera::accuracy::{CameraErrorModel, DEFAULT_K_SIGMA};
+        use legsight_solver::camera::{DEFAULT_POINTS, DEFAULT_SIGMA_PX};
+        let Some(spec) = &self.camera else {
+            for (flag, given) in [
+                ("--sigma-px", self.sigma_px.is_some()),
+                ("--points", self.points.is_some()),
+                ("--k-sigma", self.k_sigma.is_some()),
+            ] {
+                if given {
+                    anyhow::bail!("{flag} needs --camera (deltalab or a camera file)");
+                }
+            }
+            return Ok(None);
+        };
+        let (_, camera) = robot_and_camera(common, Some(spec))?;
+        let points = match self.points {
+            None => DEFAULT_POINTS,
+            Some(p) if p >= 2 => usize::try_from(p).unwrap_or(usize::MAX),
+            Some(p) => anyhow::bail!("--points must be at least 2, got {p}"),
+        };
+        let noise = edge_noise(self.sigma_px.unwrap_or(DEFAULT_SIGMA_PX), points)?;
+        let k = self.k_sigma.unwrap_or(DEFAULT_K_SIGMA);
+        if !(k.is_finite() && k > 0.0) {
+            anyhow::bail!("--k-sigma must be finite and positive, got {k}");
+        }
+        Ok(Some((camera, CameraErrorModel::new(noise, k)?)))
+    }
+}

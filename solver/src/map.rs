@@ -288,27 +288,44 @@ impl AccuracyMap {
     /// towards a right or upper neighbour (the locus passes between them) or is zero; for every
     /// set, points whose singularity distance is below `threshold` or where errors are infinite.
     pub fn locus(&self, threshold: f64) -> Vec<(usize, usize)> {
-        let (nx, ny) = (self.spec.x.n, self.spec.y.n);
-        let mut out = Vec::new();
-        for iy in 0..ny {
-            for ix in 0..nx {
+        locus_cells(
+            (self.spec.x.n, self.spec.y.n),
+            |ix, iy| {
                 let p = self.at(ix, iy);
-                let mut on =
-                    p.singularity_distance < threshold || p.max_position_error.is_infinite();
-                let flips = |q: &MapPoint| p.det_sign * q.det_sign < 0.0;
-                if ix + 1 < nx && flips(self.at(ix + 1, iy)) {
-                    on = true;
-                }
-                if iy + 1 < ny && flips(self.at(ix, iy + 1)) {
-                    on = true;
-                }
-                if on {
-                    out.push((ix, iy));
-                }
+                (p.singularity_distance, p.det_sign, p.max_position_error)
+            },
+            threshold,
+        )
+    }
+}
+
+/// The cells of an `nx x ny` grid on the singularity locus, from each cell's
+/// `(singularity distance, sign of det H, maximal error)`: a cell is on it when its distance
+/// is below `threshold`, its error infinite, or `det H` changes sign towards its right or upper
+/// neighbour.
+pub fn locus_cells(
+    (nx, ny): (usize, usize),
+    cell: impl Fn(usize, usize) -> (f64, f64, f64),
+    threshold: f64,
+) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let (distance, sign, error) = cell(ix, iy);
+            let mut on = distance < threshold || error.is_infinite();
+            let flips = |(_, s, _): (f64, f64, f64)| sign * s < 0.0;
+            if ix + 1 < nx && flips(cell(ix + 1, iy)) {
+                on = true;
+            }
+            if iy + 1 < ny && flips(cell(ix, iy + 1)) {
+                on = true;
+            }
+            if on {
+                out.push((ix, iy));
             }
         }
-        out
     }
+    out
 }
 
 #[cfg(test)]

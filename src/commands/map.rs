@@ -1,6 +1,6 @@
 //! `legsight map`: the accuracy map of Fig. 4 over an (x, y) grid, as CSV and PNG.
 
-use crate::args::{Common, check_output_path, parse_legs};
+use crate::args::{CameraArgs, Common, check_output_path, parse_legs};
 use crate::atomic_file::write_atomic;
 use crate::output::emit;
 use anyhow::{Context, Result, bail};
@@ -11,27 +11,45 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::Path;
 
+mod camera;
+
 /// Arguments of `map`.
 #[derive(Debug, clap::Args)]
 pub struct MapArgs {
     /// Observed legs (3 to 6), e.g. `1,2,5`.
     #[arg(long)]
     pub legs: String,
-    /// Height of the platform origin (m).
+    /// Height of the platform origin (m); needed unless `--over camera`.
     #[arg(long, allow_hyphen_values = true)]
-    pub z: f64,
-    /// x grid `min:max:n` (m).
-    #[arg(long, default_value = "-0.15:0.15:101", allow_hyphen_values = true)]
-    pub x: String,
-    /// y grid `min:max:n` (m).
-    #[arg(long, default_value = "-0.15:0.15:101", allow_hyphen_values = true)]
-    pub y: String,
+    pub z: Option<f64>,
+    /// x grid `min:max:n` (m; default -0.15:0.15:101, for `--over camera` -2:2:41).
+    #[arg(long, allow_hyphen_values = true)]
+    pub x: Option<String>,
+    /// y grid `min:max:n` (m; defaults as `--x`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub y: Option<String>,
+    /// What moves over the grid: `platform` (its origin) or `camera` (the camera's eye, with
+    /// `--camera`; the platform at `--pose`).
+    #[arg(long, default_value = "platform")]
+    pub over: String,
+    /// The platform pose of `--over camera`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Height of the eye for `--over camera` (m; default the camera's own).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eye_z: Option<f64>,
+    /// The point the camera looks at for `--over camera`, `x,y,z` (default the centre of the
+    /// legs' midpoints at `--pose`).
+    #[arg(long, allow_hyphen_values = true)]
+    pub target: Option<String>,
     /// Fixed orientation `qw,qx,qy,qz` (default identity).
     #[arg(long, allow_hyphen_values = true)]
     pub orientation: Option<String>,
     /// Half angle of the observation cone of every leg direction (deg).
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub phi_deg: f64,
+    #[command(flatten)]
+    pub camera: CameraArgs,
     /// Write the heatmap of the maximal position error here (PNG; SVG for `.svg`).
     #[arg(long)]
     pub png: Option<String>,
@@ -48,6 +66,19 @@ const MAX_POINTS: usize = 10_000_000;
 /// Runs `map`: parse, compute with a progress bar, write the files, print the summary.
 pub fn run(a: &MapArgs) -> Result<()> {
     let robot = a.common.robot()?;
+    if let Some((camera, model)) = a.camera.model(&a.common)? {
+        return camera::run(a, &robot, &camera, model);
+    }
+    for (flag, given) in [
+        ("--over camera", a.over != "platform"),
+        ("--pose", a.pose.is_some()),
+        ("--eye-z", a.eye_z.is_some()),
+        ("--target", a.target.is_some()),
+    ] {
+        if given {
+            bail!("{flag} needs --camera (deltalab or a camera file)");
+        }
+    }
     let spec = map_spec(a)?;
     let map = compute(&robot, &spec)?;
     write_files(a, &map)?;
@@ -66,11 +97,37 @@ fn map_spec(a: &MapArgs) -> Result<MapSpec> {
     if !a.phi_deg.is_finite() || a.phi_deg <= 0.0 {
         bail!("--phi-deg must be finite and positive, got {}", a.phi_deg);
     }
-    if !a.z.is_finite() {
-        bail!("--z must be finite, got {}", a.z);
+    let z = height(a)?;
+    let (x, y) = grid(a, DEFAULT_GRID)?;
+    Ok(MapSpec {
+        legs,
+        z,
+        orientation: parse_orientation(a.orientation.as_deref(), z)?,
+        x,
+        y,
+        phi: a.phi_deg.to_radians(),
+    })
+}
+
+/// Default grid axis of a platform map.
+const DEFAULT_GRID: &str = "-0.15:0.15:101";
+
+/// `--z`: required and finite.
+pub(crate) fn height(a: &MapArgs) -> Result<f64> {
+    let Some(z) = a.z else {
+        bail!("--z is required (the height of the platform origin)");
+    };
+    if !z.is_finite() {
+        bail!("--z must be finite, got {z}");
     }
-    let x = GridAxis::parse(&a.x).context("--x")?;
-    let y = GridAxis::parse(&a.y).context("--y")?;
+    Ok(z)
+}
+
+/// `--x`, `--y` (each `default` when absent), bounded in size; the output paths are checked
+/// here too, before any work is done.
+pub(crate) fn grid(a: &MapArgs, default: &str) -> Result<(GridAxis, GridAxis)> {
+    let x = GridAxis::parse(a.x.as_deref().unwrap_or(default)).context("--x")?;
+    let y = GridAxis::parse(a.y.as_deref().unwrap_or(default)).context("--y")?;
     if x.n.saturating_mul(y.n) > MAX_POINTS {
         bail!(
             "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
@@ -84,18 +141,14 @@ fn map_spec(a: &MapArgs) -> Result<MapSpec> {
     if let Some(path) = &a.png {
         check_output_path("--png", path, &["png", "svg"])?;
     }
-    Ok(MapSpec {
-        legs,
-        z: a.z,
-        orientation: parse_orientation(a.orientation.as_deref(), a.z)?,
-        x,
-        y,
-        phi: a.phi_deg.to_radians(),
-    })
+    Ok((x, y))
 }
 
 /// `--orientation qw,qx,qy,qz` (identity when absent).
-fn parse_orientation(text: Option<&str>, z: f64) -> Result<nalgebra::UnitQuaternion<f64>> {
+pub(crate) fn parse_orientation(
+    text: Option<&str>,
+    z: f64,
+) -> Result<nalgebra::UnitQuaternion<f64>> {
     let Some(text) = text else {
         return Ok(nalgebra::UnitQuaternion::identity());
     };
@@ -113,10 +166,10 @@ fn parse_orientation(text: Option<&str>, z: f64) -> Result<nalgebra::UnitQuatern
     Ok(Pose::try_from_parts([0.0, 0.0, z], [q[0], q[1], q[2], q[3]])?.orientation)
 }
 
-/// The map, with a progress bar of rows on a terminal.
-fn compute(robot: &legsight_solver::Robot, spec: &MapSpec) -> Result<AccuracyMap> {
+/// A progress bar of `rows` rows on a terminal (hidden otherwise).
+pub(crate) fn row_bar(rows: usize) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(
-        Some(spec.y.n as u64),
+        Some(rows as u64),
         if std::io::stderr().is_terminal() {
             ProgressDrawTarget::stderr()
         } else {
@@ -127,6 +180,12 @@ fn compute(robot: &legsight_solver::Robot, spec: &MapSpec) -> Result<AccuracyMap
         ProgressStyle::with_template("map {bar:40} {pos}/{len} rows {elapsed}")
             .expect("valid template"),
     );
+    bar
+}
+
+/// The map, with a progress bar of rows on a terminal.
+fn compute(robot: &legsight_solver::Robot, spec: &MapSpec) -> Result<AccuracyMap> {
+    let bar = row_bar(spec.y.n);
     let inc = |n: usize| bar.inc(n as u64);
     let map = accuracy_map(robot, spec, Some(&inc))?;
     bar.finish_and_clear();
@@ -144,6 +203,14 @@ fn write_files(a: &MapArgs, map: &AccuracyMap) -> Result<()> {
             .with_context(|| format!("cannot write heatmap {path}"))?;
     }
     Ok(())
+}
+
+/// The smallest and largest finite value, if any.
+pub(crate) fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.filter(|v| v.is_finite()).fold(None, |r, v| match r {
+        None => Some((v, v)),
+        Some((a, b)) => Some((a.min(v), b.max(v))),
+    })
 }
 
 /// What the summary reports of a map.
@@ -167,12 +234,7 @@ struct Summary {
 impl Summary {
     fn of(map: &AccuracyMap) -> Self {
         let errors = || map.points.iter().map(|p| p.max_position_error);
-        let range = errors()
-            .filter(|v| v.is_finite())
-            .fold(None, |r, v| match r {
-                None => Some((v, v)),
-                Some((a, b)) => Some((f64::min(a, v), f64::max(b, v))),
-            });
+        let range = finite_range(errors());
         let spec = &map.spec;
         Self {
             legs: spec.legs.one_based(),

@@ -43,15 +43,41 @@ pub struct Heatmap {
     /// finite values (for a log scale the upper end is capped at 50 times the median, so that
     /// blow-ups near singularities do not flatten the rest of the map).
     pub range: Option<(f64, f64)>,
-    /// Points drawn over the map (e.g. a singularity locus), in data coordinates.
-    pub overlay: Vec<(f64, f64)>,
-    /// Legend text of the overlay (drawn under the plot when the overlay is not empty).
-    pub overlay_label: String,
+    /// Point sets drawn over the map (e.g. a singularity locus), each in its own colour with
+    /// a legend line under the plot (empty sets are neither drawn nor listed).
+    pub overlays: Vec<Overlay>,
     /// Picture size in pixels.
     pub size: (u32, u32),
 }
 
+/// Points drawn over a heatmap in one colour, with their legend text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Overlay {
+    /// The points, in data coordinates.
+    pub points: Vec<(f64, f64)>,
+    /// Their colour.
+    pub colour: RGBColor,
+    /// Legend text.
+    pub label: String,
+}
+
+impl Overlay {
+    /// Red points (the singularity locus's colour).
+    pub fn red(points: Vec<(f64, f64)>, label: String) -> Self {
+        Self {
+            points,
+            colour: RED,
+            label,
+        }
+    }
+}
+
 impl Heatmap {
+    /// The overlays that have points.
+    fn shown(&self) -> impl Iterator<Item = &Overlay> {
+        self.overlays.iter().filter(|o| !o.points.is_empty())
+    }
+
     /// The colour range actually used: `(lo, hi, saturated_below, saturated_above)`.
     pub fn colour_range(&self) -> Result<(f64, f64, bool, bool)> {
         let mut finite: Vec<f64> = self
@@ -154,11 +180,7 @@ fn draw_on<DB: DrawingBackend>(map: &Heatmap, root: &DrawingArea<DB, Shift>) -> 
             font(base + 3).color(&BLACK),
         ))
         .map_err(draw_err)?;
-    let legend_h = if map.overlay.is_empty() {
-        base + 12
-    } else {
-        2 * base + 20
-    };
+    let legend_h = base + 12 + (base + 8) * map.shown().count() as u32;
     let (body, legend) = body.split_vertically(h - (base * 2 + 10) - legend_h);
     let bar_w = (base * 9).max(110);
     let (plot_area, bar_area) = body.split_horizontally(w - bar_w);
@@ -225,13 +247,15 @@ fn draw_cells<DB: DrawingBackend>(
         .draw()
         .map_err(draw_err)?;
     let dot = (w.min(h) as f64 / 400.0).clamp(1.0, 3.0) as i32;
-    chart
-        .draw_series(
-            map.overlay
-                .iter()
-                .map(|&(x, y)| Circle::new((x, y), dot, RED.filled())),
-        )
-        .map_err(draw_err)?;
+    for o in map.shown() {
+        chart
+            .draw_series(
+                o.points
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x, y), dot, o.colour.filled())),
+            )
+            .map_err(draw_err)?;
+    }
 
     Ok(())
 }
@@ -361,14 +385,18 @@ fn draw_legend<DB: DrawingBackend>(
     legend
         .draw(&Text::new(label, (12, 2), font(base).color(&BLACK)))
         .map_err(draw_err)?;
-    if !map.overlay.is_empty() {
-        let y = (base + 10) as i32;
+    for (i, o) in map.shown().enumerate() {
+        let y = (base + 10 + i as u32 * (base + 8)) as i32;
         legend
-            .draw(&Circle::new((18, y + (base / 2) as i32), 4, RED.filled()))
+            .draw(&Circle::new(
+                (18, y + (base / 2) as i32),
+                4,
+                o.colour.filled(),
+            ))
             .map_err(draw_err)?;
         legend
             .draw(&Text::new(
-                map.overlay_label.clone(),
+                o.label.clone(),
                 (30, y),
                 font(base).color(&BLACK),
             ))
@@ -430,8 +458,14 @@ mod tests {
             values,
             scale,
             range: None,
-            overlay: vec![(0.05, 0.05)],
-            overlay_label: "marked".into(),
+            overlays: vec![
+                Overlay::red(vec![(0.05, 0.05)], "marked".into()),
+                Overlay {
+                    points: vec![(0.1, 0.1)],
+                    colour: MAGENTA,
+                    label: "other".into(),
+                },
+            ],
             size: (480, 360),
         }
     }

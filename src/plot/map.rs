@@ -1,13 +1,20 @@
-//! The accuracy map as a heatmap (the paper's Fig. 4).
+//! The accuracy map as a heatmap (the paper's Fig. 4), and the camera maps.
 
-use super::{ColourScale, Heatmap, draw_heatmap};
+use super::{ColourScale, Heatmap, Overlay, draw_heatmap};
 use anyhow::Result;
+use legsight_solver::camera::map::{CameraMap, CameraMapPoint, MapOver};
 use legsight_solver::map::{AccuracyMap, LOCUS_THRESHOLD};
+use plotters::style::{MAGENTA, RGBColor};
 use std::path::Path;
 
 fn fmt_deg(v: f64) -> String {
     let s = format!("{v:.6}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The legend text of the singularity locus.
+fn locus_label() -> String {
+    format!("Type 2 singularity locus (det H changes sign or distance < {LOCUS_THRESHOLD:.0e})")
 }
 
 /// The heatmap of the maximal position error in mm (log colour scale, saturated above 50
@@ -42,16 +49,16 @@ pub fn position_heatmap(map: &AccuracyMap) -> Heatmap {
             .collect(),
         scale: ColourScale::Log,
         range: None,
-        overlay: locus
-            .iter()
-            .map(|&(ix, iy)| {
-                let p = map.at(ix, iy);
-                (p.x, p.y)
-            })
-            .collect(),
-        overlay_label: format!(
-            "Type 2 singularity locus (det H changes sign or distance < {LOCUS_THRESHOLD:.0e})"
-        ),
+        overlays: vec![Overlay::red(
+            locus
+                .iter()
+                .map(|&(ix, iy)| {
+                    let p = map.at(ix, iy);
+                    (p.x, p.y)
+                })
+                .collect(),
+            locus_label(),
+        )],
         size: (760, 640),
     }
 }
@@ -59,6 +66,91 @@ pub fn position_heatmap(map: &AccuracyMap) -> Heatmap {
 /// Draws [`position_heatmap`] to `path` (PNG, or SVG for `.svg`).
 pub fn draw_position_heatmap(map: &AccuracyMap, path: &Path) -> Result<()> {
     draw_heatmap(&position_heatmap(map), path)
+}
+
+/// The heatmap of a camera map: the k-sigma maximal position error in mm (log scale), with
+/// the points where a leg is not observable (magenta, on grey), the near-singular mappings
+/// (`kappa_max > large_kappa`, orange) and the singularity locus (red) marked.
+pub fn camera_heatmap(map: &CameraMap, large_kappa: f64) -> Heatmap {
+    let s = &map.spec;
+    let sigma = s.model.noise().sigma_px;
+    let k = s.model.k_sigma();
+    let (title, x_label, y_label) = match &s.over {
+        MapOver::Platform { z, .. } => (
+            format!(
+                "{k}-sigma max position error through the camera, legs {}, z = {z} m, {sigma} px",
+                s.legs
+            ),
+            "x (m)",
+            "y (m)",
+        ),
+        MapOver::Eye {
+            pose,
+            eye_z,
+            target,
+            ..
+        } => (
+            format!(
+                "{k}-sigma max position error by eye position (z = {eye_z} m, aim ({:.2}, {:.2}, {:.2})), legs {}, platform at ({:.3}, {:.3}, {:.3})",
+                target.x,
+                target.y,
+                target.z,
+                s.legs,
+                pose.position.x,
+                pose.position.y,
+                pose.position.z
+            ),
+            "eye x (m)",
+            "eye y (m)",
+        ),
+    };
+    let xy = |p: &CameraMapPoint| (p.x, p.y);
+    let locus = map.locus(LOCUS_THRESHOLD);
+    Heatmap {
+        title,
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        value_label: format!("{k}-sigma max position error in mm, log scale"),
+        bar_caption: "mm".into(),
+        xs: s.x.values(),
+        ys: s.y.values(),
+        values: map
+            .points
+            .iter()
+            .map(|p| {
+                if p.observable {
+                    p.max_position_error * 1e3
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect(),
+        scale: ColourScale::Log,
+        range: None,
+        overlays: vec![
+            Overlay {
+                points: map.unobservable().map(xy).collect(),
+                colour: MAGENTA,
+                label: "an observed leg is not observable (hidden, out of the image or too short)"
+                    .into(),
+            },
+            Overlay {
+                points: map.large_kappa(large_kappa).map(xy).collect(),
+                colour: RGBColor(255, 140, 0),
+                label: format!("near-singular mapping: kappa = d / 2r above {large_kappa}"),
+            },
+            Overlay::red(
+                locus.iter().map(|&(ix, iy)| xy(map.at(ix, iy))).collect(),
+                locus_label(),
+            ),
+        ],
+        size: (860, 700),
+    }
+}
+
+/// Draws [`camera_heatmap`] to `path` (PNG, or SVG for `.svg`).
+pub fn draw_camera_heatmap(map: &CameraMap, large_kappa: f64, path: &Path) -> Result<()> {
+    draw_heatmap(&camera_heatmap(map, large_kappa), path)
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ pub mod map;
 pub mod plan;
 pub mod servo;
 
-pub use heatmap::{ColourScale, Heatmap, draw_heatmap};
+pub use heatmap::{ColourScale, Heatmap, Overlay, draw_heatmap};
 pub use lines::{LinePlot, Series, draw_line_plot};
 
 use anyhow::{Result, anyhow};

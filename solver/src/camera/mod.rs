@@ -11,6 +11,7 @@
 //! | [`visibility`] | limb segments clipped to the front half-space and the image; occlusion by nearer legs; observability |
 //! | [`reconstruction`] | two limb lines to `u` and the leg's Plucker line; FK from limbs |
 //! | [`accuracy`] | eq. 15 over the k-sigma ellipses of the direction covariances; unweighted and weighted 1-sigma pose spreads |
+//! | [`map`] | accuracy maps through the camera: over the platform's `(x, y)` or over the camera's eye |
 //! | [`noise`] | the edge-noise model: covariance of `u`, principal standard deviations, noisy-limb sampler |
 //!
 //! # The mapping in brief
@@ -65,6 +66,7 @@
 //! ```
 
 pub mod accuracy;
+pub mod map;
 pub mod model;
 pub mod noise;
 pub mod projection;

@@ -347,6 +347,12 @@ impl Camera {
         )
     }
 
+    /// The same camera at another pose (intrinsics, radii and extent kept).
+    pub fn with_pose(mut self, pose: CameraPose) -> Self {
+        self.pose = pose;
+        self
+    }
+
     /// The default camera for the DeltaLab robot (`--camera deltalab`): the file
     /// [`DELTALAB_CAMERA_TOML`].
     ///
