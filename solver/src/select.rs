@@ -16,11 +16,19 @@
 //!    or the pose line (4 to 6 legs);
 //! 4. optionally, **confirmation by simulation** of the servo ([`crate::servo`]).
 //!
+//! **Through a camera** ([`select_with_camera`]): the accuracy at the goal is the k-sigma
+//! accuracy of [`crate::camera::accuracy`], which ranks the sets, and every observed leg must
+//! stay observable at every sample of the path (the poses of step 3): a set whose leg the
+//! camera loses (hidden by another leg, out of the image, too short a limb) is not feasible,
+//! its reason naming the leg and where.
+//!
 //! Leg range is reported beside feasibility (`within_leg_range`, sampled along the same path),
 //! never folded into it. Sets are ranked feasible first, then by the maximal position error at
 //! the goal, then by the maximal orientation error.
 
 use crate::accuracy::{Accuracy, accuracy};
+use crate::camera::Camera;
+use crate::camera::accuracy::{CameraAccuracy, CameraErrorModel, camera_accuracy};
 use crate::error::{Result, SolverError};
 use crate::hidden::{self, redundant};
 use crate::kinematics::inverse;
@@ -100,6 +108,55 @@ pub struct SetReport {
     pub within_leg_range: Option<bool>,
     /// Step 4, when asked for.
     pub simulated: Option<SimulationCheck>,
+    /// Through a camera: the accuracy at the goal and where a leg is lost.
+    pub camera: Option<CameraFindings>,
+}
+
+/// The camera of a selection through the camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraSelect {
+    /// The camera.
+    pub camera: Camera,
+    /// Edge noise and `k`.
+    pub model: CameraErrorModel,
+}
+
+/// Where the camera loses an observed leg along the path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LostLeg {
+    /// 0-based leg index.
+    pub leg: usize,
+    /// Path parameter of the first sample where it is not observable.
+    pub s: f64,
+    /// The pose there.
+    pub pose: Pose,
+}
+
+/// What the camera makes of one leg set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraFindings {
+    /// Accuracy at the goal through the camera (`None` when it could not be computed).
+    pub goal: Option<CameraAccuracy>,
+    /// The first sample of the path where an observed leg is not observable, if any.
+    pub lost: Option<LostLeg>,
+}
+
+impl SetReport {
+    /// The maximal position and orientation errors at the goal that rank the set: the camera's
+    /// k-sigma figures through a camera, else the cone's.
+    pub fn ranking_errors(&self) -> Option<(f64, f64)> {
+        match &self.camera {
+            Some(c) => c.goal.as_ref().map(|a| {
+                (
+                    a.figures.max_position_error,
+                    a.figures.max_orientation_error,
+                )
+            }),
+            None => self
+                .goal_accuracy
+                .map(|a| (a.max_position_error, a.max_orientation_error)),
+        }
+    }
 }
 
 fn describe(pose: &Pose) -> String {
@@ -174,11 +231,35 @@ pub fn assess(
     to: &Pose,
     options: &SelectOptions,
 ) -> Result<SetReport> {
+    assess_with_camera(robot, legs, from, to, options, None)
+}
+
+/// [`assess`], through `camera` when given (see the module docs).
+pub fn assess_with_camera(
+    robot: &Robot,
+    legs: &LegSet,
+    from: &Pose,
+    to: &Pose,
+    options: &SelectOptions,
+    camera: Option<&CameraSelect>,
+) -> Result<SetReport> {
     let goal_accuracy = accuracy(robot, legs, to, options.phi).ok();
-    let test = match legs.as_triple() {
+    let mut test = match legs.as_triple() {
         Some(triple) => triple_test(robot, triple, from, to, options.path)?,
         None => redundant_test(robot, legs, from, to)?,
     };
+    let camera = camera.map(|c| camera_findings(robot, legs, to, &test.samples, c));
+    if let Some(lost) = camera.as_ref().and_then(|c| c.lost.as_ref()) {
+        if test.feasible {
+            test.feasible = false;
+            test.reason = Some(format!(
+                "the camera loses leg {} at s = {:.3} ({}): not observable there",
+                lost.leg + 1,
+                lost.s,
+                describe(&lost.pose)
+            ));
+        }
+    }
     let (min_singularity_distance, within_leg_range) = along(robot, legs, &test.samples);
     let simulated = match &options.simulate {
         Some(sim) => Some(simulation_check(robot, legs, from, to, sim, test.feasible)?),
@@ -194,7 +275,39 @@ pub fn assess(
         min_singularity_distance,
         within_leg_range,
         simulated,
+        camera,
     })
+}
+
+/// The camera accuracy at the goal and the first sample where an observed leg is lost (the
+/// samples are `s = i / PATH_SAMPLES`; a scene that cannot be built counts as lost).
+fn camera_findings(
+    robot: &Robot,
+    legs: &LegSet,
+    to: &Pose,
+    samples: &[Pose],
+    c: &CameraSelect,
+) -> CameraFindings {
+    let goal = camera_accuracy(robot, &c.camera, legs, to, &c.model).ok();
+    let lost = samples.iter().enumerate().find_map(|(i, pose)| {
+        let s = i as f64 / PATH_SAMPLES as f64;
+        let lost = |leg| {
+            Some(LostLeg {
+                leg,
+                s,
+                pose: *pose,
+            })
+        };
+        match c.camera.scene(robot, pose) {
+            Ok(scene) => legs
+                .indices()
+                .iter()
+                .find(|&&l| !scene.visibility(l).observable)
+                .and_then(|&l| lost(l)),
+            Err(_) => lost(legs.indices()[0]),
+        }
+    });
+    CameraFindings { goal, lost }
 }
 
 /// Steps 1 and 2 for three legs: where continuation takes the branch of the start pose.
@@ -344,6 +457,30 @@ pub fn select(
     to: &Pose,
     options: &SelectOptions,
 ) -> Result<Vec<SetReport>> {
+    select_with_camera(robot, from, to, options, None)
+}
+
+/// [`select`] through `camera` when given: ranked by the camera accuracy at the goal, a set
+/// whose leg the camera loses along the path not feasible (see the module docs).
+///
+/// ```
+/// use legsight_solver::camera::Camera;
+/// use legsight_solver::select::{CameraSelect, select_with_camera};
+/// use legsight_solver::{Pose, Robot};
+/// let robot = Robot::deltalab();
+/// let camera = CameraSelect { camera: Camera::deltalab(), model: Default::default() };
+/// let (from, to) = (Pose::from_position(0.0, 0.0, 0.3), Pose::from_position(-0.1, 0.1, 0.3));
+/// let sets = select_with_camera(&robot, &from, &to, &Default::default(), Some(&camera)).unwrap();
+/// let best = &sets[0];
+/// assert!(best.feasible && best.camera.as_ref().unwrap().lost.is_none());
+/// ```
+pub fn select_with_camera(
+    robot: &Robot,
+    from: &Pose,
+    to: &Pose,
+    options: &SelectOptions,
+    camera: Option<&CameraSelect>,
+) -> Result<Vec<SetReport>> {
     if options.sizes.is_empty() {
         return Err(SolverError::InvalidParameter(
             "no leg-set size requested".into(),
@@ -366,7 +503,7 @@ pub fn select(
     let mut reports = sets
         .par_iter()
         .map(|legs| {
-            assess(robot, legs, from, to, options).or_else(|e| {
+            assess_with_camera(robot, legs, from, to, options, camera).or_else(|e| {
                 Ok(SetReport {
                     legs: legs.clone(),
                     feasible: false,
@@ -377,17 +514,14 @@ pub fn select(
                     min_singularity_distance: 0.0,
                     within_leg_range: None,
                     simulated: None,
+                    camera: None,
                 })
             })
         })
         .collect::<Result<Vec<_>>>()?;
     let key = |r: &SetReport| {
-        let a = r.goal_accuracy.as_ref();
-        (
-            !r.feasible,
-            a.map_or(f64::INFINITY, |a| a.max_position_error),
-            a.map_or(f64::INFINITY, |a| a.max_orientation_error),
-        )
+        let (p, o) = r.ranking_errors().unwrap_or((f64::INFINITY, f64::INFINITY));
+        (!r.feasible, p, o)
     };
     reports.sort_by(|a, b| {
         let (ka, kb) = (key(a), key(b));
@@ -517,5 +651,69 @@ mod tests {
         }
         eprintln!("{checked} triples checked ({elsewhere} to another mode), {singular} singular");
         assert!(checked >= 40);
+    }
+
+    #[test]
+    fn camera_ranks_and_discards_hidden_legs() {
+        let robot = Robot::deltalab();
+        let from = Pose::from_position(0.0, 0.0, 0.3);
+        let to = Pose::from_position(-0.1, 0.1, 0.3);
+        let seen = CameraSelect {
+            camera: Camera::deltalab(),
+            model: CameraErrorModel::default(),
+        };
+        let options = SelectOptions::default();
+        let cone = select(&robot, &from, &to, &options).unwrap();
+        let reports = select_with_camera(&robot, &from, &to, &options, Some(&seen)).unwrap();
+        // The DeltaLab camera sees every leg: feasibility is the assembly-mode test's.
+        for r in &reports {
+            let c = cone.iter().find(|c| c.legs == r.legs).unwrap();
+            assert_eq!(r.feasible, c.feasible, "{}", r.legs);
+            assert!(r.camera.as_ref().unwrap().lost.is_none());
+        }
+        let first_infeasible = reports.iter().position(|r| !r.feasible).unwrap();
+        let errs: Vec<f64> = reports[..first_infeasible]
+            .iter()
+            .map(|r| r.ranking_errors().unwrap().0)
+            .collect();
+        assert!(errs.windows(2).all(|w| w[0] <= w[1]));
+        // A camera whose image ends at the middle column loses the legs on one side: the
+        // feasible sets that use one of them are discarded, with the leg and where.
+        let k = seen.camera.intrinsics();
+        let half =
+            crate::camera::Intrinsics::new(k.width / 2, k.height, k.fx, k.fy, k.cx, k.cy).unwrap();
+        let cut = Camera::new(
+            half,
+            *seen.camera.pose(),
+            *seen.camera.leg_radii(),
+            seen.camera.visible_extent(),
+            seen.camera.min_segment_px(),
+        )
+        .unwrap();
+        let blind = CameraSelect {
+            camera: cut,
+            model: CameraErrorModel::default(),
+        };
+        let reports = select_with_camera(&robot, &from, &to, &options, Some(&blind)).unwrap();
+        let mut discarded = 0;
+        for r in &reports {
+            let c = cone.iter().find(|c| c.legs == r.legs).unwrap();
+            match &r.camera.as_ref().unwrap().lost {
+                Some(lost) => {
+                    assert!(!r.feasible && r.legs.indices().contains(&lost.leg));
+                    if c.feasible {
+                        discarded += 1;
+                        let reason = r.reason.as_deref().unwrap();
+                        assert!(
+                            reason.contains(&format!("loses leg {}", lost.leg + 1)),
+                            "{reason}"
+                        );
+                        assert!(reason.contains("s = "), "{reason}");
+                    }
+                }
+                None => assert_eq!(r.feasible, c.feasible),
+            }
+        }
+        assert!(discarded > 0);
     }
 }

@@ -1,9 +1,10 @@
 //! `legsight select`: which legs to observe for a motion (the paper's Section IV.B).
 
-use crate::args::{Common, MotionArgs, PathArgs, parse_phi_deg};
+use crate::args::{CameraArgs, Common, MotionArgs, PathArgs, parse_phi_deg};
+use crate::commands::accuracy::CameraAccuracyJson;
 use crate::output::emit;
 use anyhow::{Context, Result};
-use legsight_solver::select::{self, SelectOptions, SetReport};
+use legsight_solver::select::{self, CameraSelect, SelectOptions, SetReport};
 use legsight_solver::servo::SimOptions;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -25,6 +26,8 @@ pub struct SelectArgs {
     /// reported but not stopping the run).
     #[arg(long)]
     pub simulate: bool,
+    #[command(flatten)]
+    pub camera: CameraArgs,
     #[command(flatten)]
     pub common: Common,
 }
@@ -52,6 +55,19 @@ struct SetJson {
     n_real_goal: usize,
     /// Where the start pose's branch ends (`[x, y, z, qw, qx, qy, qz]`), null if not real.
     start_branch_end_pose: Option<[f64; 7]>,
+    /// Through a camera: the camera keys of `accuracy` at the goal.
+    #[serde(flatten)]
+    camera: Option<CameraAccuracyJson>,
+    /// Through a camera: the first place along the path where an observed leg is lost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    lost_leg: Option<Option<LostJson>>,
+}
+
+#[derive(Serialize)]
+struct LostJson {
+    leg: usize,
+    s: f64,
+    pose: [f64; 7],
 }
 
 #[derive(Serialize)]
@@ -66,15 +82,15 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-fn set_json(r: &SetReport) -> SetJson {
+fn set_json(r: &SetReport, points: usize) -> SetJson {
+    let errors = r.ranking_errors();
+    let cam = r.camera.as_ref();
     SetJson {
         legs: r.legs.one_based(),
         feasible: r.feasible,
         reason: r.reason.clone(),
-        goal_max_position_error_m: r.goal_accuracy.and_then(|a| finite(a.max_position_error)),
-        goal_max_orientation_error_rad: r
-            .goal_accuracy
-            .and_then(|a| finite(a.max_orientation_error)),
+        goal_max_position_error_m: errors.and_then(|e| finite(e.0)),
+        goal_max_orientation_error_rad: errors.and_then(|e| finite(e.1)),
         min_singularity_distance: r.min_singularity_distance,
         within_leg_range: r.within_leg_range,
         simulated: r.simulated.as_ref().map(|s| SimulatedJson {
@@ -87,6 +103,16 @@ fn set_json(r: &SetReport) -> SetJson {
         n_real_start: r.n_real.0,
         n_real_goal: r.n_real.1,
         start_branch_end_pose: r.end_pose.as_ref().map(pose7),
+        camera: cam
+            .and_then(|c| c.goal.as_ref())
+            .map(|a| CameraAccuracyJson::of(a, points)),
+        lost_leg: cam.map(|c| {
+            c.lost.as_ref().map(|l| LostJson {
+                leg: l.leg + 1,
+                s: l.s,
+                pose: pose7(&l.pose),
+            })
+        }),
     }
 }
 
@@ -105,11 +131,10 @@ pub fn table(reports: &[SetReport]) -> String {
         "legs", "feasible", "pos err (mm)", "rot err (deg)", "min sing.", "range"
     );
     for r in reports {
-        let (pe, oe) = match r.goal_accuracy {
-            Some(a) if a.max_position_error.is_finite() => (
-                format!("{:.4}", a.max_position_error * 1e3),
-                format!("{:.5}", a.max_orientation_error.to_degrees()),
-            ),
+        let (pe, oe) = match r.ranking_errors() {
+            Some((p, o)) if p.is_finite() => {
+                (format!("{:.4}", p * 1e3), format!("{:.5}", o.to_degrees()))
+            }
             _ => ("inf".into(), "inf".into()),
         };
         let range = match r.within_leg_range {
@@ -179,19 +204,31 @@ pub fn run(a: &SelectArgs) -> Result<()> {
             ..SimOptions::default()
         }),
     };
-    let reports = select::select(&robot, &from, &to, &options)?;
+    let camera = a
+        .camera
+        .model(&a.common)?
+        .map(|(camera, model)| CameraSelect { camera, model });
+    let reports = select::select_with_camera(&robot, &from, &to, &options, camera.as_ref())?;
+    let points = camera.as_ref().map_or(0, |c| c.model.noise().points);
     if a.common.json {
         let doc = SelectJson {
             from: pose7(&from),
             to: pose7(&to),
             path: a.path.path.clone(),
-            sets: reports.iter().map(set_json).collect(),
+            sets: reports.iter().map(|r| set_json(r, points)).collect(),
         };
         emit(&serde_json::to_string_pretty(&doc)?)
     } else {
         let n = reports.iter().filter(|r| r.feasible).count();
+        let through = camera.as_ref().map_or(String::new(), |c| {
+            format!(
+                ", errors through the camera ({}-sigma, {} px)",
+                c.model.k_sigma(),
+                c.model.noise().sigma_px
+            )
+        });
         emit(&format!(
-            "leg sets for the motion {from} -> {to} along the {} path: {n} of {} feasible\n{}",
+            "leg sets for the motion {from} -> {to} along the {} path: {n} of {} feasible{through}\n{}",
             a.path.path,
             reports.len(),
             table(&reports)
