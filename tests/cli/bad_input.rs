@@ -322,6 +322,21 @@ rows! {
     fk_limbs_and_directions: Fail, "fk", "--limbs and --directions", ["fk", "--legs", "1,2,4", "--directions=0,0,1;0,0,1;0,0,1", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "cannot be used with";
     fk_directions_with_camera: Fail, "fk --camera", "with --directions", ["fk", "--legs", "1,2,4", "--directions=0,0,1;0,0,1;0,0,1", "--camera", "deltalab"], [], "--camera rebuilds --limbs";
     fk_limbs_no_camera: Fail, "fk --limbs", "robot file without a camera, no --camera", ["fk", "--robot", "{dir}/robot.toml", "--legs", "1,2,4", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [("robot.toml", b"[symmetric]\nbase_radius = 0.27\nplatform_radius = 0.195\nbase_half_angle_deg = 4.25\nplatform_half_angle_deg = 5.885\n")], "no camera";
+    gsfk_five_lengths: Fail, "gsfk --lengths", "5 lengths", ["gsfk", "--lengths", "0.4,0.4,0.4,0.4,0.4"], [], "6 legs, got 5 lengths";
+    gsfk_seven_lengths: Fail, "gsfk --lengths", "7 lengths", ["gsfk", "--lengths", "0.4,0.4,0.4,0.4,0.4,0.4,0.4"], [], "6 legs, got 7 lengths";
+    gsfk_length_zero: Fail, "gsfk --lengths", "a zero length", ["gsfk", "--lengths", "0.4,0.4,0,0.4,0.4,0.4"], [], "leg 3 must be positive";
+    gsfk_length_negative: Fail, "gsfk --lengths", "a negative length", ["gsfk", "--lengths", "0.4,0.4,-1,0.4,0.4,0.4"], [], "must be positive";
+    gsfk_length_nan: Fail, "gsfk --lengths", "NaN", ["gsfk", "--lengths", "0.4,0.4,nan,0.4,0.4,0.4"], [], "not finite";
+    gsfk_length_inf: Fail, "gsfk --lengths", "inf", ["gsfk", "--lengths", "0.4,0.4,inf,0.4,0.4,0.4"], [], "not finite";
+    gsfk_length_not_a_number: Fail, "gsfk --lengths", "not a number", ["gsfk", "--lengths", "0.4,a,0.4,0.4,0.4,0.4"], [], "not a number";
+    gsfk_pose_nan: Fail, "gsfk --pose", "NaN", ["gsfk", "--pose=0,0,nan"], [], "not finite";
+    gsfk_no_input: Fail, "gsfk", "neither --lengths, --pose nor --batch", ["gsfk"], [], "--lengths";
+    gsfk_lengths_and_pose: Fail, "gsfk", "--lengths and --pose", ["gsfk", "--lengths", "1,1,1,1,1,1", "--pose=0,0,0.3"], [], "cannot be used with";
+    gsfk_compare_without_pose: Fail, "gsfk --compare", "without --pose", ["gsfk", "--compare", "--lengths", "1,1,1,1,1,1"], [], "--pose";
+    gsfk_robot_missing: Fail, "gsfk --robot", "missing file", ["gsfk", "--robot", "{dir}/missing.toml", "--lengths", "1,1,1,1,1,1"], [], "cannot read robot file";
+    gsfk_batch_missing: Fail, "gsfk --batch", "missing file", ["gsfk", "--batch", "{dir}/missing.jsonl"], [], "cannot open batch file";
+    gsfk_robot_coincident_legs: Fail, "gsfk --robot", "two legs with the same joints", ["gsfk", "--robot", "{dir}/dup.json", "--lengths", "1,1,1,1,1,1"], [("dup.json", b"{\"base\": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,0,0],[0,0,0]], \"platform\": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,0,0],[0,0,0]]}")], "legs 1 and 6";
+    gsfk_robot_one_leg: Fail, "gsfk --robot", "1 joint each", ["gsfk", "--robot", "{dir}/bad.toml", "--lengths", "1,1,1,1,1,1"], [("bad.toml", b"base = [[0,0,0]]\nplatform = [[0,0,0]]\n")], "6 legs";
     batch_limbs_not_a_line: Batch, "fk --batch (line)", "limbs: a = b = 0", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"limbs\": [[[0,0,1],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]],[[-0.8,0.6,100],[-0.8,0.6,130]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "not a line";
     batch_limbs_two_legs: Batch, "fk --batch (line)", "limbs of 2 legs", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"limbs\": [[[1,0,-600],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "limbs of 3 legs";
     batch_limbs_and_pose: Batch, "fk --batch (line)", "limbs and pose", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"pose\": {\"position\": [0,0,0.3]}, \"limbs\": [[[1,0,-600],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]],[[-0.8,0.6,100],[-0.8,0.6,130]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "exactly one of";
@@ -408,6 +423,8 @@ fn closed_pipe_is_quiet_for_every_command() {
         &["select", f, t, "--json"],
         &["observe", "--pose=0,0,0.3"],
         &["observe", "--pose=0,0,0.3", "--json"],
+        &["gsfk", "--pose=-0.1,0.1,0.3"],
+        &["gsfk", "--pose=-0.1,0.1,0.3", "--json"],
     ];
     for args in runs {
         closed_pipe(args, dir.path());

@@ -10,6 +10,7 @@ mod batch;
 mod certify;
 mod demo;
 mod fk;
+mod gsfk;
 mod map;
 mod observe;
 mod plan;

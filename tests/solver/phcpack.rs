@@ -26,7 +26,8 @@ const MATCH_TOL: f64 = 1e-6;
 /// Relative imaginary part under which a PHC solution counts as real.
 const REAL_TOL: f64 = 1e-8;
 
-fn find_phc() -> Option<PathBuf> {
+/// The `phc` executable on `PATH`, if any (shared with [`crate::gs_phcpack`]).
+pub(crate) fn find_phc() -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
     std::env::split_paths(&path)
         .map(|d| d.join("phc"))
@@ -124,7 +125,8 @@ fn parse_phc_output(text: &str) -> PhcRun {
     run
 }
 
-fn run_phc(phc: &Path, dir: &Path, name: &str, input: &str) -> PhcRun {
+/// Runs `phc -b` on `input` (written to `dir/name.phc`) and returns the text it wrote.
+pub(crate) fn phc_blackbox(phc: &Path, dir: &Path, name: &str, input: &str) -> String {
     let inp = dir.join(format!("{name}.phc"));
     let out = dir.join(format!("{name}.out"));
     std::fs::write(&inp, input).unwrap();
@@ -139,8 +141,12 @@ fn run_phc(phc: &Path, dir: &Path, name: &str, input: &str) -> PhcRun {
         .status()
         .expect("cannot run phc");
     assert!(status.success(), "phc -b failed on {name}: {status}");
-    let text = std::fs::read_to_string(&out).expect("phc wrote no output");
-    parse_phc_output(&text)
+    std::fs::read_to_string(&out)
+        .unwrap_or_else(|e| panic!("phc wrote no output for {name} ({e}); input:\n{input}"))
+}
+
+fn run_phc(phc: &Path, dir: &Path, name: &str, input: &str) -> PhcRun {
+    parse_phc_output(&phc_blackbox(phc, dir, name, input))
 }
 
 /// The PHC solutions that are trustworthy (regular, finite, not failed).
