@@ -29,8 +29,13 @@ pub enum SolverError {
     #[error("invalid limbs: {0}")]
     InvalidLimbs(String),
     /// A leg that the camera cannot observe (hidden, outside the image, behind the camera).
-    #[error("not observable: {0}")]
-    Unobservable(String),
+    #[error("not observable: leg {leg}: {reason}")]
+    Unobservable {
+        /// 1-based leg number.
+        leg: usize,
+        /// Why (e.g. which limb shows how many pixels).
+        reason: String,
+    },
     /// A malformed input record (batch line, file).
     #[error("{0}")]
     InvalidInput(String),

@@ -35,10 +35,12 @@
 //! no NaN is ever reported. When the robot has a leg range, a leg that leaves it stops the run
 //! with [`Verdict::LeftLegRange`] unless [`SimOptions::ignore_leg_range`] is set (the paper's
 //! Section V ignores ranges); the first exit is reported in [`Simulation::leg_range_exit`]
-//! either way. At `t_end` the run is [`Verdict::ConvergedToGoal`] or
+//! either way. A sensor that loses sight of an observed leg (a camera, [`CameraNoise`]) stops
+//! the run with [`Verdict::Unobservable`] naming the leg; at the start pose it is refused with
+//! [`crate::SolverError::Unobservable`]. At `t_end` the run is [`Verdict::ConvergedToGoal`] or
 //! [`Verdict::ConvergedElsewhere`] when every observed `e_n^T e_n` is below
-//! [`SimOptions::convergence_tolerance`] (scaled up by the noise), and
-//! [`Verdict::NotConverged`] otherwise.
+//! [`SimOptions::convergence_tolerance`] (scaled up by the noise: `(3 sigma)^2` with the
+//! sensor's [`Measurement::sigma`]), and [`Verdict::NotConverged`] otherwise.
 
 pub mod controller;
 pub mod measure;
@@ -46,7 +48,7 @@ pub mod motion;
 mod plant;
 
 pub use controller::{Control, ControlOutcome, Controller, Reference};
-pub use measure::{ConeNoise, Exact, Measurement};
+pub use measure::{CameraNoise, ConeNoise, Exact, Measurement};
 pub use motion::{Motion, SwitchEvent, Switching, Target, simulate_motion};
 
 use crate::error::{Result, SolverError};
@@ -229,11 +231,21 @@ pub enum Verdict {
     },
     /// Stopped because a leg left the leg range (see [`Simulation::leg_range_exit`]).
     LeftLegRange,
+    /// Stopped because the sensor lost sight of an observed leg (a camera [`Measurement`]:
+    /// a limb hidden by another leg, out of the image or too short).
+    Unobservable {
+        /// Time (s).
+        t: f64,
+        /// 1-based leg number.
+        leg: usize,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl Verdict {
     /// A short machine-readable name: `converged_to_goal`, `converged_elsewhere`,
-    /// `not_converged`, `diverged`, `left_leg_range`.
+    /// `not_converged`, `diverged`, `left_leg_range`, `unobservable`.
     pub fn name(&self) -> &'static str {
         match self {
             Verdict::ConvergedToGoal => "converged_to_goal",
@@ -241,6 +253,7 @@ impl Verdict {
             Verdict::NotConverged => "not_converged",
             Verdict::Diverged { .. } => "diverged",
             Verdict::LeftLegRange => "left_leg_range",
+            Verdict::Unobservable { .. } => "unobservable",
         }
     }
 }
@@ -428,6 +441,23 @@ pub fn execute_schedule(
     options: &SimOptions,
     switching: Switching,
 ) -> Result<Simulation> {
+    if options.noise > 0.0 {
+        let mut noise = ConeNoise::new(options.noise, options.seed);
+        execute_schedule_with(robot, trajectory, schedule, options, switching, &mut noise)
+    } else {
+        execute_schedule_with(robot, trajectory, schedule, options, switching, &mut Exact)
+    }
+}
+
+/// [`execute_schedule`] measuring with `measurement` (e.g. a [`CameraNoise`]).
+pub fn execute_schedule_with(
+    robot: &Robot,
+    trajectory: &Trajectory,
+    schedule: &[(f64, LegSet)],
+    options: &SimOptions,
+    switching: Switching,
+    measurement: &mut dyn Measurement,
+) -> Result<Simulation> {
     if options.t_end + 1e-12 < trajectory.duration() {
         return Err(SolverError::InvalidParameter(format!(
             "t_end = {} s ends before the trajectory (duration {} s)",
@@ -443,13 +473,7 @@ pub fn execute_schedule(
             .collect(),
         switching,
     };
-    let from = trajectory.from();
-    if options.noise > 0.0 {
-        let mut noise = ConeNoise::new(options.noise, options.seed);
-        simulate_motion(robot, &motion, &from, options, &mut noise)
-    } else {
-        simulate_motion(robot, &motion, &from, options, &mut Exact)
-    }
+    simulate_motion(robot, &motion, &trajectory.from(), options, measurement)
 }
 
 #[cfg(test)]

@@ -75,7 +75,7 @@ pub use model::{
 };
 pub use noise::{EdgeNoise, Gaussian, LimbFit, NoiseMode};
 pub use projection::{LegProjection, PixelLine, normal_from_rho_theta, rho_theta};
-pub use reconstruction::{PluckerLine, Rebuilt, direction_jacobian, parse_limbs};
+pub use reconstruction::{CameraAxis, PluckerLine, Rebuilt, direction_jacobian, parse_limbs};
 pub use visibility::{LegVisibility, LimbVisibility, Pieces};
 
 use crate::error::{Result, SolverError};
@@ -213,13 +213,11 @@ impl<'a> Scene<'a> {
         let k = &self.camera.intrinsics;
         let p = &self.legs[leg];
         let line = |j: usize| {
-            k.pixel_line(&p.normals[j]).ok_or_else(|| {
-                SolverError::Unobservable(format!(
-                    "limb {} of leg {} lies in the focal plane: no image line",
-                    j + 1,
-                    leg + 1
-                ))
-            })
+            k.pixel_line(&p.normals[j])
+                .ok_or_else(|| SolverError::Unobservable {
+                    leg: leg + 1,
+                    reason: format!("limb {} lies in the focal plane: no image line", j + 1),
+                })
         };
         Ok([line(0)?, line(1)?])
     }
@@ -308,7 +306,10 @@ impl<'a> Scene<'a> {
                     )
                 })
                 .collect();
-            SolverError::Unobservable(format!("leg {}: {}", leg + 1, why.join(", ")))
+            SolverError::Unobservable {
+                leg: leg + 1,
+                reason: why.join(", "),
+            }
         })
     }
 

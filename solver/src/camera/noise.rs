@@ -11,8 +11,9 @@
 //! the `12 sigma^2 (N - 1) / (N (N + 1) L^2)`.
 //!
 //! **Propagation.** With `l = (nu, -nu . m)` (unit normal `nu` of the pixel line, centroid `m`,
-//! tangent `t`), a rotation `dphi` about `m` and a shift `do` along `nu` give
-//! `dl = dphi (t, -t . m) + do (0, 0, -1)`; then `dn = (I - n n^T) K^T dl / |K^T l|`
+//! direction `t = (-nu_y, nu_x)`), turning the line by `dphi` about `m` and shifting it by `do`
+//! along `nu` give `dl = dphi (-t, t . m) + do (0, 0, -1)`; then
+//! `dn = (I - n n^T) K^T dl / |K^T l|`
 //! ([`Intrinsics::normal_jacobian`]) and
 //! `du = (I - u u^T)(-[n2]x dn1 + [n1]x dn2) / sin(2 th)`
 //! ([`super::reconstruction::direction_jacobian`]); the two limbs are independent, and the base

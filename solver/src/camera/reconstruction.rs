@@ -59,17 +59,29 @@ pub struct Rebuilt {
     pub line_base: PluckerLine,
 }
 
+/// A leg axis rebuilt from two limb normals, in the camera frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraAxis {
+    /// Unit direction `u`, from the base towards the platform.
+    pub direction: Vector3<f64>,
+    /// The oriented, labelled limb normals `[n1, n2]` (`n1 x n2 = +sin(2 th) u`).
+    pub normals: [Vector3<f64>; 2],
+    /// `|n1 x n2| = sin(2 th)`.
+    pub sin_2theta: f64,
+    /// The moment `h = r (n2 - n1) / |n1 x n2|` about the optical centre.
+    pub moment: Vector3<f64>,
+}
+
 /// Rebuilds a leg from two unit limb normals (camera frame, any sign and order), the base joint
 /// `a` (camera frame), the radius `r` and the base `z` axis in the camera frame.
-/// (`!(x > y)` on purpose: it also refuses NaN.)
 #[inline]
-#[allow(clippy::neg_cmp_op_on_partial_ord, clippy::type_complexity)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x > t)` on purpose: NaN must be refused
 pub fn rebuild_from_normals(
     normals: [Vector3<f64>; 2],
     a: &Vector3<f64>,
     r: f64,
     z_base: &Vector3<f64>,
-) -> Result<(Vector3<f64>, [Vector3<f64>; 2], f64, Vector3<f64>)> {
+) -> Result<CameraAxis> {
     let orient = |n: Vector3<f64>| if n.dot(a) > 0.0 { -n } else { n };
     let mut n1 = orient(normals[0]);
     let mut n2 = orient(normals[1]);
@@ -93,7 +105,12 @@ pub fn rebuild_from_normals(
         std::mem::swap(&mut n1, &mut n2);
     }
     let h = (n2 - n1) * (r / s2);
-    Ok((u, [n1, n2], s2, h))
+    Ok(CameraAxis {
+        direction: u,
+        normals: [n1, n2],
+        sin_2theta: s2,
+        moment: h,
+    })
 }
 
 impl Camera {
@@ -129,17 +146,16 @@ impl Camera {
             .map_err(|e| SolverError::InvalidLimbs(format!("{}: {}", name(1), strip(&e))))?;
         let a = self.pose.point_to_camera(&robot.base_point(leg));
         let r = self.leg_radii[leg];
-        let (u, normals, s2, h) = rebuild_from_normals([n1, n2], &a, r, &self.base_z_in_camera())
-            .map_err(|e| {
-            SolverError::InvalidLimbs(format!("leg {}: {}", leg + 1, strip(&e)))
-        })?;
+        let axis = rebuild_from_normals([n1, n2], &a, r, &self.base_z_in_camera())
+            .map_err(|e| SolverError::InvalidLimbs(format!("leg {}: {}", leg + 1, strip(&e))))?;
+        let (u, h) = (axis.direction, axis.moment);
         let ub = self.pose.vector_to_base(&u);
         let mb = self.pose.vector_to_base(&h) + self.pose.position.cross(&ub);
         Ok(Rebuilt {
             direction: ub,
             direction_camera: u,
-            normals,
-            sin_2theta: s2,
+            normals: axis.normals,
+            sin_2theta: axis.sin_2theta,
             line_camera: PluckerLine {
                 direction: u,
                 moment: h,

@@ -164,7 +164,8 @@ pub fn simulate_motion(
             break;
         }
     }
-    Ok(run.finish(robot, motion, &law, from, options))
+    let sigma = measurement.sigma(&run.now.legs, law.legs().indices());
+    Ok(run.finish(robot, motion, &law, from, options, sigma))
 }
 
 /// The control law of the current segment of the schedule, and the blend after a switch.
@@ -262,6 +263,16 @@ impl<'a> Law<'a> {
         };
         let measured = match measurement.measure(&now.pose, &now.legs, observed) {
             Ok(m) => m,
+            Err(SolverError::Unobservable { leg, reason }) if run.steps == 0 => {
+                return Err(SolverError::Unobservable {
+                    leg,
+                    reason: format!("at the start pose {from}: {reason}"),
+                });
+            }
+            Err(SolverError::Unobservable { leg, reason }) => {
+                run.stop(Verdict::Unobservable { t, leg, reason });
+                return Ok(None);
+            }
             Err(e) => {
                 run.stop(Verdict::Diverged {
                     t,
@@ -487,6 +498,7 @@ impl Run {
         law: &Law,
         from: &Pose,
         options: &SimOptions,
+        sigma: f64,
     ) -> Simulation {
         let mut run = self;
         let last_rates = if run.verdict.is_some() {
@@ -519,7 +531,7 @@ impl Run {
         let legs = law.legs();
         let verdict = run
             .verdict
-            .unwrap_or_else(|| end_verdict(robot, legs, &last, options));
+            .unwrap_or_else(|| end_verdict(robot, legs, &last, options, sigma));
         let tracking = matches!(motion.target, Target::Trajectory(_));
         Simulation {
             legs: motion.schedule[0].1.clone(),
@@ -569,11 +581,19 @@ fn sample(
 }
 
 /// The verdict of a run that reached `t_end`: converged (to the goal or elsewhere) when every
-/// observed `e_n^T e_n` is below the tolerance, not converged otherwise.
-fn end_verdict(robot: &Robot, legs: &LegSet, last: &Sample, options: &SimOptions) -> Verdict {
+/// observed `e_n^T e_n` is below the tolerance `max(tol, (3 sin phi)^2, (3 sigma)^2)` (`sigma`
+/// the sensor's [`Measurement::sigma`]), not converged otherwise.
+fn end_verdict(
+    robot: &Robot,
+    legs: &LegSet,
+    last: &Sample,
+    options: &SimOptions,
+    sigma: f64,
+) -> Verdict {
     let tol = options
         .convergence_tolerance
-        .max((3.0 * options.noise.sin()).powi(2));
+        .max((3.0 * options.noise.sin()).powi(2))
+        .max((3.0 * sigma).powi(2));
     let worst = legs
         .indices()
         .iter()
