@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use legsight_solver::camera::{Camera, EdgeNoise};
+use legsight_solver::camera::{Camera, DEFAULT_POINTS, DEFAULT_SIGMA_PX, EdgeNoise};
 use legsight_solver::{LegSet, Pose, Robot};
 use nalgebra::Vector3;
 use std::path::Path;
@@ -116,6 +116,39 @@ pub fn robot_and_camera(common: &Common, camera: Option<&str>) -> Result<(Robot,
         },
     };
     Ok((robot, camera))
+}
+
+/// A camera that measures the observed leg directions from its noisy limbs (docs/camera.md).
+#[derive(Debug, Clone, clap::Args)]
+pub struct CameraArgs {
+    /// `deltalab` (the default DeltaLab camera) or a camera file (TOML or JSON; a robot file
+    /// with a `[camera]` table is one): measure every observed direction from its noisy limbs.
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Edge noise of each edge point across its limb (px; default 0.1; needs `--camera`).
+    #[arg(long = "sigma-px", allow_hyphen_values = true)]
+    pub sigma_px: Option<f64>,
+    /// Edge points per limb (default 50; needs `--camera`).
+    #[arg(long)]
+    pub points: Option<usize>,
+}
+
+impl CameraArgs {
+    /// The camera and its edge noise; `None` without `--camera` (then `--sigma-px` and
+    /// `--points` are refused).
+    pub fn camera(&self) -> Result<Option<(Camera, EdgeNoise)>> {
+        let Some(spec) = &self.camera else {
+            if self.sigma_px.is_some() || self.points.is_some() {
+                anyhow::bail!("--sigma-px and --points need --camera FILE (or --camera deltalab)");
+            }
+            return Ok(None);
+        };
+        let noise = edge_noise(
+            self.sigma_px.unwrap_or(DEFAULT_SIGMA_PX),
+            self.points.unwrap_or(DEFAULT_POINTS),
+        )?;
+        Ok(Some((Camera::from_spec(spec)?, noise)))
+    }
 }
 
 /// The edge-noise model of `--sigma-px` and `--points`.

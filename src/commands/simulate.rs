@@ -2,15 +2,19 @@
 //! (`--trajectory`) or along a plan (`--plan FILE`), JSON/summary, CSV time series and
 //! Figs. 5-7 style PNGs (and the tracking error along a trajectory).
 
-use crate::args::{Common, check_output_path, parse_legs, parse_pose};
+use crate::args::{CameraArgs, Common, check_output_path, parse_legs, parse_pose};
 use crate::atomic_file::write_atomic;
 use crate::commands::plan::parse_trajectory;
 use crate::output::emit;
 use crate::plot::plan::{tracking_figure, tracking_path};
 use crate::plot::servo::{figure_paths, write_figures};
 use anyhow::{Context, Result};
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::plan::PlanDocument;
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching, Verdict};
+use legsight_solver::servo::{
+    self, CameraNoise, ConeNoise, Exact, JointMap, Measurement, SimOptions, Simulation, Switching,
+    Verdict,
+};
 use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
 use serde::Serialize;
@@ -70,6 +74,9 @@ pub struct SimulateArgs {
     /// Write Fig. 5 (leg errors) to F and Figs. 6-7 to F-trajectory.EXT and F-pose-error.EXT.
     #[arg(long)]
     pub png: Option<String>,
+    /// Measure the directions from the noisy limbs of a camera instead of `--noise-deg`.
+    #[command(flatten)]
+    pub camera: CameraArgs,
     #[command(flatten)]
     pub common: Common,
 }
@@ -101,6 +108,23 @@ struct SimJson {
     max_tracking_error_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     switches: Option<Vec<SwitchJson>>,
+    /// With `--camera`: the edge noise and where an observed leg was lost from sight.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    camera: Option<CameraJson>,
+}
+
+#[derive(Serialize)]
+struct CameraJson {
+    sigma_px: f64,
+    points: usize,
+    unobservable: Option<UnobservableJson>,
+}
+
+#[derive(Serialize)]
+struct UnobservableJson {
+    t: f64,
+    leg: usize,
+    reason: String,
 }
 
 #[derive(Serialize)]
@@ -213,14 +237,8 @@ pub fn write_csv(sim: &Simulation, path: &Path) -> Result<()> {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Runs `simulate`.
-pub fn run(a: &SimulateArgs) -> Result<()> {
-    let robot = a.common.robot()?;
-    let mode = mode(a, &robot)?;
-    let joint_map: JointMap = a.joint_map.parse()?;
-    if !a.noise_deg.is_finite() {
-        anyhow::bail!("--noise-deg must be finite, got {}", a.noise_deg);
-    }
+/// Refuses output paths that cannot be written, before the run.
+fn check_outputs(a: &SimulateArgs) -> Result<()> {
     if let Some(csv) = &a.csv {
         check_output_path("--csv", csv, &[])?;
     }
@@ -235,6 +253,102 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
             check_output_path("--png", &f.display().to_string(), &["png", "svg"])?;
         }
     }
+    Ok(())
+}
+
+/// The camera of `--camera` with its edge noise, refused beside a noise cone.
+fn camera(a: &SimulateArgs) -> Result<Option<(Camera, EdgeNoise)>> {
+    if !a.noise_deg.is_finite() {
+        anyhow::bail!("--noise-deg must be finite, got {}", a.noise_deg);
+    }
+    let camera = a.camera.camera()?;
+    if camera.is_some() && a.noise_deg != 0.0 {
+        anyhow::bail!("--noise-deg and --camera are two noise models: give one of them");
+    }
+    Ok(camera)
+}
+
+/// Runs the motion, measuring with the camera's noisy limbs, the noise cone or exactly.
+fn run_motion(
+    robot: &Robot,
+    mode: &Mode,
+    options: &SimOptions,
+    camera: Option<&(Camera, EdgeNoise)>,
+) -> Result<Simulation> {
+    let (mut exact, mut cone) = (Exact, ConeNoise::new(options.noise, options.seed));
+    let mut seen;
+    let sensor: &mut dyn Measurement = match camera {
+        Some((c, noise)) => {
+            seen = CameraNoise::new(c, robot, *noise, options.seed);
+            &mut seen
+        }
+        None if options.noise > 0.0 => &mut cone,
+        None => &mut exact,
+    };
+    Ok(match mode {
+        Mode::SetPoint { legs, from, to } => {
+            servo::simulate_with(robot, legs, from, to, options, sensor)?
+        }
+        Mode::Schedule {
+            trajectory,
+            schedule,
+            ..
+        } => servo::execute_schedule_with(
+            robot,
+            trajectory,
+            schedule,
+            options,
+            Switching::Blend,
+            sensor,
+        )?,
+    })
+}
+
+/// Writes the CSV and the figures the flags ask for; returns the figure paths.
+fn write_outputs(a: &SimulateArgs, sim: &Simulation) -> Result<Vec<String>> {
+    if let Some(csv) = &a.csv {
+        write_csv(sim, Path::new(csv))?;
+    }
+    let mut figures: Vec<String> = match &a.png {
+        Some(png) => write_figures(sim, Path::new(png))
+            .with_context(|| format!("cannot write figures {png}"))?
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect(),
+        None => Vec::new(),
+    };
+    if let (Some(png), Some(_)) = (&a.png, sim.max_tracking_error) {
+        let f = tracking_path(Path::new(png));
+        tracking_figure(sim, &f).with_context(|| format!("cannot write {}", f.display()))?;
+        figures.push(f.display().to_string());
+    }
+    Ok(figures)
+}
+
+/// One line on why a run stopped early, if it did.
+fn verdict_detail(sim: &Simulation) -> Option<String> {
+    match &sim.verdict {
+        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
+        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
+            format!(
+                "leg {} reached {:.4} m at t = {:.4} s",
+                e.leg, e.length, e.t
+            )
+        }),
+        Verdict::Unobservable { t, leg, reason } => Some(format!(
+            "leg {leg} lost from sight at t = {t:.4} s: {reason}"
+        )),
+        _ => None,
+    }
+}
+
+/// Runs `simulate`.
+pub fn run(a: &SimulateArgs) -> Result<()> {
+    let robot = a.common.robot()?;
+    let mode = mode(a, &robot)?;
+    let joint_map: JointMap = a.joint_map.parse()?;
+    let camera = camera(a)?;
+    check_outputs(a)?;
     let options = SimOptions {
         lambda: a.lambda,
         dt: a.dt,
@@ -245,49 +359,12 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         ignore_leg_range: a.ignore_leg_range,
         ..Default::default()
     };
-    let (sim, is_plan) = match &mode {
-        Mode::SetPoint { legs, from, to } => {
-            (servo::simulate(&robot, legs, from, to, &options)?, false)
-        }
-        Mode::Schedule {
-            trajectory,
-            schedule,
-            plan,
-        } => (
-            servo::execute_schedule(&robot, trajectory, schedule, &options, Switching::Blend)?,
-            *plan,
-        ),
-    };
-    let legs = sim.legs.clone();
-    if let Some(csv) = &a.csv {
-        write_csv(&sim, Path::new(csv))?;
-    }
-    let mut figures: Vec<String> = match &a.png {
-        Some(png) => write_figures(&sim, Path::new(png))
-            .with_context(|| format!("cannot write figures {png}"))?
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect(),
-        None => Vec::new(),
-    };
-    if let (Some(png), Some(_)) = (&a.png, sim.max_tracking_error) {
-        let f = tracking_path(Path::new(png));
-        tracking_figure(&sim, &f).with_context(|| format!("cannot write {}", f.display()))?;
-        figures.push(f.display().to_string());
-    }
-    let detail = match &sim.verdict {
-        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
-        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
-            format!(
-                "leg {} reached {:.4} m at t = {:.4} s",
-                e.leg, e.length, e.t
-            )
-        }),
-        _ => None,
-    };
+    let sim = run_motion(&robot, &mode, &options, camera.as_ref())?;
+    let figures = write_outputs(a, &sim)?;
+    let detail = verdict_detail(&sim);
     let end = sim.final_pose();
     let doc = SimJson {
-        legs: legs.one_based(),
+        legs: sim.legs.one_based(),
         joint_map: match joint_map {
             JointMap::Base => "base",
             JointMap::Centre => "centre",
@@ -309,23 +386,38 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         min_rcond: sim.min_rcond,
         figures,
         max_tracking_error_m: sim.max_tracking_error,
-        switches: is_plan.then(|| {
-            sim.switches
-                .iter()
-                .map(|e| SwitchJson {
-                    t: e.t,
-                    from_legs: e.from.one_based(),
-                    to_legs: e.to.one_based(),
-                    rate_jump_m_s: e.rate_jump,
-                    law_difference_m_s: e.law_difference,
-                })
-                .collect()
+        switches: matches!(mode, Mode::Schedule { plan: true, .. }).then(|| switches(&sim)),
+        camera: camera.map(|(_, noise)| CameraJson {
+            sigma_px: noise.sigma_px,
+            points: noise.points,
+            unobservable: match &sim.verdict {
+                Verdict::Unobservable { t, leg, reason } => Some(UnobservableJson {
+                    t: *t,
+                    leg: *leg,
+                    reason: reason.clone(),
+                }),
+                _ => None,
+            },
         }),
     };
     if a.common.json {
         return emit(&serde_json::to_string_pretty(&doc)?);
     }
     emit(&summary(a, &sim, &doc, detail)?)
+}
+
+/// The switches of a plan's run, for the JSON document.
+fn switches(sim: &Simulation) -> Vec<SwitchJson> {
+    sim.switches
+        .iter()
+        .map(|e| SwitchJson {
+            t: e.t,
+            from_legs: e.from.one_based(),
+            to_legs: e.to.one_based(),
+            rate_jump_m_s: e.rate_jump,
+            law_difference_m_s: e.law_difference,
+        })
+        .collect()
 }
 
 /// The human-readable summary of a run.
@@ -348,6 +440,13 @@ fn summary(
         doc.verdict.replace('_', " "),
         detail.map(|d| format!(" ({d})")).unwrap_or_default()
     )?;
+    if let Some(c) = &doc.camera {
+        writeln!(
+            o,
+            "directions measured by the camera: edge noise {} px on {} points per limb",
+            c.sigma_px, c.points
+        )?;
+    }
     writeln!(o, "final pose at t = {:.3} s: {end}", sim.last.t)?;
     if let Some(e) = sim.max_tracking_error {
         writeln!(o, "largest tracking error: {:.4} mm", 1e3 * e)?;

@@ -125,3 +125,132 @@ fn simulate_refuses_bad_input_and_never_prints_nan() {
         "{v}"
     );
 }
+
+/// The second motion of Section V.
+const GOAL_2: &str = "0,-0.06,0.4";
+
+/// docs/camera.md's camera low on the side: leg 2 passes behind leg 1.
+const SIDE_CAMERA: &str = "width = 1280\nheight = 1024\nfx = 1200.0\nfy = 1200.0\ncx = 639.5\n\
+    cy = 511.5\neye = [0.0, -1.4, 0.3]\ntarget = [0.0, 0.0, 0.2]\nleg_radius = 0.015\n";
+
+fn camera_run(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "simulate",
+        "--legs",
+        "1,3,5",
+        "--from",
+        FROM,
+        "--to",
+        GOAL_2,
+        "--t-end",
+        "3",
+        "--ignore-leg-range",
+        "--camera",
+        "deltalab",
+        "--json",
+    ];
+    args.extend(extra);
+    json(&args)
+}
+
+#[test]
+fn simulate_with_camera_noise() {
+    let v = camera_run(&["--sigma-px", "0.2", "--points", "30", "--seed", "4"]);
+    assert_eq!(v["verdict"], "converged_to_goal", "{v}");
+    assert_eq!(v["sigma_px"], 0.2);
+    assert_eq!(v["points"], 30);
+    assert!(v["unobservable"].is_null());
+    let err = v["final_position_error_m"].as_f64().unwrap();
+    assert!(err > 0.0 && err < 1e-2, "{err}");
+    // Seeded: the same seed gives the same run, another seed another.
+    let again = camera_run(&["--sigma-px", "0.2", "--points", "30", "--seed", "4"]);
+    assert_eq!(again["final_position"], v["final_position"]);
+    let other = camera_run(&["--sigma-px", "0.2", "--points", "30", "--seed", "5"]);
+    assert_ne!(other["final_position"], v["final_position"]);
+    // Noiseless limbs: the exact run; the defaults are 0.1 px and 50 points.
+    let exact = camera_run(&["--sigma-px", "0"]);
+    assert!(exact["final_position_error_m"].as_f64().unwrap() < 1e-6);
+    let default = camera_run(&[]);
+    assert_eq!(
+        (default["sigma_px"].as_f64(), default["points"].as_u64()),
+        (Some(0.1), Some(50))
+    );
+    // Without a camera the keys are absent.
+    let cone = json(&[
+        "simulate",
+        "--legs",
+        "1,3,5",
+        "--from",
+        FROM,
+        "--to",
+        GOAL_2,
+        "--t-end",
+        "1",
+        "--ignore-leg-range",
+        "--noise-deg",
+        "0.01",
+        "--json",
+    ]);
+    assert!(cone.get("sigma_px").is_none() && cone.get("unobservable").is_none());
+    // Along a trajectory, and the summary.
+    let out = ok(&[
+        "simulate",
+        "--legs",
+        "1,3,5",
+        "--from",
+        FROM,
+        "--to",
+        GOAL_2,
+        "--trajectory",
+        "--t-end",
+        "3",
+        "--ignore-leg-range",
+        "--camera",
+        "deltalab",
+    ]);
+    assert!(
+        out.contains("measured by the camera: edge noise 0.1 px on 50 points"),
+        "{out}"
+    );
+    assert!(out.contains("converged to goal"), "{out}");
+    assert!(out.contains("largest tracking error"), "{out}");
+}
+
+#[test]
+fn simulate_camera_loses_sight_of_a_leg() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cam = tmp.path().join("side.toml");
+    std::fs::write(&cam, SIDE_CAMERA).unwrap();
+    let args = [
+        "simulate",
+        "--legs",
+        "1,2,4",
+        "--from=0.05,0,0.3",
+        "--to",
+        GOAL,
+        "--t-end",
+        "3",
+        "--ignore-leg-range",
+        "--camera",
+        cam.to_str().unwrap(),
+        "--sigma-px",
+        "0",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = json(&with_json);
+    assert_eq!(v["verdict"], "unobservable", "{v}");
+    let lost = &v["unobservable"];
+    assert_eq!(lost["leg"], 2);
+    let t = lost["t"].as_f64().unwrap();
+    assert!(
+        t > 0.0 && t < 3.0 && t == v["t_final"].as_f64().unwrap(),
+        "{v}"
+    );
+    assert!(lost["reason"].as_str().unwrap().contains("px"), "{v}");
+    let out = ok(&args);
+    assert!(
+        out.contains("unobservable (leg 2 lost from sight at t = "),
+        "{out}"
+    );
+}

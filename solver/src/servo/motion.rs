@@ -531,7 +531,7 @@ impl Run {
         let legs = law.legs();
         let verdict = run
             .verdict
-            .unwrap_or_else(|| end_verdict(robot, legs, &last, options, sigma));
+            .unwrap_or_else(|| end_verdict(robot, legs, &last, &goal_pose, options, sigma));
         let tracking = matches!(motion.target, Target::Trajectory(_));
         Simulation {
             legs: motion.schedule[0].1.clone(),
@@ -582,11 +582,15 @@ fn sample(
 
 /// The verdict of a run that reached `t_end`: converged (to the goal or elsewhere) when every
 /// observed `e_n^T e_n` is below the tolerance `max(tol, (3 sin phi)^2, (3 sigma)^2)` (`sigma`
-/// the sensor's [`Measurement::sigma`]), not converged otherwise.
+/// the sensor's [`Measurement::sigma`]), not converged otherwise. A converged run is at the
+/// goal when its pose is within [`SimOptions::goal_tolerance`] of it or, with noisy
+/// measurements and three legs, when the goal is the real assembly mode of the hidden robot
+/// nearest to it (noise alone can leave the pose centimetres from the goal).
 fn end_verdict(
     robot: &Robot,
     legs: &LegSet,
     last: &Sample,
+    goal: &Pose,
     options: &SimOptions,
     sigma: f64,
 ) -> Verdict {
@@ -600,11 +604,28 @@ fn end_verdict(
         .map(|&n| last.leg_errors[n])
         .fold(0.0, f64::max);
     let d = last.position_error + robot.scale() * last.orientation_error;
+    let noisy = options.noise > 0.0 || sigma > 0.0;
     if worst > tol {
         Verdict::NotConverged
-    } else if d <= options.goal_tolerance {
+    } else if d <= options.goal_tolerance
+        || (noisy && nearest_mode_is_goal(robot, legs, last, goal))
+    {
         Verdict::ConvergedToGoal
     } else {
         Verdict::ConvergedElsewhere
     }
+}
+
+/// Whether, for three observed legs, the real assembly mode of the hidden robot (at the goal's
+/// directions) nearest to the final pose is the goal itself.
+fn nearest_mode_is_goal(robot: &Robot, legs: &LegSet, last: &Sample, goal: &Pose) -> bool {
+    let Some(triple) = legs.as_triple() else {
+        return false;
+    };
+    let Ok(fk) = crate::hidden::solve_at_pose(robot, triple, goal) else {
+        return false;
+    };
+    fk.nearest_to(&last.pose)
+        .and_then(|(i, _)| fk.solutions[i].pose)
+        .is_some_and(|p| p.distance_to(goal) + robot.scale() * p.angle_to(goal) < 1e-6)
 }
