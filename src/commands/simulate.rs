@@ -2,7 +2,7 @@
 //! (`--trajectory`) or along a plan (`--plan FILE`), JSON/summary, CSV time series and
 //! Figs. 5-7 style PNGs (and the tracking error along a trajectory).
 
-use crate::args::{CameraArgs, Common, check_output_path, parse_legs, parse_pose};
+use crate::args::{CameraNoiseArgs, Common, check_output_path, parse_legs, parse_pose};
 use crate::atomic_file::write_atomic;
 use crate::commands::plan::parse_trajectory;
 use crate::output::emit;
@@ -76,7 +76,7 @@ pub struct SimulateArgs {
     pub png: Option<String>,
     /// Measure the directions from the noisy limbs of a camera instead of `--noise-deg`.
     #[command(flatten)]
-    pub camera: CameraArgs,
+    pub camera: CameraNoiseArgs,
     #[command(flatten)]
     pub common: Common,
 }
@@ -261,7 +261,7 @@ fn camera(a: &SimulateArgs) -> Result<Option<(Camera, EdgeNoise)>> {
     if !a.noise_deg.is_finite() {
         anyhow::bail!("--noise-deg must be finite, got {}", a.noise_deg);
     }
-    let camera = a.camera.camera()?;
+    let camera = a.camera.camera(&a.common)?;
     if camera.is_some() && a.noise_deg != 0.0 {
         anyhow::bail!("--noise-deg and --camera are two noise models: give one of them");
     }
@@ -325,23 +325,6 @@ fn write_outputs(a: &SimulateArgs, sim: &Simulation) -> Result<Vec<String>> {
     Ok(figures)
 }
 
-/// One line on why a run stopped early, if it did.
-fn verdict_detail(sim: &Simulation) -> Option<String> {
-    match &sim.verdict {
-        Verdict::Diverged { t, reason } => Some(format!("at t = {t:.4} s: {reason}")),
-        Verdict::LeftLegRange => sim.leg_range_exit.map(|e| {
-            format!(
-                "leg {} reached {:.4} m at t = {:.4} s",
-                e.leg, e.length, e.t
-            )
-        }),
-        Verdict::Unobservable { t, leg, reason } => Some(format!(
-            "leg {leg} lost from sight at t = {t:.4} s: {reason}"
-        )),
-        _ => None,
-    }
-}
-
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs) -> Result<()> {
     let robot = a.common.robot()?;
@@ -361,7 +344,7 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
     };
     let sim = run_motion(&robot, &mode, &options, camera.as_ref())?;
     let figures = write_outputs(a, &sim)?;
-    let detail = verdict_detail(&sim);
+    let detail = sim.verdict_detail();
     let end = sim.final_pose();
     let doc = SimJson {
         legs: sim.legs.one_based(),

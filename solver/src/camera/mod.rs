@@ -10,6 +10,8 @@
 //! | [`projection`] | a leg to its two limb planes (normals `n1`, `n2`), pixel lines, ViSP's `(rho, theta)` |
 //! | [`visibility`] | limb segments clipped to the front half-space and the image; occlusion by nearer legs; observability |
 //! | [`reconstruction`] | two limb lines to `u` and the leg's Plucker line; FK from limbs |
+//! | [`accuracy`] | eq. 15 over the k-sigma ellipses of the direction covariances; unweighted and weighted 1-sigma pose spreads |
+//! | [`map`] | accuracy maps through the camera: over the platform's `(x, y)` or over the camera's eye |
 //! | [`noise`] | the edge-noise model: covariance of `u`, principal standard deviations, noisy-limb sampler |
 //!
 //! # The mapping in brief
@@ -63,6 +65,8 @@
 //! assert!((u.norm() - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod accuracy;
+pub mod map;
 pub mod model;
 pub mod noise;
 pub mod projection;
