@@ -2,15 +2,18 @@
 //! tables at the Section V poses, selection tables for both motions, the simulations, Fig. 4-7
 //! style figures in `--out DIR`, and a short printed summary to check against the paper.
 
-use crate::args::Common;
+use crate::args::{Common, robot_and_camera};
 use crate::atomic_file::write_atomic;
 use crate::commands::{fk, select as select_cmd, simulate as simulate_cmd};
 use crate::output::emit;
 use crate::plot::servo::write_figures;
 use anyhow::{Context, Result};
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::map::{MapSpec, accuracy_map};
 use legsight_solver::select::{self, SelectOptions};
-use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
+use legsight_solver::servo::{
+    CameraNoise, JointMap, SimOptions, Simulation, simulate, simulate_with,
+};
 use legsight_solver::track::PathKind;
 use legsight_solver::{LegSet, Pose, Robot, hidden};
 use std::fmt::Write as _;
@@ -156,7 +159,8 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     );
     fk_section(&robot, dir, &mut summary)?;
     selection_section(&robot, dir, &mut summary)?;
-    simulation_section(&robot, dir, &mut summary)?;
+    let noisy = simulation_section(&robot, dir, &mut summary)?;
+    camera_section(a, &robot, dir, &noisy, &mut summary)?;
     // A planned trajectory against the set-point (docs/trajectory.md).
     trajectory_demo(&robot, dir, &mut summary)?;
     map_section(&robot, dir)?;
@@ -164,7 +168,7 @@ pub fn run(a: &DemoArgs) -> Result<()> {
         summary,
         "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
          sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7), plan-motion1.png \
-         (schedule); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
+         (schedule), camera-goal2.png (the camera at the goal of motion 2); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
          plan-motion1.json; done in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
@@ -273,8 +277,13 @@ fn selection_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<
     Ok(())
 }
 
-/// The six simulations of Section V (leg ranges ignored, as in the paper).
-fn simulation_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
+/// The six simulations of Section V (leg ranges ignored, as in the paper); returns the three
+/// with cone noise (the second simulation).
+fn simulation_section(
+    robot: &Robot,
+    dir: &Path,
+    summary: &mut String,
+) -> Result<Vec<(&'static str, Simulation)>> {
     let _ = writeln!(
         summary,
         "\nsimulations (lambda 5, dt 1 ms, 10 s, leg ranges ignored):"
@@ -293,11 +302,105 @@ fn simulation_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result
             0.01,
         ),
     ];
+    let mut noisy = Vec::new();
     for (name, legs, goal, map, noise) in runs {
         let sim = run_sim(robot, dir, name, legs, &goal, map, noise)?;
         let _ = writeln!(summary, "{}", sim_line(name, &sim));
+        if noise > 0.0 {
+            noisy.push((legs, sim));
+        }
+    }
+    Ok(noisy)
+}
+
+/// Standard deviations of the position (mm) and orientation (deg) errors over the last
+/// `window` seconds of a run: the spread the noise leaves once the run has converged.
+fn spread(sim: &Simulation, window: f64) -> (f64, f64) {
+    let tail: Vec<_> = sim
+        .samples
+        .iter()
+        .filter(|s| s.t >= sim.last.t - window)
+        .collect();
+    let std = |f: &dyn Fn(&legsight_solver::servo::Sample) -> f64| {
+        let n = tail.len().max(1) as f64;
+        let mean = tail.iter().map(|s| f(s)).sum::<f64>() / n;
+        (tail.iter().map(|s| (f(s) - mean).powi(2)).sum::<f64>() / n).sqrt()
+    };
+    (
+        1e3 * std(&|s| s.position_error),
+        std(&|s| s.orientation_error).to_degrees(),
+    )
+}
+
+/// The second simulation again with the directions rebuilt from the noisy limbs of the
+/// DeltaLab camera (0.1 px on 50 edge points per limb), beside the cone noise, and the camera
+/// image at the goal.
+fn camera_section(
+    a: &DemoArgs,
+    robot: &Robot,
+    dir: &Path,
+    cone: &[(&str, Simulation)],
+    summary: &mut String,
+) -> Result<()> {
+    let Ok((_, camera)) = robot_and_camera(&a.common, None) else {
+        let _ = writeln!(
+            summary,
+            "
+no camera for this robot: the camera runs are skipped"
+        );
+        return Ok(());
+    };
+    crate::commands::observe::write_png(
+        robot,
+        &camera,
+        &goal_2(),
+        "deltalab",
+        &dir.join("camera-goal2.png"),
+    )?;
+    let _ = writeln!(
+        summary,
+        "
+motion 2 with camera noise (0.1 px on 50 edge points per limb, seed 1) beside the \
+         cone (0.01 deg); spread: standard deviation over the last 2 s\n  {:<14}{:<42}| {:<42}",
+        "legs", "cone: final error, spread", "camera: final error, spread"
+    );
+    for (legs, cone_sim) in cone {
+        let sim = camera_sim(robot, &camera, dir, legs)?;
+        let cell = |s: &Simulation| {
+            let (sp, so) = spread(s, 2.0);
+            format!(
+                "{:.3} mm {:.4} deg, {:.3} mm {:.4} deg",
+                1e3 * s.last.position_error,
+                s.last.orientation_error.to_degrees(),
+                sp,
+                so
+            )
+        };
+        let _ = writeln!(
+            summary,
+            "  {:<14}{:<42}| {:<42}{}",
+            format!("{{{legs}}}"),
+            cell(cone_sim),
+            cell(&sim),
+            sim.verdict.name()
+        );
     }
     Ok(())
+}
+
+/// One camera-noise run of motion 2 observing `legs`, its CSV and figures.
+fn camera_sim(robot: &Robot, camera: &Camera, dir: &Path, legs: &str) -> Result<Simulation> {
+    let options = SimOptions {
+        ignore_leg_range: true,
+        ..SimOptions::default()
+    };
+    let mut sensor = CameraNoise::new(camera, robot, EdgeNoise::default(), 1);
+    let set = LegSet::parse(legs)?;
+    let sim = simulate_with(robot, &set, &start(), &goal_2(), &options, &mut sensor)?;
+    let name = format!("sim-{}-camera", legs.replace(',', ""));
+    simulate_cmd::write_csv(&sim, &dir.join(format!("{name}.csv")))?;
+    write_figures(&sim, &dir.join(format!("{name}.png")))?;
+    Ok(sim)
 }
 
 /// The Fig. 4 maps of {1,2,5} and {1,3,5}.

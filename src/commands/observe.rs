@@ -299,7 +299,6 @@ pub fn camera_image(
 
 /// Draws the synthetic camera image of `robot` at `pose` to `path`: what `observe --png`
 /// writes, as one call for other commands (the demo's camera figure).
-#[allow(dead_code)]
 pub fn write_png(
     robot: &Robot,
     camera: &Camera,

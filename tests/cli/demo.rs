@@ -17,7 +17,19 @@ fn demo_writes_its_figures_and_summary() {
         out.contains("sim-124-centre           converged_elsewhere"),
         "{out}"
     );
+    // Motion 2 with camera noise beside the cone, one row per leg set.
+    let table = out
+        .split("motion 2 with camera noise")
+        .nth(1)
+        .unwrap_or_default();
+    for legs in ["{1,2,5}", "{1,3,5}", "{1,2,3,4,5,6}"] {
+        let row = table.lines().find(|l| l.trim_start().starts_with(legs));
+        let row = row.unwrap_or_else(|| panic!("no camera row for {legs}: {out}"));
+        assert_eq!(row.matches(" mm ").count(), 4, "{row}");
+    }
     for f in [
+        "camera-goal2.png",
+        "sim-135-camera.png",
         "fig4-125.png",
         "fig4-135.png",
         "sim-124-base.png",
