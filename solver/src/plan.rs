@@ -8,7 +8,8 @@
 //!
 //! **Safety.** A leg set (3 to 6 legs) is *safe* at `s` when, at the actual pose `x_d(s)`,
 //!
-//! - every leg of the set is observable (a caller's predicate; all legs without one);
+//! - every leg of the set is observable ([`Observability`]: all legs, a caller's predicate, or
+//!   what a camera sees, [`plan_with_camera`]);
 //! - the actual pose is a real solution of the set's hidden robot;
 //! - its singularity distance ([`crate::singularity`]) is at least
 //!   [`PlanOptions::min_singularity`];
@@ -40,13 +41,15 @@
 //! safe set and sample, one continuation per triple.
 
 mod document;
+mod observability;
 mod safety;
 mod schedule;
 
 pub use document::{PlanDocument, SegmentDocument};
+pub use observability::{AllLegs, CameraView, Observability};
 
 use crate::error::{Result, SolverError};
-use crate::legs::{LegSet, LegTriple};
+use crate::legs::{LEG_COUNT, LegSet, LegTriple};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
@@ -193,16 +196,43 @@ impl Plan {
 /// assert_eq!(p.segments.last().unwrap().s_end, 1.0);
 /// ```
 pub fn plan(robot: &Robot, trajectory: &Trajectory, options: &PlanOptions) -> Result<Plan> {
-    plan_with(robot, trajectory, options, &|_, _| true)
+    plan_with(robot, trajectory, options, &AllLegs)
 }
 
-/// [`plan`] with only the legs `observable(pose, leg)` (0-based leg index) usable at a pose:
-/// a set is safe at a sample only when all its legs are observable there.
+/// [`plan`] through a camera fixed to the base: a set is safe at a sample only when the
+/// camera observes all its legs there (both limbs keep a visible piece of at least its
+/// `min_segment_px`, docs/camera.md); when no plan exists because of it, the reason names the
+/// leg, the instant and why.
+///
+/// ```
+/// use legsight_solver::{Pose, Robot, camera::Camera, plan, trajectory::Trajectory};
+/// let robot = Robot::deltalab();
+/// let tr = Trajectory::new(&robot, &Pose::from_position(0.0, 0.0, 0.3), &[],
+///     &Pose::from_position(-0.1, 0.1, 0.3), 2.0).unwrap();
+/// let o = plan::PlanOptions { samples: 40, ..Default::default() };
+/// let p = plan::plan_with_camera(&robot, &tr, &o, &Camera::deltalab()).unwrap();
+/// assert!(p.feasible);
+/// // A camera that needs 5000 px of every limb sees none: no plan, and why.
+/// let blind = Camera::deltalab().with_min_segment_px(5000.0).unwrap();
+/// let p = plan::plan_with_camera(&robot, &tr, &o, &blind).unwrap();
+/// assert!(p.reason.unwrap().contains("is not observable at s = 0.0000"));
+/// ```
+pub fn plan_with_camera(
+    robot: &Robot,
+    trajectory: &Trajectory,
+    options: &PlanOptions,
+    camera: &crate::camera::Camera,
+) -> Result<Plan> {
+    plan_with(robot, trajectory, options, &CameraView { robot, camera })
+}
+
+/// [`plan`] with only the legs `observer` observes usable at a pose: a set is safe at a
+/// sample only when all its legs are observable there.
 pub fn plan_with(
     robot: &Robot,
     trajectory: &Trajectory,
     options: &PlanOptions,
-    observable: &(dyn Fn(&Pose, usize) -> bool + Sync),
+    observer: &dyn Observability,
 ) -> Result<Plan> {
     options.validate()?;
     let n = options.samples;
@@ -225,9 +255,7 @@ pub fn plan_with(
                 .collect()
         })
         .collect();
-    let margins = safety::margins(
-        robot, &poses, &sets, &triples, &subsets, options, observable,
-    )?;
+    let margins = safety::margins(robot, &poses, &sets, &triples, &subsets, options, observer)?;
     let checks: Vec<BranchCheck> = triples
         .par_iter()
         .map(|&t| safety::check_branch(robot, trajectory, t))
@@ -261,8 +289,18 @@ pub fn plan_with(
     };
     match schedule::schedule(&usable, &error) {
         Err(i) => {
+            let candidates = Candidates {
+                sets: &sets,
+                margins: &margins,
+                subsets: &subsets,
+                checks: &checks,
+            };
             plan.reason = Some(no_plan_reason(
-                trajectory, &sets, &margins, &subsets, &checks, options, i,
+                trajectory,
+                &candidates,
+                options,
+                observer,
+                i,
             ));
         }
         Ok(mut assignment) => {
@@ -330,37 +368,62 @@ fn fill_plan(
     }
 }
 
+/// Every candidate set with its margins at the samples and the continuations of the triples.
+struct Candidates<'a> {
+    sets: &'a [LegSet],
+    margins: &'a [Vec<SampleMargin>],
+    subsets: &'a [Vec<usize>],
+    checks: &'a [BranchCheck],
+}
+
 /// Where no plan exists and why the closest set fails there.
 fn no_plan_reason(
     trajectory: &Trajectory,
-    sets: &[LegSet],
-    margins: &[Vec<SampleMargin>],
-    subsets: &[Vec<usize>],
-    checks: &[BranchCheck],
+    c: &Candidates,
     options: &PlanOptions,
+    observer: &dyn Observability,
     i: usize,
 ) -> String {
     let n = options.samples;
     let (a, b) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
     let t = trajectory.duration();
+    // Why a set fails at sample k: the first unobservable leg (named, with the instant and the
+    // observer's reason) or the margin that falls short.
+    let at_sample = |set: &LegSet, m: &SampleMargin, k: usize| {
+        if m.observable {
+            return safety::failure(m, options);
+        }
+        let s = k as f64 / n as f64;
+        let pose = trajectory.pose_at(s);
+        let (leg, why) = set
+            .indices()
+            .iter()
+            .find_map(|&l| observer.check(&pose, l).err().map(|w| (l, w)))
+            .unwrap_or((set.indices()[0], "not observable".into()));
+        format!(
+            "leg {} is not observable at s = {s:.4} (t = {:.4} s): {why}",
+            leg + 1,
+            s * t
+        )
+    };
     // Per set: its failure on the interval and a margin to rank how close it came.
     let mut closest: Option<(f64, String)> = None;
-    for (j, set) in sets.iter().enumerate() {
-        let (m0, m1) = (&margins[j][i], &margins[j][i + 1]);
+    for (j, set) in c.sets.iter().enumerate() {
+        let (m0, m1) = (&c.margins[j][i], &c.margins[j][i + 1]);
         let (why, margin) = if !m0.safe(options) {
-            (safety::failure(m0, options), m0.margin(options))
+            (at_sample(set, m0, i), m0.margin(options))
         } else if !m1.safe(options) {
-            (safety::failure(m1, options), m1.margin(options))
+            (at_sample(set, m1, i + 1), m1.margin(options))
         } else {
-            let meeting = subsets[j]
+            let meeting = c.subsets[j]
                 .iter()
-                .flat_map(|&k| checks[k].meetings.iter().copied())
+                .flat_map(|&k| c.checks[k].meetings.iter().copied())
                 .find(|&s| s > a && s <= b);
             let why = match meeting {
                 Some(s) => format!("its actual branch meets another at s = {s:.4}"),
-                None => subsets[j]
+                None => c.subsets[j]
                     .iter()
-                    .find_map(|&k| checks[k].note.clone())
+                    .find_map(|&k| c.checks[k].note.clone())
                     .unwrap_or_else(|| "not verified by continuation".into()),
             };
             (why, 1.0)
@@ -370,13 +433,48 @@ fn no_plan_reason(
         }
     }
     let pose = trajectory.pose_at(a);
-    format!(
+    let mut reason = format!(
         "no leg set is safe between s = {a:.4} and s = {b:.4} (t = {:.4} to {:.4} s, near {pose}); \
          the closest is {}",
         a * t,
         b * t,
         closest.map(|c| c.1).unwrap_or_else(|| "none".into())
-    )
+    );
+    if let Some(hidden) = unobservable_legs(trajectory, observer, n, i) {
+        reason.push_str("; ");
+        reason.push_str(&hidden);
+    }
+    reason
+}
+
+/// The legs `observer` does not observe at sample `i` (else `i + 1`), each with the instant
+/// and why; `None` when it observes every leg at both.
+fn unobservable_legs(
+    trajectory: &Trajectory,
+    observer: &dyn Observability,
+    n: usize,
+    i: usize,
+) -> Option<String> {
+    let t = trajectory.duration();
+    [i, i + 1].into_iter().find_map(|k| {
+        let s = k as f64 / n as f64;
+        let pose = trajectory.pose_at(s);
+        let why: Vec<String> = (0..LEG_COUNT)
+            .filter_map(|l| {
+                observer
+                    .check(&pose, l)
+                    .err()
+                    .map(|w| format!("leg {} ({w})", l + 1))
+            })
+            .collect();
+        (!why.is_empty()).then(|| {
+            format!(
+                "not observable at s = {s:.4} (t = {:.4} s): {}",
+                s * t,
+                why.join("; ")
+            )
+        })
+    })
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! `legsight plan`: which legs to observe along a trajectory, and where to switch
 //! (docs/trajectory.md).
 
-use crate::args::{Common, check_output_path, parse_phi_deg, parse_pose};
+use crate::args::{Common, check_output_path, parse_phi_deg, parse_pose, robot_and_camera};
 use crate::output::emit;
 use anyhow::{Context, Result};
 use legsight_solver::plan::{self, Plan, PlanDocument, PlanOptions};
@@ -48,6 +48,10 @@ pub struct PlanArgs {
     /// Observation cone half angle (deg) of the accuracy figures.
     #[arg(long = "phi-deg", default_value_t = 0.01, allow_hyphen_values = true)]
     pub phi_deg: f64,
+    /// Observe only the legs this camera sees at each instant: `deltalab` (the default DeltaLab
+    /// camera) or a camera file (TOML or JSON); without it every leg is observable.
+    #[arg(long)]
+    pub camera: Option<String>,
     /// Write the schedule figure (legs over time, safety margins) to this PNG or SVG.
     #[arg(long)]
     pub png: Option<String>,
@@ -137,7 +141,13 @@ pub fn table(plan: &Plan) -> String {
 
 /// Runs `plan`.
 pub fn run(a: &PlanArgs) -> Result<()> {
-    let robot = a.common.robot()?;
+    let (robot, camera) = match &a.camera {
+        Some(spec) => {
+            let (robot, camera) = robot_and_camera(&a.common, Some(spec))?;
+            (robot, Some(camera))
+        }
+        None => (a.common.robot()?, None),
+    };
     let trajectory = parse_trajectory(&robot, &a.from, &a.via, &a.to, a.duration)?;
     let options = PlanOptions {
         sizes: parse_sizes(&a.sizes)?,
@@ -149,7 +159,10 @@ pub fn run(a: &PlanArgs) -> Result<()> {
     if let Some(png) = &a.png {
         check_output_path("--png", png, &["png", "svg"])?;
     }
-    let plan = plan::plan(&robot, &trajectory, &options)?;
+    let plan = match &camera {
+        Some(camera) => plan::plan_with_camera(&robot, &trajectory, &options, camera)?,
+        None => plan::plan(&robot, &trajectory, &options)?,
+    };
     if let Some(png) = &a.png
         && plan.feasible
     {

@@ -155,6 +155,65 @@ fn plan_table_and_schedule_figure() {
     assert_eq!(v["segments"].as_array().unwrap().len(), 0);
 }
 
+/// A camera file looking at DeltaLab from `eye`.
+fn camera_file(dir: &Path, name: &str, eye: [f64; 3]) {
+    let text = format!(
+        "width = 1280\nheight = 1024\nfx = 1000.0\neye = {eye:?}\ntarget = [0.0, 0.0, 0.15]\n\
+         leg_radius = 0.015\n"
+    );
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+fn legs_of(segment: &serde_json::Value) -> Vec<u64> {
+    segment["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_u64().unwrap())
+        .collect()
+}
+
+#[test]
+fn plan_through_a_camera_uses_only_the_legs_it_sees() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The DeltaLab camera sees every leg along motion 1: the plan without a camera.
+    let free = write_plan(d);
+    let seen = json_in(d, &["plan", FROM, TO, "--camera", "deltalab", "--json"]);
+    assert_eq!(seen["segments"], free["segments"]);
+    assert!(legs_of(&free["segments"][0]).contains(&1));
+    // This camera loses leg 1 along the motion: a switch away from it, and it flies.
+    camera_file(d, "side.toml", [-0.9, -0.6, 0.15]);
+    let v = json_in(d, &["plan", FROM, TO, "--camera", "side.toml", "--json"]);
+    assert_eq!(v["feasible"], true);
+    assert!(v["switches"].as_u64().unwrap() >= 1, "{v}");
+    let last = v["segments"].as_array().unwrap().last().unwrap();
+    assert!(!legs_of(last).contains(&1), "{v}");
+    std::fs::write(d.join("side.json"), v.to_string()).unwrap();
+    let sim = json_in(
+        d,
+        &[
+            "simulate",
+            "--plan",
+            "side.json",
+            "--t-end",
+            "3",
+            "--ignore-leg-range",
+            "--json",
+        ],
+    );
+    assert_eq!(sim["verdict"], "converged_to_goal");
+    // This one hides legs 4 and 5 midway: no plan, and the reason says which leg, when, why.
+    camera_file(d, "hide.toml", [0.6, 0.6, 0.3]);
+    let v = json_in(d, &["plan", FROM, TO, "--camera", "hide.toml", "--json"]);
+    assert_eq!(v["feasible"], false);
+    let r = v["reason"].as_str().unwrap();
+    assert!(
+        r.contains("not observable at s = ") && r.contains("leg 4 (limb 1 is hidden by leg 3"),
+        "{r}"
+    );
+}
+
 const HEX: &str = "legs = [{ base = [0.3, 0.0, 0.0], platform = [0.1, 0.0, 0.0] }, { base = [0.15, 0.259808, 0.0], platform = [0.0866, 0.05, 0.0] }, { base = [-0.15, 0.259808, 0.0], platform = [0.0, 0.1, 0.0] }, { base = [-0.3, 0.0, 0.0], platform = [-0.0866, -0.05, 0.0] }, { base = [-0.15, -0.259808, 0.0], platform = [0.0, -0.1, 0.0] }, { base = [0.15, -0.259808, 0.0], platform = [0.05, -0.0866, 0.0] }]\n";
 
 /// `(test name, arguments, a word the message must contain)`; `plan.json` is Section V
@@ -286,6 +345,16 @@ const ROWS: &[(&str, &[&str], &str)] = &[
         "--trajectory",
     ),
     ("simulate_no_legs", &["simulate", FROM, TO], "--legs"),
+    (
+        "plan_camera_missing_file",
+        &["plan", FROM, TO, "--camera", "nosuch.toml"],
+        "nosuch.toml",
+    ),
+    (
+        "plan_camera_malformed",
+        &["plan", FROM, TO, "--camera", "bad.toml"],
+        "camera file",
+    ),
 ];
 
 /// Writes the files the rows use into `d`.
@@ -293,6 +362,7 @@ fn setup(d: &Path) {
     let plan = write_plan(d);
     std::fs::write(d.join("hex.toml"), HEX).unwrap();
     std::fs::write(d.join("bad.json"), "{").unwrap();
+    std::fs::write(d.join("bad.toml"), "width = [1280\n").unwrap();
     let edit = |name: &str, f: &dyn Fn(&mut serde_json::Value)| {
         let mut v = plan.clone();
         f(&mut v);

@@ -108,6 +108,43 @@ pub struct LegVisibility {
     pub visible_fraction: f64,
 }
 
+impl LegVisibility {
+    /// Why the leg is not observable (`None` when it is): for each limb whose longest visible
+    /// piece is shorter than `min_segment_px`, whether it is off the image (or behind the
+    /// camera), hidden by other legs (named, 1-based), or too short in the image.
+    pub fn why_unobservable(&self, min_segment_px: f64) -> Option<String> {
+        if self.observable {
+            return None;
+        }
+        let why: Vec<String> = self
+            .limbs
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.visible.is_empty() || l.longest_px < min_segment_px)
+            .map(|(j, l)| {
+                let limb = j + 1;
+                if l.in_image.is_none() {
+                    return format!("limb {limb} is outside the image or behind the camera");
+                }
+                let shown = format!(
+                    "its longest visible piece {:.1} px < {min_segment_px} px",
+                    l.longest_px
+                );
+                if l.occluded_by != 0 && l.in_image_px >= min_segment_px {
+                    let by: Vec<String> = (0..LEG_COUNT)
+                        .filter(|k| l.occluded_by & (1 << k) != 0)
+                        .map(|k| (k + 1).to_string())
+                        .collect();
+                    format!("limb {limb} is hidden by leg {}, {shown}", by.join(","))
+                } else {
+                    format!("limb {limb} is too short in the image, {shown}")
+                }
+            })
+            .collect();
+        Some(why.join(" and "))
+    }
+}
+
 /// The pixels of the ends of a piece `(s0, s1)` of limb `j`.
 pub fn piece_pixels(
     k: &Intrinsics,

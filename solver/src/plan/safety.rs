@@ -1,6 +1,6 @@
 //! Safety of every candidate leg set at the samples of a trajectory, and between them.
 
-use super::PlanOptions;
+use super::{Observability, PlanOptions};
 use crate::accuracy::{cone_radius, error_blocks, max_norm_over_discs};
 use crate::error::Result;
 use crate::hidden;
@@ -188,13 +188,14 @@ pub(crate) fn margins(
     triples: &[LegTriple],
     subsets: &[Vec<usize>],
     options: &PlanOptions,
-    observable: &(dyn Fn(&Pose, usize) -> bool + Sync),
+    observer: &dyn Observability,
 ) -> Result<Vec<Vec<SampleMargin>>> {
     let rho = cone_radius(options.phi)?;
     let per_sample: Vec<Vec<SampleMargin>> = poses
         .par_iter()
         .map(|pose| {
             let valid = inverse(robot, pose).is_ok();
+            let seen = observer.mask(pose);
             let tri: Vec<(bool, f64)> = triples
                 .iter()
                 .map(|&t| {
@@ -208,7 +209,7 @@ pub(crate) fn margins(
             sets.iter()
                 .zip(subsets)
                 .map(|(set, sub)| {
-                    let observable = set.indices().iter().all(|&n| observable(pose, n));
+                    let observable = set.indices().iter().all(|&n| seen[n]);
                     let holds_actual = valid && sub.iter().all(|&k| tri[k].0);
                     let separation = sub.iter().map(|&k| tri[k].1).fold(0.0, f64::max);
                     let usable = valid && observable && holds_actual;

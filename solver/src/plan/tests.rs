@@ -1,4 +1,5 @@
 use super::*;
+use crate::camera::Camera;
 use crate::servo::{self, SimOptions, Switching, Verdict};
 use crate::testutil::{Lcg, RandomPose};
 use crate::track::{self, TrackOptions};
@@ -130,7 +131,13 @@ fn no_plan_names_where_and_why() {
     assert!(r.contains("between s = 0.0000 and s = 0.0050"), "{r}");
     assert!(r.contains("singularity distance"), "{r}");
     // Two legs observable: no triple can be, and the reason says so.
-    let p = plan_with(&robot, &tr, &PlanOptions::default(), &|_, n| n < 2).unwrap();
+    let p = plan_with(
+        &robot,
+        &tr,
+        &PlanOptions::default(),
+        &|_: &Pose, n: usize| n < 2,
+    )
+    .unwrap();
     assert!(p.reason.unwrap().contains("not observable"));
 }
 
@@ -287,4 +294,121 @@ fn timing_parts() {
         }
     }
     eprintln!("4020 accuracies {:?}", t0.elapsed());
+}
+
+/// A camera looking at DeltaLab from `eye` (1280 x 1024 px, f = 1000 px, legs of 15 mm).
+fn camera_at(eye: [f64; 3]) -> Camera {
+    let text = format!(
+        "width = 1280\nheight = 1024\nfx = 1000.0\neye = {eye:?}\ntarget = [0.0, 0.0, 0.15]\n\
+         leg_radius = 0.015\n"
+    );
+    Camera::from_str_with_format(&text, Some("toml")).unwrap()
+}
+
+/// Every leg of the planned set is observed by `view` at every sample it is used at.
+fn check_observed(p: &Plan, view: &CameraView) {
+    let n = p.options.samples;
+    for (i, x) in p.samples.iter().enumerate() {
+        let mask = view.mask(&p.trajectory.pose_at(x.s));
+        // Sample i is used by the segment ending there and the one starting there.
+        let before = p.samples[i.saturating_sub(1)].segment;
+        for g in [before, x.segment] {
+            let legs = p.segments[g].legs.indices();
+            assert!(
+                legs.iter().all(|&l| mask[l]),
+                "sample {i}/{n}: {legs:?} {mask:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_deltalab_camera_sees_the_planned_legs_of_motion_1() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let camera = Camera::deltalab();
+    let o = PlanOptions::default();
+    let p = plan_with_camera(&robot, &tr, &o, &camera).unwrap();
+    assert!(p.feasible);
+    check_observed(
+        &p,
+        &CameraView {
+            robot: &robot,
+            camera: &camera,
+        },
+    );
+    // It sees all six legs along the motion, so the plan is the plan without a camera.
+    assert_eq!(
+        schedule_of(&p),
+        schedule_of(&plan(&robot, &tr, &o).unwrap())
+    );
+}
+
+#[test]
+fn a_camera_that_loses_leg_1_forces_a_switch_that_reaches_the_goal() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let camera = camera_at([-0.9, -0.6, 0.15]);
+    let view = CameraView {
+        robot: &robot,
+        camera: &camera,
+    };
+    // Leg 1 is seen at the start, not at the goal; leg 2 the other way round.
+    let (start, goal) = (view.mask(&tr.from()), view.mask(&tr.to()));
+    assert!(
+        start[0] && !goal[0] && !start[1] && goal[1],
+        "{start:?} {goal:?}"
+    );
+    let o = PlanOptions::default();
+    let free = plan(&robot, &tr, &o).unwrap();
+    assert!(free.segments[0].legs.indices().contains(&0));
+    let p = plan_with_camera(&robot, &tr, &o, &camera).unwrap();
+    assert!(p.feasible && p.switches >= 1, "{:?}", p.reason);
+    check_observed(&p, &view);
+    check_stretches(&robot, &p);
+    let sim = servo::execute_schedule(
+        &robot,
+        &tr,
+        &schedule_of(&p),
+        &SimOptions {
+            dt: 1e-3,
+            t_end: 3.0,
+            ignore_leg_range: true,
+            record_every: 0,
+            ..Default::default()
+        },
+        Switching::Blend,
+    )
+    .unwrap();
+    assert_eq!(sim.verdict, Verdict::ConvergedToGoal);
+}
+
+#[test]
+fn no_plan_through_a_camera_names_the_hidden_leg_the_instant_and_why() {
+    let robot = Robot::deltalab();
+    let tr = motion_1(&robot);
+    let camera = camera_at([0.6, 0.6, 0.3]);
+    let view = CameraView {
+        robot: &robot,
+        camera: &camera,
+    };
+    let p = plan_with_camera(&robot, &tr, &PlanOptions::default(), &camera).unwrap();
+    assert!(!p.feasible);
+    let r = p.reason.unwrap();
+    // The failing instant is where the camera loses a leg; the reason names it and why.
+    let s = r
+        .split("not observable at s = ")
+        .nth(1)
+        .and_then(|x| x.split(' ').next())
+        .and_then(|x| x.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("{r}"));
+    let hidden: Vec<usize> = (0..LEG_COUNT)
+        .filter(|&l| view.check(&tr.pose_at(s), l).is_err())
+        .collect();
+    assert!(!hidden.is_empty(), "{r}");
+    for l in hidden {
+        let why = view.check(&tr.pose_at(s), l).unwrap_err();
+        assert!(r.contains(&format!("leg {} ({why})", l + 1)), "{r}");
+    }
+    assert!(r.contains("limb"), "{r}");
 }
