@@ -1,8 +1,9 @@
 //! `fk_batch`: many hidden-robot solves from numpy arrays, in parallel with the GIL released.
 //!
-//! The instances are split into chunks of [`CHUNK`]; each chunk writes its rows of every output
-//! array (disjoint slices, so no locking), and rayon spreads the chunks over the cores. The
-//! outputs are allocated once and handed to numpy without a copy.
+//! The instances are split into chunks of [`CHUNK`]; each chunk writes every element of its
+//! rows of every output array (disjoint slices, so no locking), and rayon spreads the chunks
+//! over the cores. The outputs are numpy arrays from the start, allocated zeroed by numpy (huge
+//! pages for large arrays, where the kernel allows them), so nothing is copied or filled twice.
 
 use crate::error::value_error;
 use crate::inputs;
@@ -11,7 +12,12 @@ use legsight_solver::hidden::{self, HiddenFk};
 use legsight_solver::{LegTriple, Robot};
 use nalgebra::Vector3;
 use num_complex::Complex64;
-use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::ndarray::{Dimension, Ix1, Ix2, Ix3};
+use numpy::{
+    AllowTypeChange, Element, PyArray, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn,
+    PyArrayMethods, PyReadwriteArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use rayon::prelude::*;
@@ -38,23 +44,41 @@ impl Legs {
     }
 }
 
-/// The output arrays, row-major, `n` instances.
-struct Outputs {
-    t: Vec<Complex64>,
-    real: Vec<bool>,
-    physical: Vec<bool>,
-    position: Vec<f64>,
-    quaternion: Vec<f64>,
-    residual: Vec<f64>,
-    rcond: Vec<f64>,
-    n_real: Vec<i64>,
-    at_infinity: Vec<i64>,
-    clustered: Vec<bool>,
-    certified: Vec<bool>,
-    complete: Vec<bool>,
+/// The output arrays of `n` instances, allocated zeroed by numpy (whose allocator asks the
+/// kernel for huge pages for large arrays: far fewer page faults than 4 KiB pages); every
+/// element is then written by the chunk that owns its row.
+struct Outputs<'py> {
+    t: Bound<'py, PyArray3<Complex64>>,
+    real: Bound<'py, PyArray2<bool>>,
+    physical: Bound<'py, PyArray2<bool>>,
+    position: Bound<'py, PyArray3<f64>>,
+    quaternion: Bound<'py, PyArray3<f64>>,
+    residual: Bound<'py, PyArray2<f64>>,
+    rcond: Bound<'py, PyArray2<f64>>,
+    n_real: Bound<'py, PyArray1<i64>>,
+    at_infinity: Bound<'py, PyArray1<i64>>,
+    clustered: Bound<'py, PyArray1<bool>>,
+    certified: Option<Bound<'py, PyArray2<bool>>>,
+    complete: Option<Bound<'py, PyArray1<bool>>>,
 }
 
-/// The rows of [`Outputs`] of one chunk of instances.
+/// Write access to every output array (held while the chunks fill them).
+struct Guards<'py> {
+    t: PyReadwriteArray<'py, Complex64, Ix3>,
+    real: PyReadwriteArray<'py, bool, Ix2>,
+    physical: PyReadwriteArray<'py, bool, Ix2>,
+    position: PyReadwriteArray<'py, f64, Ix3>,
+    quaternion: PyReadwriteArray<'py, f64, Ix3>,
+    residual: PyReadwriteArray<'py, f64, Ix2>,
+    rcond: PyReadwriteArray<'py, f64, Ix2>,
+    n_real: PyReadwriteArray<'py, i64, Ix1>,
+    at_infinity: PyReadwriteArray<'py, i64, Ix1>,
+    clustered: PyReadwriteArray<'py, bool, Ix1>,
+    certified: Option<PyReadwriteArray<'py, bool, Ix2>>,
+    complete: Option<PyReadwriteArray<'py, bool, Ix1>>,
+}
+
+/// The rows of the output arrays of one chunk of instances.
 struct Rows<'a> {
     t: &'a mut [Complex64],
     real: &'a mut [bool],
@@ -70,42 +94,87 @@ struct Rows<'a> {
     complete: &'a mut [bool],
 }
 
-impl Outputs {
-    /// Outputs for `n` instances: NaN numbers, false flags, `n_real = -1` (not solved).
-    fn new(n: usize, certify: bool) -> Self {
-        let nan = f64::NAN;
+/// Write access to a fresh array.
+fn guard<'py, T: Element, D: Dimension>(
+    a: &Bound<'py, PyArray<T, D>>,
+) -> PyResult<PyReadwriteArray<'py, T, D>> {
+    a.try_readwrite()
+        .map_err(|e| PyRuntimeError::new_err(format!("output array: {e}")))
+}
+
+/// The elements of a fresh (contiguous) array.
+fn elements<'a, T: Element, D: Dimension>(
+    g: &'a mut PyReadwriteArray<'_, T, D>,
+) -> PyResult<&'a mut [T]> {
+    g.as_slice_mut()
+        .map_err(|e| PyRuntimeError::new_err(format!("output array: {e}")))
+}
+
+impl<'py> Outputs<'py> {
+    /// Zeroed outputs for `n` instances.
+    fn new(py: Python<'py>, n: usize, certify: bool) -> Self {
+        let s = N_SOL;
         Self {
-            t: vec![Complex64::new(nan, nan); n * N_SOL * 3],
-            real: vec![false; n * N_SOL],
-            physical: vec![false; n * N_SOL],
-            position: vec![nan; n * N_SOL * 3],
-            quaternion: vec![nan; n * N_SOL * 4],
-            residual: vec![nan; n * N_SOL],
-            rcond: vec![nan; n * N_SOL],
-            n_real: vec![-1; n],
-            at_infinity: vec![0; n],
-            clustered: vec![false; n],
-            certified: vec![false; if certify { n * N_SOL } else { 0 }],
-            complete: vec![false; if certify { n } else { 0 }],
+            t: PyArray3::zeros(py, (n, s, 3), false),
+            real: PyArray2::zeros(py, (n, s), false),
+            physical: PyArray2::zeros(py, (n, s), false),
+            position: PyArray3::zeros(py, (n, s, 3), false),
+            quaternion: PyArray3::zeros(py, (n, s, 4), false),
+            residual: PyArray2::zeros(py, (n, s), false),
+            rcond: PyArray2::zeros(py, (n, s), false),
+            n_real: PyArray1::zeros(py, n, false),
+            at_infinity: PyArray1::zeros(py, n, false),
+            clustered: PyArray1::zeros(py, n, false),
+            certified: certify.then(|| PyArray2::zeros(py, (n, s), false)),
+            complete: certify.then(|| PyArray1::zeros(py, n, false)),
         }
     }
 
+    /// Write access to every array.
+    fn guards(&self) -> PyResult<Guards<'py>> {
+        Ok(Guards {
+            t: guard(&self.t)?,
+            real: guard(&self.real)?,
+            physical: guard(&self.physical)?,
+            position: guard(&self.position)?,
+            quaternion: guard(&self.quaternion)?,
+            residual: guard(&self.residual)?,
+            rcond: guard(&self.rcond)?,
+            n_real: guard(&self.n_real)?,
+            at_infinity: guard(&self.at_infinity)?,
+            clustered: guard(&self.clustered)?,
+            certified: self.certified.as_ref().map(guard).transpose()?,
+            complete: self.complete.as_ref().map(guard).transpose()?,
+        })
+    }
+}
+
+impl Guards<'_> {
     /// The rows of each chunk of `CHUNK` instances, in order.
-    fn chunks(&mut self) -> Vec<Rows<'_>> {
+    fn chunks(&mut self) -> PyResult<Vec<Rows<'_>>> {
         let s = N_SOL;
         let c = CHUNK;
-        let mut t = self.t.chunks_mut(c * s * 3);
-        let mut real = self.real.chunks_mut(c * s);
-        let mut physical = self.physical.chunks_mut(c * s);
-        let mut position = self.position.chunks_mut(c * s * 3);
-        let mut quaternion = self.quaternion.chunks_mut(c * s * 4);
-        let mut residual = self.residual.chunks_mut(c * s);
-        let mut rcond = self.rcond.chunks_mut(c * s);
-        let n_real = self.n_real.chunks_mut(c);
-        let mut at_infinity = self.at_infinity.chunks_mut(c);
-        let mut clustered = self.clustered.chunks_mut(c);
-        let mut certified = self.certified.chunks_mut(c * s);
-        let mut complete = self.complete.chunks_mut(c);
+        let mut t = elements(&mut self.t)?.chunks_mut(c * s * 3);
+        let mut real = elements(&mut self.real)?.chunks_mut(c * s);
+        let mut physical = elements(&mut self.physical)?.chunks_mut(c * s);
+        let mut position = elements(&mut self.position)?.chunks_mut(c * s * 3);
+        let mut quaternion = elements(&mut self.quaternion)?.chunks_mut(c * s * 4);
+        let mut residual = elements(&mut self.residual)?.chunks_mut(c * s);
+        let mut rcond = elements(&mut self.rcond)?.chunks_mut(c * s);
+        let n_real = elements(&mut self.n_real)?.chunks_mut(c);
+        let mut at_infinity = elements(&mut self.at_infinity)?.chunks_mut(c);
+        let mut clustered = elements(&mut self.clustered)?.chunks_mut(c);
+        // Empty without certification: no chunks, empty rows.
+        let mut certified = match &mut self.certified {
+            Some(g) => elements(g)?,
+            None => &mut [],
+        }
+        .chunks_mut(c * s);
+        let mut complete = match &mut self.complete {
+            Some(g) => elements(g)?,
+            None => &mut [],
+        }
+        .chunks_mut(c);
         let mut out = Vec::new();
         for n_real in n_real {
             out.push(Rows {
@@ -119,36 +188,42 @@ impl Outputs {
                 n_real,
                 at_infinity: at_infinity.next().unwrap_or_default(),
                 clustered: clustered.next().unwrap_or_default(),
-                // Empty without certification: no chunks, empty rows.
                 certified: certified.next().unwrap_or_default(),
                 complete: complete.next().unwrap_or_default(),
             });
         }
-        out
+        Ok(out)
     }
 }
 
 impl Rows<'_> {
-    /// Writes instance `k` of the chunk.
-    fn write(&mut self, k: usize, fk: &HiddenFk, certified: Option<(&[bool], bool)>) {
-        for (j, s) in fk.solutions.iter().take(N_SOL).enumerate() {
+    /// Writes instance `k` of the chunk: its solutions, then NaN (numbers) and false (flags)
+    /// in the slots it does not fill; `None` (a refused instance): all slots so, `n_real = -1`.
+    fn write(&mut self, k: usize, fk: Option<&HiddenFk>, certified: Option<(&[bool], bool)>) {
+        let nan = f64::NAN;
+        let solutions = fk.map_or(&[][..], |f| &f.solutions[..]);
+        for j in 0..N_SOL {
             let r = k * N_SOL + j;
-            self.t[3 * r..3 * r + 3].copy_from_slice(&s.t);
-            self.real[r] = s.real;
-            self.physical[r] = s.physical;
-            self.residual[r] = s.residual;
-            self.rcond[r] = s.rcond;
-            if let Some(p) = s.pose {
-                self.position[3 * r..3 * r + 3].copy_from_slice(&p.position_array());
-                self.quaternion[4 * r..4 * r + 4].copy_from_slice(&p.canonical_quaternion());
-            }
+            let s = solutions.get(j);
+            let t = s.map_or([Complex64::new(nan, nan); 3], |s| s.t);
+            self.t[3 * r..3 * r + 3].copy_from_slice(&t);
+            self.real[r] = s.is_some_and(|s| s.real);
+            self.physical[r] = s.is_some_and(|s| s.physical);
+            self.residual[r] = s.map_or(nan, |s| s.residual);
+            self.rcond[r] = s.map_or(nan, |s| s.rcond);
+            let pose = s.and_then(|s| s.pose);
+            self.position[3 * r..3 * r + 3]
+                .copy_from_slice(&pose.map_or([nan; 3], |p| p.position_array()));
+            self.quaternion[4 * r..4 * r + 4]
+                .copy_from_slice(&pose.map_or([nan; 4], |p| p.canonical_quaternion()));
         }
-        self.n_real[k] = fk.n_real() as i64;
-        self.at_infinity[k] = fk.at_infinity as i64;
-        self.clustered[k] = fk.clustered;
-        if let Some((flags, complete)) = certified {
-            for (j, f) in flags.iter().take(N_SOL).enumerate() {
-                self.certified[k * N_SOL + j] = *f;
+        self.n_real[k] = fk.map_or(-1, |f| f.n_real() as i64);
+        self.at_infinity[k] = fk.map_or(0, |f| f.at_infinity as i64);
+        self.clustered[k] = fk.is_some_and(|f| f.clustered);
+        if !self.complete.is_empty() {
+            let (flags, complete) = certified.unwrap_or((&[], false));
+            for j in 0..N_SOL {
+                self.certified[k * N_SOL + j] = flags.get(j).copied().unwrap_or(false);
             }
             self.complete[k] = complete;
         }
@@ -174,12 +249,15 @@ fn solve_chunk(
             Ok(fk) => {
                 if certify {
                     let c = hidden::certify(&fk);
-                    rows.write(k, &fk, Some((&c.certified_flags(), c.complete)));
+                    rows.write(k, Some(&fk), Some((&c.certified_flags(), c.complete)));
                 } else {
-                    rows.write(k, &fk, None);
+                    rows.write(k, Some(&fk), None);
                 }
             }
-            Err(e) => errors.push((i, e)),
+            Err(e) => {
+                rows.write(k, None, None);
+                errors.push((i, e));
+            }
         }
     }
     errors
@@ -297,9 +375,10 @@ pub fn fk_batch<'py>(
             Err(_) => [0; 3],
         })
         .collect();
-    let mut out = Outputs::new(n, certify);
+    let out = Outputs::new(py, n, certify);
+    let mut guards = out.guards()?;
+    let chunks = guards.chunks()?;
     let mut refused: Vec<(usize, String)> = py.detach(|| {
-        let chunks = out.chunks();
         chunks
             .into_par_iter()
             .enumerate()
@@ -310,42 +389,36 @@ pub fn fk_batch<'py>(
             })
             .collect()
     });
+    drop(guards);
     refused.sort_by_key(|(i, _)| *i);
     if raise && let Some((i, e)) = refused.first() {
         return Err(value_error(format!("instance {i}: {e}")));
     }
-    documents(py, n, out, legs_out, certify, &refused)
+    documents(py, n, out, legs_out, &refused)
 }
 
 /// The returned dict of arrays.
 fn documents<'py>(
     py: Python<'py>,
     n: usize,
-    out: Outputs,
+    out: Outputs<'py>,
     legs: Vec<i64>,
-    certify: bool,
     refused: &[(usize, String)],
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let s = N_SOL;
     d.set_item("legs", array(py, (n, 3), legs)?)?;
-    d.set_item("t", array(py, (n, s, 3), out.t)?)?;
-    d.set_item("real", array(py, (n, s), out.real)?)?;
-    d.set_item("physical", array(py, (n, s), out.physical)?)?;
-    d.set_item("position", array(py, (n, s, 3), out.position)?)?;
-    d.set_item("quaternion", array(py, (n, s, 4), out.quaternion)?)?;
-    d.set_item("residual", array(py, (n, s), out.residual)?)?;
-    d.set_item("rcond", array(py, (n, s), out.rcond)?)?;
-    d.set_item("n_real", array(py, n, out.n_real)?)?;
-    d.set_item("at_infinity", array(py, n, out.at_infinity)?)?;
-    d.set_item("clustered", array(py, n, out.clustered)?)?;
-    if certify {
-        d.set_item("certified", array(py, (n, s), out.certified)?)?;
-        d.set_item("complete", array(py, n, out.complete)?)?;
-    } else {
-        d.set_item("certified", py.None())?;
-        d.set_item("complete", py.None())?;
-    }
+    d.set_item("t", out.t)?;
+    d.set_item("real", out.real)?;
+    d.set_item("physical", out.physical)?;
+    d.set_item("position", out.position)?;
+    d.set_item("quaternion", out.quaternion)?;
+    d.set_item("residual", out.residual)?;
+    d.set_item("rcond", out.rcond)?;
+    d.set_item("n_real", out.n_real)?;
+    d.set_item("at_infinity", out.at_infinity)?;
+    d.set_item("clustered", out.clustered)?;
+    d.set_item("certified", out.certified)?;
+    d.set_item("complete", out.complete)?;
     let errors = PyDict::new(py);
     for (i, e) in refused {
         errors.set_item(i, e)?;
