@@ -1,7 +1,10 @@
-//! One 10 s servo simulation at 1 kHz with three observed legs.
+//! One 10 s servo simulation at 1 kHz with three observed legs: exact measurements, and the
+//! directions rebuilt from the noisy limbs of the DeltaLab camera (0.1 px on 50 edge points per
+//! limb; edge points fitted, or the linearised sampler).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use legsight_solver::servo::{self, SimOptions};
+use legsight_solver::camera::{Camera, EdgeNoise, NoiseMode};
+use legsight_solver::servo::{self, CameraNoise, SimOptions};
 use legsight_solver::{LegSet, Pose, Robot};
 use std::hint::black_box;
 
@@ -26,6 +29,22 @@ fn bench(c: &mut Criterion) {
     g.bench_function("simulate_10s_1khz_legs_236_unrecorded", |b| {
         b.iter(|| servo::simulate(black_box(&robot), &legs, &from, &to, &quiet).unwrap())
     });
+    let camera = Camera::deltalab();
+    for (name, mode) in [
+        ("simulate_10s_1khz_legs_236_camera", NoiseMode::EdgePoints),
+        (
+            "simulate_10s_1khz_legs_236_camera_linearised",
+            NoiseMode::Linearised,
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sensor =
+                    CameraNoise::new(&camera, &robot, EdgeNoise::default(), 1).with_mode(mode);
+                servo::simulate_with(black_box(&robot), &legs, &from, &to, &o, &mut sensor).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 
