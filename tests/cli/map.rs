@@ -146,3 +146,69 @@ fn bad_input_is_one_line_error() {
         fails(args, needle);
     }
 }
+
+#[test]
+fn camera_maps_over_the_platform_and_the_eye() {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, png) = (dir.path().join("c.csv"), dir.path().join("c.png"));
+    let v = json(&[
+        "map",
+        "--legs",
+        "1,2,5",
+        "--z",
+        "0.4",
+        "--x",
+        "-0.1:0.1:5",
+        "--y",
+        "-0.1:0.1:4",
+        "--camera",
+        "deltalab",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["over"], "platform");
+    assert_eq!(v["points"], 20);
+    assert_eq!(v["unobservable_points"], 0, "{v}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "x,y,max_position_error_m,max_orientation_error_rad,singularity_distance,position_std_m,kappa_max,observable"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 20);
+    for r in &rows {
+        assert_eq!(r.len(), 8);
+        assert_eq!(r[7], "1");
+        let (m, s): (f64, f64) = (r[2].parse().unwrap(), r[5].parse().unwrap());
+        assert!(s > 0.0 && s < m, "{r:?}");
+    }
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    // Where should the camera stand: the eye over a line away from the robot; the error grows
+    // with the distance and the best point is the nearest eye that sees every leg.
+    let e = json(&[
+        "map",
+        "--legs",
+        "1,2,3,4,5,6",
+        "--over",
+        "camera",
+        "--pose",
+        "0,-0.06,0.4",
+        "--camera",
+        "deltalab",
+        "--x",
+        "-3:-1:3",
+        "--y",
+        "0:0.5:2",
+        "--json",
+    ]);
+    assert_eq!(e["over"], "camera");
+    assert_eq!(e["eye_z"], 0.5);
+    let best = &e["best"];
+    assert_eq!(best["x"], -1.0, "{e}");
+    assert!(e["max_max_position_error_m"].as_f64() > best["max_position_error_m"].as_f64());
+    assert!(e["target"].as_array().unwrap().len() == 3);
+}

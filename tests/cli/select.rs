@@ -92,3 +92,57 @@ fn select_bad_input() {
         fails(&args, needle);
     }
 }
+
+#[test]
+fn select_through_the_camera() {
+    let v = json(&[
+        "select",
+        "--from",
+        "0,0,0.4",
+        "--to",
+        "0,-0.06,0.4",
+        "--camera",
+        "deltalab",
+        "--json",
+    ]);
+    let sets = v["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 20);
+    let find = |l: [u64; 3]| {
+        sets.iter()
+            .find(|s| {
+                s["legs"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_u64().unwrap())
+                    .eq(l)
+            })
+            .unwrap()
+    };
+    let (a, b) = (find([1, 2, 5]), find([1, 3, 5]));
+    assert_eq!(a["feasible"], true);
+    assert!(a["lost_leg"].is_null() && a["observable"] == true, "{a}");
+    assert!(a["position_std_m"].as_f64().unwrap() > 0.0);
+    // Ranked by the camera accuracy: {1,2,5} before {1,3,5}, the figure the camera's.
+    let pos = |s: &serde_json::Value| sets.iter().position(|t| t == s).unwrap();
+    assert!(pos(a) < pos(b));
+    let cone = json(&[
+        "select",
+        "--from",
+        "0,0,0.4",
+        "--to",
+        "0,-0.06,0.4",
+        "--json",
+    ]);
+    let cone_a = cone["sets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["legs"] == a["legs"])
+        .unwrap();
+    assert_ne!(
+        cone_a["goal_max_position_error_m"],
+        a["goal_max_position_error_m"]
+    );
+    assert!(cone_a.get("lost_leg").is_none());
+}
