@@ -160,11 +160,13 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     // A planned trajectory against the set-point (docs/trajectory.md).
     trajectory_demo(&robot, dir, &mut summary)?;
     map_section(&robot, dir)?;
+    camera_section(&robot, dir, &mut summary)?;
     let _ = writeln!(
         summary,
         "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
          sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7), plan-motion1.png \
-         (schedule); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
+         (schedule), fig4-camera-125.png, fig4-camera-135.png and camera-eye-125.png (through \
+         the camera); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
          plan-motion1.json; done in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
@@ -310,6 +312,119 @@ fn map_section(robot: &Robot, dir: &Path) -> Result<()> {
         write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
             .with_context(|| format!("cannot write {}", csv.display()))?;
         crate::plot::map::draw_position_heatmap(&map, &dir.join(format!("{stem}.png")))?;
+    }
+    Ok(())
+}
+
+/// The median of the finite values.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Fig. 4 and Fig. 7 through the default DeltaLab camera: the maps of {1,2,5} and {1,3,5} (51 x
+/// 51), their medians over the central window against the cone's, the accuracy at the goal of
+/// motion 2, and where the camera should stand for {1,2,5} there.
+fn camera_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
+    use legsight_solver::camera::Camera;
+    use legsight_solver::camera::accuracy::{CameraErrorModel, LARGE_KAPPA, camera_accuracy};
+    use legsight_solver::camera::map::{CameraMapSpec, MapOver, camera_map, legs_centre};
+    use legsight_solver::map::GridAxis;
+    let camera = Camera::deltalab();
+    let model = CameraErrorModel::default();
+    let axis = GridAxis::new(-0.15, 0.15, 51)?;
+    let _ = writeln!(
+        summary,
+        "\nthrough the DeltaLab camera (3-sigma ellipses, 0.1 px, 50 points per limb), z = 0.4, \
+         |x|, |y| <= 0.1: median max position error (mm), camera / cone of 0.01 deg:"
+    );
+    let central = |x: f64, y: f64| x.abs() <= 0.1 + 1e-12 && y.abs() <= 0.1 + 1e-12;
+    for legs in ["1,2,5", "1,3,5"] {
+        let set = LegSet::parse(legs)?;
+        let spec = CameraMapSpec {
+            legs: set.clone(),
+            over: MapOver::Platform {
+                z: 0.4,
+                orientation: Default::default(),
+            },
+            x: axis,
+            y: axis,
+            model,
+        };
+        let map = camera_map(robot, &camera, &spec, None)?;
+        let stem = format!("fig4-camera-{}", legs.replace(',', ""));
+        let csv = dir.join(format!("{stem}.csv"));
+        write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
+            .with_context(|| format!("cannot write {}", csv.display()))?;
+        crate::plot::map::draw_camera_heatmap(&map, LARGE_KAPPA, &dir.join(format!("{stem}.png")))?;
+        let mut cone = MapSpec::fig4(set.clone());
+        (cone.x, cone.y) = (axis, axis);
+        let cone = accuracy_map(robot, &cone, None)?;
+        let cam_median = median(
+            map.points
+                .iter()
+                .filter(|p| central(p.x, p.y))
+                .map(|p| p.max_position_error)
+                .collect(),
+        );
+        let cone_median = median(
+            cone.points
+                .iter()
+                .filter(|p| central(p.x, p.y))
+                .map(|p| p.max_position_error)
+                .collect(),
+        );
+        let goal = camera_accuracy(robot, &camera, &set, &goal_2(), &model)?;
+        let _ = writeln!(
+            summary,
+            "  {{{legs}}}: map median {:.2} / {:.4} mm, {} points with a leg not observable; at {}: \
+             {:.2} mm (1-sigma {:.2} mm, kappa max {:.1})",
+            cam_median * 1e3,
+            cone_median * 1e3,
+            map.unobservable().count(),
+            goal_2(),
+            goal.figures.max_position_error * 1e3,
+            goal.figures.position_std * 1e3,
+            goal.kappa_max
+        );
+    }
+    let pose = goal_2();
+    let eye_axis = GridAxis::new(-2.0, 2.0, 31)?;
+    let spec = CameraMapSpec {
+        legs: LegSet::parse("1,2,5")?,
+        over: MapOver::Eye {
+            pose,
+            eye_z: camera.pose().position.z,
+            target: legs_centre(robot, &pose)?,
+            up: nalgebra::Vector3::z(),
+        },
+        x: eye_axis,
+        y: eye_axis,
+        model,
+    };
+    let eye = camera_map(robot, &camera, &spec, None)?;
+    crate::plot::map::draw_camera_heatmap(&eye, LARGE_KAPPA, &dir.join("camera-eye-125.png"))?;
+    if let Some(b) = eye
+        .points
+        .iter()
+        .filter(|p| p.observable && p.max_position_error.is_finite())
+        .min_by(|p, q| p.max_position_error.total_cmp(&q.max_position_error))
+    {
+        let _ = writeln!(
+            summary,
+            "  where the camera should stand for {{1,2,5}} at {pose} (eye at z = {}): best eye \
+             ({:.2}, {:.2}) with {:.2} mm; {} of {} eyes lose a leg",
+            camera.pose().position.z,
+            b.x,
+            b.y,
+            b.max_position_error * 1e3,
+            eye.unobservable().count(),
+            eye.points.len()
+        );
     }
     Ok(())
 }
