@@ -13,6 +13,7 @@ fn demo_writes_its_figures_and_summary() {
         "{out}"
     );
     assert!(out.contains("the paper's second mode"), "{out}");
+    assert!(out.contains("through the DeltaLab camera"), "{out}");
     assert!(
         out.contains("sim-124-centre           converged_elsewhere"),
         "{out}"
@@ -20,6 +21,9 @@ fn demo_writes_its_figures_and_summary() {
     for f in [
         "fig4-125.png",
         "fig4-135.png",
+        "fig4-camera-125.png",
+        "fig4-camera-135.png",
+        "camera-eye-125.png",
         "sim-124-base.png",
         "sim-124-centre-trajectory.png",
         "sim-125-noise-pose-error.png",
