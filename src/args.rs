@@ -201,7 +201,7 @@ pub fn check_output_path(flag: &str, path: &str, exts: &[&str]) -> Result<()> {
 /// The camera error model of `accuracy`, `map` and `select` (docs/camera.md): without
 /// `--camera` the cone of `--phi-deg` is used and the other flags are refused.
 #[derive(Debug, Clone, clap::Args)]
-pub struct CameraArgs {
+pub struct CameraErrorArgs {
     /// `deltalab` (the default DeltaLab camera) or a camera file: each leg's error region is
     /// the k-sigma ellipse of its direction covariance instead of the cone.
     #[arg(long)]
@@ -217,7 +217,7 @@ pub struct CameraArgs {
     pub k_sigma: Option<f64>,
 }
 
-impl CameraArgs {
+impl CameraErrorArgs {
     /// The camera and its error model, `None` without `--camera`; `--sigma-px`, `--points` and
     /// `--k-sigma` without `--camera` are refused.
     pub fn model(

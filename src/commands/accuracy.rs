@@ -1,6 +1,6 @@
 //! `legsight accuracy`: maximal pose errors of eq. 15 at one pose for an observed leg set.
 
-use crate::args::{CameraArgs, Common, parse_legs, parse_pose};
+use crate::args::{CameraErrorArgs, Common, parse_legs, parse_pose};
 use crate::output::emit;
 use anyhow::Result;
 use legsight_solver::accuracy::{self, Accuracy};
@@ -22,7 +22,7 @@ pub struct AccuracyArgs {
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub phi_deg: f64,
     #[command(flatten)]
-    pub camera: CameraArgs,
+    pub camera: CameraErrorArgs,
     #[command(flatten)]
     pub common: Common,
 }

@@ -1,6 +1,6 @@
 //! `legsight map`: the accuracy map of Fig. 4 over an (x, y) grid, as CSV and PNG.
 
-use crate::args::{CameraArgs, Common, check_output_path, parse_legs};
+use crate::args::{CameraErrorArgs, Common, check_output_path, parse_legs};
 use crate::atomic_file::write_atomic;
 use crate::output::emit;
 use anyhow::{Context, Result, bail};
@@ -49,7 +49,7 @@ pub struct MapArgs {
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub phi_deg: f64,
     #[command(flatten)]
-    pub camera: CameraArgs,
+    pub camera: CameraErrorArgs,
     /// Write the heatmap of the maximal position error here (PNG; SVG for `.svg`).
     #[arg(long)]
     pub png: Option<String>,

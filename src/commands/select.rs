@@ -1,6 +1,6 @@
 //! `legsight select`: which legs to observe for a motion (the paper's Section IV.B).
 
-use crate::args::{CameraArgs, Common, MotionArgs, PathArgs, parse_phi_deg};
+use crate::args::{CameraErrorArgs, Common, MotionArgs, PathArgs, parse_phi_deg};
 use crate::commands::accuracy::CameraAccuracyJson;
 use crate::output::emit;
 use anyhow::{Context, Result};
@@ -27,7 +27,7 @@ pub struct SelectArgs {
     #[arg(long)]
     pub simulate: bool,
     #[command(flatten)]
-    pub camera: CameraArgs,
+    pub camera: CameraErrorArgs,
     #[command(flatten)]
     pub common: Common,
 }
