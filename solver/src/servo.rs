@@ -110,6 +110,10 @@ pub struct SimOptions {
     pub convergence_tolerance: f64,
     /// Largest pose distance `|dp| + L angle` (m) from the goal of a run that reached it.
     pub goal_tolerance: f64,
+    /// Weight the control law by the measurement's direction covariances
+    /// ([`Measurement::covariances`], [`Controller::control_weighted`]); no effect for a
+    /// sensor without them.
+    pub weighted: bool,
 }
 
 impl Default for SimOptions {
@@ -125,6 +129,7 @@ impl Default for SimOptions {
             record_every: 1,
             convergence_tolerance: 1e-12,
             goal_tolerance: 1e-2,
+            weighted: false,
         }
     }
 }

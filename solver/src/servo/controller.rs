@@ -18,13 +18,26 @@
 //! angular columns divided by the robot scale `L` (the same solution for a full-rank `N^T`; the
 //! scaling makes the reciprocal condition number dimensionally homogeneous). Joint rates
 //! follow by the selected [`JointMap`] (eq. 13 with eq. 5, or eq. 4).
+//!
+//! **Weighted control** ([`Controller::control_weighted`], 4 to 6 legs; docs/camera.md). With
+//! the covariance `Sigma_n` of each measured direction (rank 2, in the tangent plane of `u_n`,
+//! `Sigma_n = E_n C_n E_n^T` in its tangent basis), the error `e_n = u_n x u_dn` errs by
+//! `de_n = -[u_dn]x du_n = F_n dc_n` with `F_n = -[u_dn]x E_n` (3x2, full rank while `u_n` is
+//! not orthogonal to `u_dn`), so `Cov(e_n) = F_n C_n F_n^T`, again rank 2: `e_n` and its error
+//! live in the plane `F_n` spans (orthogonal to `u_dn`). Its pseudo-inverse is
+//! `S_n^T S_n` with the 2x3 whitening `S_n = C_n^{-1/2} (F_n^T F_n)^{-1} F_n^T`, and the weighted
+//! least squares `min sum_n |S_n (N_n^T tau + e_n + f_n / lambda)|^2` (two rows per leg instead
+//! of three) is the law `tau = -lambda (N W N^T)^{-1} N W (E + F / lambda)` with
+//! `W = diag(Cov(e_n)^+)`: the rank-2 structure is respected by never inverting a 3x3
+//! covariance. All `S_n` are divided by the largest `|C_n^{-1/2}|` (a common factor does not
+//! change the solution). For three legs the system is square and the weighting changes nothing.
 
 use super::{JointMap, SINGULAR_RCOND};
 use crate::kinematics::{self, LegState, inverse_jacobian_base, inverse_jacobian_centre, skew};
 use crate::legs::{LEG_COUNT, LegSet};
 use crate::pose::Pose;
 use crate::robot::Robot;
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix2x3, Matrix3, Matrix3x2, Vector3, Vector6};
 
 /// Most rows of the interaction matrix: six legs of three rows.
 const MAX_ROWS: usize = 3 * LEG_COUNT;
@@ -119,27 +132,52 @@ impl<'a> Controller<'a> {
         measured: &LegState,
         reference: &Reference,
     ) -> ControlOutcome {
+        self.control_weighted(pose, state, measured, reference, None)
+    }
+
+    /// [`Controller::control`], weighted by the covariances `sigma` (base frame, per leg, rank
+    /// 2) of the measured directions when given (module docs); unweighted when `sigma` is
+    /// `None` or some observed leg's covariance is missing or not invertible in its tangent
+    /// plane.
+    pub fn control_weighted(
+        &self,
+        pose: &Pose,
+        state: &LegState,
+        measured: &LegState,
+        reference: &Reference,
+        sigma: Option<&[Option<Matrix3<f64>>; LEG_COUNT]>,
+    ) -> ControlOutcome {
         let l = self.robot.scale();
-        // Columns of the scaled N^T (angular columns divided by L) and E + F / lambda.
+        let whitening = sigma.and_then(|s| self.whitening(measured, reference, s));
+        // Columns of the scaled N^T (angular columns divided by L) and E + F / lambda, three
+        // rows per leg, or two whitened ones.
         let mut cols = [[0.0f64; MAX_ROWS]; 6];
         let mut e = [0.0f64; MAX_ROWS];
+        let per = if whitening.is_some() { 2 } else { 3 };
         for (r, &n) in self.observed.iter().enumerate() {
             let ud = reference.directions[n];
             let mt = kinematics::m_transpose(self.robot, measured, n);
-            let block = -skew(&ud) * mt;
+            let mut block = -skew(&ud) * mt;
             let mut en = measured.directions[n].cross(&ud);
             if let Some(rates) = &reference.rates {
                 en += measured.directions[n].cross(&rates[n]) / self.lambda;
             }
-            for i in 0..3 {
+            if let Some(w) = &whitening {
+                let (b2, e2) = (w[r] * block, w[r] * en);
+                block.fill(0.0);
+                en.fill(0.0);
+                block.fixed_rows_mut::<2>(0).copy_from(&b2);
+                en.fixed_rows_mut::<2>(0).copy_from(&e2);
+            }
+            for i in 0..per {
                 for (c, col) in cols.iter_mut().enumerate() {
                     let s = if c >= 3 { l } else { 1.0 };
-                    col[3 * r + i] = block[(i, c)] / s;
+                    col[per * r + i] = block[(i, c)] / s;
                 }
-                e[3 * r + i] = en[i];
+                e[per * r + i] = en[i];
             }
         }
-        let Some((x, rcond)) = jacobi_lstsq(&mut cols, 3 * self.observed.len(), &e) else {
+        let Some((x, rcond)) = jacobi_lstsq(&mut cols, per * self.observed.len(), &e) else {
             return ControlOutcome::SvdFailed;
         };
         if rcond.is_nan() || rcond <= SINGULAR_RCOND {
@@ -152,6 +190,35 @@ impl<'a> Controller<'a> {
         });
         let rates = self.joint_rates(pose, state, &tau);
         ControlOutcome::Command(Control { tau, rates, rcond })
+    }
+
+    /// The whitenings `S_n = C_n^{-1/2} (F_n^T F_n)^{-1} F_n^T` of the observed legs, divided by
+    /// the largest `|C_n^{-1/2}|` (module docs); `None` when one cannot be formed.
+    fn whitening(
+        &self,
+        measured: &LegState,
+        reference: &Reference,
+        sigma: &[Option<Matrix3<f64>>; LEG_COUNT],
+    ) -> Option<[Matrix2x3<f64>; LEG_COUNT]> {
+        let mut out = [Matrix2x3::zeros(); LEG_COUNT];
+        let mut largest = 0.0f64;
+        for (r, &n) in self.observed.iter().enumerate() {
+            let u = measured.directions[n];
+            let c = crate::camera::accuracy::tangent_covariance(sigma[n].as_ref()?, &u);
+            let root = crate::camera::accuracy::sqrt2(&c).try_inverse()?;
+            let (e1, e2) = crate::singularity::tangent_basis(&u);
+            let f = -skew(&reference.directions[n]) * Matrix3x2::from_columns(&[e1, e2]);
+            let g = (f.transpose() * f).try_inverse()? * f.transpose();
+            out[r] = root * g;
+            largest = largest.max(root.norm());
+        }
+        if !(largest.is_finite() && largest > 0.0) {
+            return None;
+        }
+        for w in out.iter_mut() {
+            *w /= largest;
+        }
+        Some(out)
     }
 
     /// The joint rates of the base twist `tau` by the joint map: `^bJ_b^inv tau_b` (eq. 5) or

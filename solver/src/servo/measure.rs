@@ -10,8 +10,9 @@
 
 use crate::error::Result;
 use crate::kinematics::LegState;
+use crate::legs::LEG_COUNT;
 use crate::pose::Pose;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
@@ -21,6 +22,14 @@ pub trait Measurement {
     /// observed directions (0-based indices `observed`) are the measured ones. An error stops
     /// the simulation with a divergence verdict naming it.
     fn measure(&mut self, pose: &Pose, state: &LegState, observed: &[usize]) -> Result<LegState>;
+
+    /// The covariances (base frame, 3x3, rank 2) of the directions of the last
+    /// [`Measurement::measure`], per leg, for the weighted controller
+    /// ([`super::Controller::control_weighted`]); `None` (the default): the sensor has no
+    /// anisotropic noise model and the controller stays unweighted.
+    fn covariances(&self) -> Option<&[Option<Matrix3<f64>>; LEG_COUNT]> {
+        None
+    }
 }
 
 /// Exact measurements: the true directions.

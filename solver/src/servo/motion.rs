@@ -180,6 +180,8 @@ struct Law<'a> {
     lambda: f64,
     joint_map: super::JointMap,
     dt: f64,
+    /// Weight the law by the measurement's covariances.
+    weighted: bool,
     segment: usize,
     controller: Controller<'a>,
     /// `(t_k, tau_old - tau_new)` of the last switch.
@@ -205,6 +207,7 @@ impl<'a> Law<'a> {
             lambda: options.lambda,
             joint_map: options.joint_map,
             dt: options.dt,
+            weighted: options.weighted,
             segment: 0,
             controller: Controller::new(robot, &schedule[0].1, options.lambda, options.joint_map),
             blend: None,
@@ -270,9 +273,14 @@ impl<'a> Law<'a> {
                 return Ok(None);
             }
         };
+        let weights = if self.weighted {
+            measurement.covariances()
+        } else {
+            None
+        };
         let outcome = self
             .controller
-            .control(&now.pose, &now.legs, &measured, reference);
+            .control_weighted(&now.pose, &now.legs, &measured, reference, weights);
         let Some(mut control) = run.accept(outcome, from, self.legs())? else {
             return Ok(None);
         };
@@ -284,7 +292,8 @@ impl<'a> Law<'a> {
                 self.lambda,
                 self.joint_map,
             );
-            let outcome = controller.control(&now.pose, &now.legs, &measured, reference);
+            let outcome =
+                controller.control_weighted(&now.pose, &now.legs, &measured, reference, weights);
             let Some(new) = run.accept(outcome, from, &self.schedule[next].1)? else {
                 return Ok(None);
             };

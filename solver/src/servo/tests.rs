@@ -449,3 +449,84 @@ fn schedules_and_short_runs_are_refused() {
         );
     }
 }
+
+/// Directions rebuilt from the DeltaLab camera's noisy limbs (linearised sampler), with their
+/// covariances for the weighted controller.
+struct CameraSensor {
+    robot: Robot,
+    camera: crate::camera::Camera,
+    noise: crate::camera::EdgeNoise,
+    rng: ChaCha8Rng,
+    cov: [Option<nalgebra::Matrix3<f64>>; LEG_COUNT],
+}
+
+impl Measurement for CameraSensor {
+    fn measure(
+        &mut self,
+        _pose: &Pose,
+        state: &crate::kinematics::LegState,
+        observed: &[usize],
+    ) -> Result<crate::kinematics::LegState> {
+        let scene = self.camera.scene_from_state(&self.robot, state)?;
+        let mut measured = *state;
+        for &n in observed {
+            measured.directions[n] = scene.measure_direction(
+                n,
+                &self.noise,
+                crate::camera::NoiseMode::Linearised,
+                &mut self.rng,
+            )?;
+            self.cov[n] = scene.stats(n, &self.noise).covariance;
+        }
+        Ok(measured)
+    }
+
+    fn covariances(&self) -> Option<&[Option<nalgebra::Matrix3<f64>>; LEG_COUNT]> {
+        Some(&self.cov)
+    }
+}
+
+/// Motion 2 with all six legs and 0.1 px camera noise: both laws reach the goal, and the
+/// weighted one's steady-state pose scatter (rms over the last second) is several times smaller,
+/// as the 1-sigma spreads of `camera::accuracy` say.
+#[test]
+fn weighted_control_shrinks_the_camera_noise() {
+    let robot = Robot::deltalab();
+    let legs = LegSet::all();
+    let to = Pose::from_position(0.0, -0.06, 0.4);
+    let run = |weighted: bool| {
+        let mut sensor = CameraSensor {
+            robot: Robot::deltalab(),
+            camera: crate::camera::Camera::deltalab(),
+            noise: crate::camera::EdgeNoise::default(),
+            rng: ChaCha8Rng::seed_from_u64(4),
+            cov: [None; LEG_COUNT],
+        };
+        let o = SimOptions {
+            t_end: 3.0,
+            weighted,
+            ..paper(3.0, JointMap::Base)
+        };
+        let sim = simulate_with(&robot, &legs, &start(), &to, &o, &mut sensor).unwrap();
+        let tail: Vec<&Sample> = sim.samples.iter().filter(|s| s.t > 2.0).collect();
+        let rms = |f: &dyn Fn(&Sample) -> f64| {
+            (tail.iter().map(|s| f(s).powi(2)).sum::<f64>() / tail.len() as f64).sqrt()
+        };
+        let (x, w) = (rms(&|s| s.position_error), rms(&|s| s.orientation_error));
+        (sim.last.position_error, x, w)
+    };
+    let (plain, px, pw) = run(false);
+    let (weighted, wx, ww) = run(true);
+    assert!(plain < 0.01 && weighted < 0.01, "{plain} {weighted}");
+    eprintln!(
+        "rms over the last second: unweighted {px:e} m {pw:e} rad, weighted {wx:e} m {ww:e} rad"
+    );
+    assert!(
+        wx < 0.5 * px,
+        "position rms weighted {wx:e} unweighted {px:e}"
+    );
+    assert!(
+        ww < 0.5 * pw,
+        "orientation rms weighted {ww:e} unweighted {pw:e}"
+    );
+}
