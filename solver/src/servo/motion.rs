@@ -164,7 +164,8 @@ pub fn simulate_motion(
             break;
         }
     }
-    Ok(run.finish(robot, motion, &law, from, options))
+    let sigma = measurement.sigma(&run.now.legs, law.legs().indices());
+    Ok(run.finish(robot, motion, &law, from, options, sigma))
 }
 
 /// The control law of the current segment of the schedule, and the blend after a switch.
@@ -265,6 +266,16 @@ impl<'a> Law<'a> {
         };
         let measured = match measurement.measure(&now.pose, &now.legs, observed) {
             Ok(m) => m,
+            Err(SolverError::Unobservable { leg, reason }) if run.steps == 0 => {
+                return Err(SolverError::Unobservable {
+                    leg,
+                    reason: format!("at the start pose {from}: {reason}"),
+                });
+            }
+            Err(SolverError::Unobservable { leg, reason }) => {
+                run.stop(Verdict::Unobservable { t, leg, reason });
+                return Ok(None);
+            }
             Err(e) => {
                 run.stop(Verdict::Diverged {
                     t,
@@ -496,6 +507,7 @@ impl Run {
         law: &Law,
         from: &Pose,
         options: &SimOptions,
+        sigma: f64,
     ) -> Simulation {
         let mut run = self;
         let last_rates = if run.verdict.is_some() {
@@ -528,7 +540,7 @@ impl Run {
         let legs = law.legs();
         let verdict = run
             .verdict
-            .unwrap_or_else(|| end_verdict(robot, legs, &last, options));
+            .unwrap_or_else(|| end_verdict(robot, legs, &last, &goal_pose, options, sigma));
         let tracking = matches!(motion.target, Target::Trajectory(_));
         Simulation {
             legs: motion.schedule[0].1.clone(),
@@ -578,22 +590,51 @@ fn sample(
 }
 
 /// The verdict of a run that reached `t_end`: converged (to the goal or elsewhere) when every
-/// observed `e_n^T e_n` is below the tolerance, not converged otherwise.
-fn end_verdict(robot: &Robot, legs: &LegSet, last: &Sample, options: &SimOptions) -> Verdict {
+/// observed `e_n^T e_n` is below the tolerance `max(tol, (3 sin phi)^2, (3 sigma)^2)` (`sigma`
+/// the sensor's [`Measurement::sigma`]), not converged otherwise. A converged run is at the
+/// goal when its pose is within [`SimOptions::goal_tolerance`] of it or, with noisy
+/// measurements and three legs, when the goal is the real assembly mode of the hidden robot
+/// nearest to it (noise alone can leave the pose centimetres from the goal).
+fn end_verdict(
+    robot: &Robot,
+    legs: &LegSet,
+    last: &Sample,
+    goal: &Pose,
+    options: &SimOptions,
+    sigma: f64,
+) -> Verdict {
     let tol = options
         .convergence_tolerance
-        .max((3.0 * options.noise.sin()).powi(2));
+        .max((3.0 * options.noise.sin()).powi(2))
+        .max((3.0 * sigma).powi(2));
     let worst = legs
         .indices()
         .iter()
         .map(|&n| last.leg_errors[n])
         .fold(0.0, f64::max);
     let d = last.position_error + robot.scale() * last.orientation_error;
+    let noisy = options.noise > 0.0 || sigma > 0.0;
     if worst > tol {
         Verdict::NotConverged
-    } else if d <= options.goal_tolerance {
+    } else if d <= options.goal_tolerance
+        || (noisy && nearest_mode_is_goal(robot, legs, last, goal))
+    {
         Verdict::ConvergedToGoal
     } else {
         Verdict::ConvergedElsewhere
     }
+}
+
+/// Whether, for three observed legs, the real assembly mode of the hidden robot (at the goal's
+/// directions) nearest to the final pose is the goal itself.
+fn nearest_mode_is_goal(robot: &Robot, legs: &LegSet, last: &Sample, goal: &Pose) -> bool {
+    let Some(triple) = legs.as_triple() else {
+        return false;
+    };
+    let Ok(fk) = crate::hidden::solve_at_pose(robot, triple, goal) else {
+        return false;
+    };
+    fk.nearest_to(&last.pose)
+        .and_then(|(i, _)| fk.solutions[i].pose)
+        .is_some_and(|p| p.distance_to(goal) + robot.scale() * p.angle_to(goal) < 1e-6)
 }
