@@ -66,7 +66,6 @@
 //! assert!(d < 1e-9);
 //! ```
 
-
 pub mod batch;
 pub mod certified;
 pub mod compare;

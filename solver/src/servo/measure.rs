@@ -23,9 +23,10 @@ use crate::error::Result;
 #[cfg(doc)]
 use crate::error::SolverError;
 use crate::kinematics::LegState;
+use crate::legs::LEG_COUNT;
 use crate::pose::Pose;
 use crate::robot::Robot;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
@@ -35,6 +36,14 @@ pub trait Measurement {
     /// observed directions (0-based indices `observed`) are the measured ones. An error stops
     /// the simulation with a divergence verdict naming it.
     fn measure(&mut self, pose: &Pose, state: &LegState, observed: &[usize]) -> Result<LegState>;
+
+    /// The covariances (base frame, 3x3, rank 2) of the directions of the last
+    /// [`Measurement::measure`], per leg, for the weighted controller
+    /// ([`super::Controller::control_weighted`]); `None` (the default): the sensor has no
+    /// anisotropic noise model and the controller stays unweighted.
+    fn covariances(&self) -> Option<&[Option<Matrix3<f64>>; LEG_COUNT]> {
+        None
+    }
 
     /// The largest angular standard deviation (rad) of one measured direction of the
     /// `observed` legs at the true leg `state`: at `t_end` a run counts as converged when every
@@ -112,6 +121,8 @@ pub struct CameraNoise<'a> {
     noise: EdgeNoise,
     mode: NoiseMode,
     rng: ChaCha8Rng,
+    /// The covariances of the last measured directions, when asked for.
+    covariances: Option<[Option<Matrix3<f64>>; LEG_COUNT]>,
 }
 
 impl<'a> CameraNoise<'a> {
@@ -124,6 +135,17 @@ impl<'a> CameraNoise<'a> {
             noise,
             mode: NoiseMode::EdgePoints,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            covariances: None,
+        }
+    }
+
+    /// The same, also giving the covariance of every measured direction (at the sample's
+    /// scene, [`crate::camera::Scene::stats`]) to the weighted controller
+    /// ([`Measurement::covariances`]).
+    pub fn with_covariances(self) -> Self {
+        Self {
+            covariances: Some([None; LEG_COUNT]),
+            ..self
         }
     }
 
@@ -140,8 +162,15 @@ impl Measurement for CameraNoise<'_> {
         for &n in observed {
             measured.directions[n] =
                 scene.measure_direction(n, &self.noise, self.mode, &mut self.rng)?;
+            if let Some(c) = &mut self.covariances {
+                c[n] = scene.stats(n, &self.noise).covariance;
+            }
         }
         Ok(measured)
+    }
+
+    fn covariances(&self) -> Option<&[Option<Matrix3<f64>>; LEG_COUNT]> {
+        self.covariances.as_ref()
     }
 
     /// The largest principal standard deviation (in depth) of the observed legs' rebuilt
