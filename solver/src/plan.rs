@@ -49,12 +49,12 @@ pub use document::{PlanDocument, SegmentDocument};
 pub use observability::{AllLegs, CameraView, Observability};
 
 use crate::error::{Result, SolverError};
-use crate::legs::{LEG_COUNT, LegSet, LegTriple};
+use crate::legs::{LEG_COUNT, LegSet};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use rayon::prelude::*;
-use safety::{BranchCheck, SampleMargin};
+use safety::{BranchCheck, Candidates, SampleMargin};
 
 /// Settings of the planner.
 #[derive(Debug, Clone, PartialEq)]
@@ -234,49 +234,52 @@ pub fn plan_with(
     options: &PlanOptions,
     observer: &dyn Observability,
 ) -> Result<Plan> {
+    plan_pruned(robot, trajectory, options, observer, true)
+}
+
+/// [`plan_with`]; with `prune`, margins only where the continuation verifies the set and
+/// accuracies only where a fewest-switch schedule uses it (module docs), else everywhere
+/// (the same plan, the tests' reference).
+fn plan_pruned(
+    robot: &Robot,
+    trajectory: &Trajectory,
+    options: &PlanOptions,
+    observer: &dyn Observability,
+    prune: bool,
+) -> Result<Plan> {
     options.validate()?;
+    let rho = crate::accuracy::cone_radius(options.phi)?;
     let n = options.samples;
     let s_at = |i: usize| i as f64 / n as f64;
     let poses: Vec<Pose> = (0..=n).map(|i| trajectory.pose_at(s_at(i))).collect();
-    let mut sets = Vec::new();
-    for &k in &options.sizes {
-        sets.extend(LegSet::all_of_size(k)?);
-    }
-    sets.dedup();
-    let triples: Vec<LegTriple> = LegSet::all_of_size(3)?
-        .iter()
-        .filter_map(LegSet::as_triple)
-        .collect();
-    let subsets: Vec<Vec<usize>> = sets
-        .iter()
-        .map(|set| {
-            (0..triples.len())
-                .filter(|&t| triples[t].0.iter().all(|i| set.indices().contains(i)))
-                .collect()
-        })
-        .collect();
-    let margins = safety::margins(robot, &poses, &sets, &triples, &subsets, options, observer)?;
-    let checks: Vec<BranchCheck> = triples
+    let c = Candidates::new(&options.sizes)?;
+    // 1. The continuations: where each set's actual branch is verified clear.
+    let checks: Vec<BranchCheck> = c
+        .triples
         .par_iter()
         .map(|&t| safety::check_branch(robot, trajectory, t))
         .collect();
-    let usable: Vec<Vec<bool>> = (0..sets.len())
-        .map(|j| {
+    let clear: Vec<Vec<bool>> = c
+        .subsets
+        .iter()
+        .map(|sub| {
             (0..n)
-                .map(|i| {
-                    let m = &margins[j];
-                    m[i].safe(options)
-                        && m[i + 1].safe(options)
-                        && subsets[j]
-                            .iter()
-                            .any(|&t| checks[t].clear(s_at(i), s_at(i + 1)))
-                })
+                .map(|i| sub.iter().any(|&t| checks[t].clear(s_at(i), s_at(i + 1))))
                 .collect()
         })
         .collect();
-    let error: Vec<Vec<f64>> = margins
-        .iter()
-        .map(|m| m.iter().map(|x| x.max_position_error).collect())
+    // 2. The margins, at the ends of the intervals where the set is verified clear.
+    let near = |rows: &[Vec<bool>], j: usize, i: usize| {
+        !prune || rows[j][i.min(n - 1)] || (i > 0 && rows[j][i - 1])
+    };
+    let mut margins = safety::margins(robot, &poses, &c, observer, &|j, i| near(&clear, j, i));
+    let usable: Vec<Vec<bool>> = (0..c.sets.len())
+        .map(|j| {
+            let m = &margins[j];
+            (0..n)
+                .map(|i| clear[j][i] && m[i].safe(options) && m[i + 1].safe(options))
+                .collect()
+        })
         .collect();
     let mut plan = Plan {
         trajectory: trajectory.clone(),
@@ -287,32 +290,35 @@ pub fn plan_with(
         switches: 0,
         samples: Vec::new(),
     };
-    match schedule::schedule(&usable, &error) {
+    // 3. The fewest switches; the accuracy only where a schedule with that few uses the set.
+    let used = match schedule::fewest_switches(&usable) {
+        Ok((_, used)) => used,
         Err(i) => {
-            let candidates = Candidates {
-                sets: &sets,
-                margins: &margins,
-                subsets: &subsets,
-                checks: &checks,
-            };
+            // The margins of every set at the interval's two samples, for the reason.
+            let both = [poses[i], poses[i + 1]];
+            let at = safety::margins(robot, &both, &c, observer, &|_, _| true);
             plan.reason = Some(no_plan_reason(
-                trajectory,
-                &candidates,
-                options,
-                observer,
-                i,
+                trajectory, &c, &at, &checks, options, observer, i,
             ));
+            return Ok(plan);
         }
-        Ok(mut assignment) => {
-            let bound = schedule::worst_error(&assignment, &error);
-            let margin: Vec<Vec<f64>> = margins
-                .iter()
-                .map(|m| m.iter().map(|x| x.margin(options)).collect())
-                .collect();
-            schedule::centre_switches(&mut assignment, &usable, &error, &margin, bound);
-            fill_plan(&mut plan, &assignment, &sets, &margins);
-        }
-    }
+    };
+    let wanted = |j, i| near(&used, j, i);
+    safety::fill_errors(&mut margins, robot, &poses, &c, options, rho, &wanted);
+    let error: Vec<Vec<f64>> = margins
+        .iter()
+        .map(|m| m.iter().map(|x| x.max_position_error).collect())
+        .collect();
+    // 4. The best schedule among those, its switches moved to the largest margins.
+    let mut assignment = schedule::schedule(&usable, &error)
+        .expect("fewest_switches found a usable set on every interval");
+    let bound = schedule::worst_error(&assignment, &error);
+    let margin: Vec<Vec<f64>> = margins
+        .iter()
+        .map(|m| m.iter().map(|x| x.margin(options)).collect())
+        .collect();
+    schedule::centre_switches(&mut assignment, &usable, &error, &margin, bound);
+    fill_plan(&mut plan, &assignment, &c.sets, &margins);
     Ok(plan)
 }
 
@@ -368,18 +374,14 @@ fn fill_plan(
     }
 }
 
-/// Every candidate set with its margins at the samples and the continuations of the triples.
-struct Candidates<'a> {
-    sets: &'a [LegSet],
-    margins: &'a [Vec<SampleMargin>],
-    subsets: &'a [Vec<usize>],
-    checks: &'a [BranchCheck],
-}
-
 /// Where no plan exists and why the closest set fails there.
+///
+/// `at` holds the margins of every set at samples `i` and `i + 1` (`at[set][0 or 1]`).
 fn no_plan_reason(
     trajectory: &Trajectory,
     c: &Candidates,
+    at: &[Vec<SampleMargin>],
+    checks: &[BranchCheck],
     options: &PlanOptions,
     observer: &dyn Observability,
     i: usize,
@@ -409,7 +411,7 @@ fn no_plan_reason(
     // Per set: its failure on the interval and a margin to rank how close it came.
     let mut closest: Option<(f64, String)> = None;
     for (j, set) in c.sets.iter().enumerate() {
-        let (m0, m1) = (&c.margins[j][i], &c.margins[j][i + 1]);
+        let (m0, m1) = (&at[j][0], &at[j][1]);
         let (why, margin) = if !m0.safe(options) {
             (at_sample(set, m0, i), m0.margin(options))
         } else if !m1.safe(options) {
@@ -417,13 +419,13 @@ fn no_plan_reason(
         } else {
             let meeting = c.subsets[j]
                 .iter()
-                .flat_map(|&k| c.checks[k].meetings.iter().copied())
+                .flat_map(|&k| checks[k].meetings.iter().copied())
                 .find(|&s| s > a && s <= b);
             let why = match meeting {
                 Some(s) => format!("its actual branch meets another at s = {s:.4}"),
                 None => c.subsets[j]
                     .iter()
-                    .find_map(|&k| c.checks[k].note.clone())
+                    .find_map(|&k| checks[k].note.clone())
                     .unwrap_or_else(|| "not verified by continuation".into()),
             };
             (why, 1.0)

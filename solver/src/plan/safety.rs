@@ -1,7 +1,7 @@
 //! Safety of every candidate leg set at the samples of a trajectory, and between them.
 
 use super::{Observability, PlanOptions};
-use crate::accuracy::{cone_radius, error_blocks, max_norm_over_discs};
+use crate::accuracy::{error_blocks, max_norm_over_discs};
 use crate::error::Result;
 use crate::hidden;
 use crate::kinematics::inverse;
@@ -27,11 +27,14 @@ pub(crate) struct SampleMargin {
     pub(crate) observable: bool,
     /// The actual pose is a real solution of the set's hidden robot.
     pub(crate) holds_actual: bool,
+    /// The sample was evaluated for this set (an unevaluated one is never safe).
+    pub(crate) evaluated: bool,
 }
 
 impl SampleMargin {
     pub(crate) fn safe(&self, o: &PlanOptions) -> bool {
-        self.observable
+        self.evaluated
+            && self.observable
             && self.holds_actual
             && self.singularity_distance >= o.min_singularity
             && self.separation >= o.min_separation
@@ -157,84 +160,151 @@ fn triple_sample(robot: &Robot, legs: LegTriple, pose: &Pose) -> Result<(bool, f
     Ok((d <= POSE_MATCH_TOLERANCE, separation))
 }
 
-/// Singularity distance and maximal position error of a set at a pose; the error (the costly
-/// part) only when the distance reaches `min_singularity` (infinite otherwise: not used).
-fn set_accuracy(
-    robot: &Robot,
-    legs: &LegSet,
-    pose: &Pose,
-    rho: f64,
-    min_singularity: f64,
-) -> (f64, f64) {
-    match error_blocks(robot, legs, pose) {
-        Ok(Some(b)) if b.singularity_distance >= min_singularity => {
-            let e = max_norm_over_discs(&b.position[..b.k])
-                .map(|m| rho * m.value)
-                .unwrap_or(f64::INFINITY);
-            (b.singularity_distance, e)
+/// The candidate leg sets of a plan and the triples they contain.
+#[derive(Debug, Clone)]
+pub(crate) struct Candidates {
+    /// Every set of the requested sizes.
+    pub(crate) sets: Vec<LegSet>,
+    /// The 20 triples.
+    pub(crate) triples: Vec<LegTriple>,
+    /// `subsets[j]`: the triples (indices into `triples`) contained in set `j`.
+    pub(crate) subsets: Vec<Vec<usize>>,
+}
+
+impl Candidates {
+    /// The sets of the given sizes (3 to 6).
+    pub(crate) fn new(sizes: &[usize]) -> Result<Self> {
+        let mut sizes = sizes.to_vec();
+        sizes.sort_unstable();
+        sizes.dedup();
+        let mut sets = Vec::new();
+        for &k in &sizes {
+            sets.extend(LegSet::all_of_size(k)?);
         }
-        Ok(Some(b)) => (b.singularity_distance, f64::INFINITY),
-        _ => (0.0, f64::INFINITY),
+        let triples: Vec<LegTriple> = LegSet::all_of_size(3)?
+            .iter()
+            .filter_map(LegSet::as_triple)
+            .collect();
+        let subsets = sets
+            .iter()
+            .map(|set| {
+                (0..triples.len())
+                    .filter(|&t| triples[t].0.iter().all(|i| set.indices().contains(i)))
+                    .collect()
+            })
+            .collect();
+        Ok(Self {
+            sets,
+            triples,
+            subsets,
+        })
     }
 }
 
-/// The margins of every set at every sample (`[set][sample]`), computed in parallel over the
-/// samples. `triples[t]` lists the triple index of each of the 20 triples; `subsets[j]` the
-/// triples (indices into `triples`) contained in set `j`.
+/// Fills in the maximal position error (eq. 15, discs of radius `rho`) of set `j` at sample
+/// `i` for every `(j, i)` with `wanted(j, i)` where the set is safe, in parallel over the
+/// sets; the others keep an infinite error.
+pub(crate) fn fill_errors(
+    at: &mut [Vec<SampleMargin>],
+    robot: &Robot,
+    poses: &[Pose],
+    c: &Candidates,
+    options: &PlanOptions,
+    rho: f64,
+    wanted: &(dyn Fn(usize, usize) -> bool + Sync),
+) {
+    at.par_iter_mut().enumerate().for_each(|(j, row)| {
+        for (i, m) in row.iter_mut().enumerate() {
+            if wanted(j, i) && m.safe(options) {
+                m.max_position_error = match error_blocks(robot, &c.sets[j], &poses[i]) {
+                    Ok(Some(b)) => max_norm_over_discs(&b.position[..b.k])
+                        .map(|x| rho * x.value)
+                        .unwrap_or(f64::INFINITY),
+                    _ => f64::INFINITY,
+                };
+            }
+        }
+    });
+}
+
+/// The margins of the sets at the samples (`[set][sample]`), computed in parallel over the
+/// samples, for the `(set, sample)` pairs with `need(set, sample)` (the others are left
+/// unevaluated: never safe). Every margin except the accuracy ([`fill_errors`]).
 pub(crate) fn margins(
     robot: &Robot,
     poses: &[Pose],
-    sets: &[LegSet],
-    triples: &[LegTriple],
-    subsets: &[Vec<usize>],
-    options: &PlanOptions,
+    c: &Candidates,
     observer: &dyn Observability,
-) -> Result<Vec<Vec<SampleMargin>>> {
-    let rho = cone_radius(options.phi)?;
+    need: &(dyn Fn(usize, usize) -> bool + Sync),
+) -> Vec<Vec<SampleMargin>> {
     let per_sample: Vec<Vec<SampleMargin>> = poses
         .par_iter()
-        .map(|pose| {
-            let valid = inverse(robot, pose).is_ok();
-            let seen = observer.mask(pose);
-            let tri: Vec<(bool, f64)> = triples
-                .iter()
-                .map(|&t| {
-                    if valid {
-                        triple_sample(robot, t, pose).unwrap_or((false, 0.0))
-                    } else {
-                        (false, 0.0)
-                    }
-                })
-                .collect();
-            sets.iter()
-                .zip(subsets)
-                .map(|(set, sub)| {
-                    let observable = set.indices().iter().all(|&n| seen[n]);
-                    let holds_actual = valid && sub.iter().all(|&k| tri[k].0);
-                    let separation = sub.iter().map(|&k| tri[k].1).fold(0.0, f64::max);
-                    let usable = valid && observable && holds_actual;
-                    let (singularity_distance, max_position_error) =
-                        if usable && separation >= options.min_separation {
-                            set_accuracy(robot, set, pose, rho, options.min_singularity)
-                        } else if usable {
-                            let d = crate::singularity::singularity_distance(robot, set, pose);
-                            (d.unwrap_or(0.0), f64::INFINITY)
-                        } else {
-                            (0.0, f64::INFINITY)
-                        };
-                    SampleMargin {
-                        singularity_distance,
-                        separation,
-                        max_position_error,
-                        observable,
-                        holds_actual,
-                    }
-                })
-                .collect()
-        })
+        .enumerate()
+        .map(|(i, pose)| sample_margins(robot, pose, i, c, observer, need))
         .collect();
     // Transpose to [set][sample].
-    Ok((0..sets.len())
+    (0..c.sets.len())
         .map(|j| per_sample.iter().map(|row| row[j]).collect())
-        .collect())
+        .collect()
+}
+
+/// The margins of the needed sets at sample `i` (pose `pose`): one hidden FK solve per
+/// triple of a needed set, then per needed set the observability, the solution test, the
+/// separation and the singularity distance.
+fn sample_margins(
+    robot: &Robot,
+    pose: &Pose,
+    i: usize,
+    c: &Candidates,
+    observer: &dyn Observability,
+    need: &(dyn Fn(usize, usize) -> bool + Sync),
+) -> Vec<SampleMargin> {
+    let unevaluated = SampleMargin {
+        singularity_distance: 0.0,
+        separation: 0.0,
+        max_position_error: f64::INFINITY,
+        observable: false,
+        holds_actual: false,
+        evaluated: false,
+    };
+    let needed: Vec<bool> = (0..c.sets.len()).map(|j| need(j, i)).collect();
+    if !needed.contains(&true) {
+        return vec![unevaluated; c.sets.len()];
+    }
+    let valid = inverse(robot, pose).is_ok();
+    let seen = observer.mask(pose);
+    let mut tri: Vec<Option<(bool, f64)>> = vec![None; c.triples.len()];
+    for (j, sub) in c.subsets.iter().enumerate() {
+        for &t in sub.iter().filter(|_| needed[j] && valid) {
+            if tri[t].is_none() {
+                tri[t] = Some(triple_sample(robot, c.triples[t], pose).unwrap_or((false, 0.0)));
+            }
+        }
+    }
+    let tri = |t: usize| tri[t].unwrap_or((false, 0.0));
+    c.sets
+        .iter()
+        .zip(&c.subsets)
+        .zip(&needed)
+        .map(|((set, sub), &needed)| {
+            if !needed {
+                return unevaluated;
+            }
+            let observable = set.indices().iter().all(|&n| seen[n]);
+            let holds_actual = valid && sub.iter().all(|&k| tri(k).0);
+            let singularity_distance = if valid && observable && holds_actual {
+                crate::singularity::singularity_distance(robot, set, pose).unwrap_or(0.0)
+            } else {
+                0.0
+            };
+            SampleMargin {
+                observable,
+                holds_actual,
+                separation: sub.iter().map(|&k| tri(k).1).fold(0.0, f64::max),
+                singularity_distance,
+                evaluated: true,
+                ..unevaluated
+            }
+        })
+        .collect()
 }

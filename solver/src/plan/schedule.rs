@@ -23,6 +23,48 @@ impl Cost {
     }
 }
 
+/// The fewest switches of any schedule and, per set and interval, whether the set is used
+/// there by some schedule with that few switches (`[set][interval]`); or the first interval
+/// no set can use.
+///
+/// With `f[i][j]` the fewest switches of a schedule of intervals `0..=i` that uses `j` on `i`,
+/// and `g[i][j]` the same for intervals `i..`, both by the recurrence
+/// `f[i][j] = min(f[i-1][j], min_k f[i-1][k] + 1)` on usable `(i, j)`, the pair is used by a
+/// schedule of `S = min_j f[last][j]` switches exactly when `f[i][j] + g[i][j] = S`.
+pub(crate) fn fewest_switches(usable: &[Vec<bool>]) -> Result<(usize, Vec<Vec<bool>>), usize> {
+    let n_sets = usable.len();
+    let n = usable.first().map_or(0, |u| u.len());
+    let sweep = |order: &mut dyn Iterator<Item = usize>| -> Result<Vec<Vec<usize>>, usize> {
+        let mut out = vec![vec![usize::MAX; n_sets]; n];
+        let mut prev: Option<usize> = None;
+        for i in order {
+            let best_prev = prev.map(|p| out[p].iter().copied().min().unwrap_or(usize::MAX));
+            for j in (0..n_sets).filter(|&j| usable[j][i]) {
+                out[i][j] = match (prev, best_prev) {
+                    (Some(p), Some(b)) => out[p][j].min(b.saturating_add(1)),
+                    _ => 0,
+                };
+            }
+            if out[i].iter().all(|&c| c == usize::MAX) {
+                return Err(i);
+            }
+            prev = Some(i);
+        }
+        Ok(out)
+    };
+    let f = sweep(&mut (0..n))?;
+    let g = sweep(&mut (0..n).rev()).expect("every interval has a usable set");
+    let fewest = f.last().and_then(|r| r.iter().copied().min()).unwrap_or(0);
+    let used = (0..n_sets)
+        .map(|j| {
+            (0..n)
+                .map(|i| usable[j][i] && f[i][j].saturating_add(g[i][j]) == fewest)
+                .collect()
+        })
+        .collect();
+    Ok((fewest, used))
+}
+
 /// The optimal assignment of a set to every interval, or the first interval no set can use.
 pub(crate) fn schedule(usable: &[Vec<bool>], error: &[Vec<f64>]) -> Result<Vec<usize>, usize> {
     let n_sets = usable.len();
@@ -187,6 +229,35 @@ mod tests {
         // A gap no set covers: the first uncovered interval.
         let gap = vec![vec![true, false, true], vec![true, false, false]];
         assert_eq!(schedule(&gap, &[vec![1.0; 4], vec![1.0; 4]]), Err(1));
+    }
+
+    #[test]
+    fn the_sets_of_the_fewest_switch_schedules() {
+        // Set 0 on intervals 0..3, set 1 on 2..6, set 2 on 0..2 only: one switch, from 0 or
+        // 2 to 1; set 2 cannot be used after interval 1, set 0 not after 3.
+        let usable = vec![
+            vec![true, true, true, true, false, false],
+            vec![false, false, true, true, true, true],
+            vec![true, true, false, false, false, false],
+        ];
+        let (fewest, used) = fewest_switches(&usable).unwrap();
+        assert_eq!(fewest, 1);
+        assert_eq!(used[0], [true, true, true, true, false, false]);
+        assert_eq!(used[1], [false, false, true, true, true, true]);
+        // Set 2 then 1 needs a switch at sample 2 from 2 to 1: fine (one switch).
+        assert_eq!(used[2], [true, true, false, false, false, false]);
+        // A set usable on one interval in the middle only needs two switches: not used.
+        let mut more = usable.clone();
+        more.push(vec![false, false, false, true, false, false]);
+        let (fewest, used) = fewest_switches(&more).unwrap();
+        assert_eq!(fewest, 1);
+        assert_eq!(used[3], [false; 6]);
+        // Every set everywhere: no switch, every pair used.
+        let (fewest, used) = fewest_switches(&[vec![true; 3], vec![true; 3]]).unwrap();
+        assert_eq!((fewest, used), (0, vec![vec![true; 3]; 2]));
+        // A gap: the first interval without a set.
+        let gap = vec![vec![true, false, true], vec![true, false, false]];
+        assert_eq!(fewest_switches(&gap), Err(1));
     }
 
     #[test]

@@ -258,42 +258,43 @@ fn the_document_round_trips_and_malformed_ones_are_refused() {
 }
 
 #[test]
-#[ignore]
-fn timing_parts() {
+fn pruning_changes_nothing() {
+    // The plan with margins only where verified and accuracies only where a fewest-switch
+    // schedule may use the set is the plan with everything evaluated, on random motions with
+    // and without a plan, sizes 3 and 3 to 6, and through a camera that hides legs.
     let robot = Robot::deltalab();
-    let tr = motion_1(&robot);
-    let o = PlanOptions::default();
-    let t0 = std::time::Instant::now();
-    for _ in 0..5 {
-        plan(&robot, &tr, &o).unwrap();
-    }
-    eprintln!("plan {:?}", t0.elapsed() / 5);
-    let triples: Vec<LegTriple> = LegSet::all_of_size(3)
-        .unwrap()
-        .iter()
-        .filter_map(LegSet::as_triple)
-        .collect();
-    let t0 = std::time::Instant::now();
-    for &t in &triples {
-        safety::check_branch(&robot, &tr, t);
-    }
-    eprintln!("20 continuations {:?}", t0.elapsed());
-    let poses: Vec<Pose> = (0..=200).map(|i| tr.pose_at(i as f64 / 200.0)).collect();
-    let t0 = std::time::Instant::now();
-    for p in &poses {
-        for &t in &triples {
-            let _ = crate::hidden::solve_at_pose(&robot, t, p);
+    let mut g = Lcg(5);
+    let camera = camera_at([-0.9, -0.6, 0.15]);
+    let view = CameraView {
+        robot: &robot,
+        camera: &camera,
+    };
+    let mut kinds = [0usize; 2];
+    for case in 0..8 {
+        let tr = if case == 0 {
+            motion_1(&robot)
+        } else {
+            Trajectory::new(&robot, &g.pose(), &[], &g.pose(), 2.0).unwrap()
+        };
+        let o = PlanOptions {
+            samples: 60,
+            sizes: if case % 2 == 0 {
+                vec![3]
+            } else {
+                vec![3, 4, 5, 6]
+            },
+            min_singularity: if case % 3 == 2 { 0.05 } else { 0.01 },
+            ..Default::default()
+        };
+        let observers: [&dyn Observability; 2] = [&AllLegs, &view];
+        for ob in observers {
+            let fast = plan_pruned(&robot, &tr, &o, ob, true).unwrap();
+            let full = plan_pruned(&robot, &tr, &o, ob, false).unwrap();
+            assert_eq!(fast, full, "case {case}");
+            kinds[usize::from(fast.feasible)] += 1;
         }
     }
-    eprintln!("4020 solves {:?}", t0.elapsed());
-    let sets = LegSet::all_of_size(3).unwrap();
-    let t0 = std::time::Instant::now();
-    for p in &poses {
-        for s in &sets {
-            let _ = crate::accuracy::accuracy(&robot, s, p, o.phi);
-        }
-    }
-    eprintln!("4020 accuracies {:?}", t0.elapsed());
+    assert!(kinds[0] > 0 && kinds[1] > 0, "{kinds:?}");
 }
 
 /// A camera looking at DeltaLab from `eye` (1280 x 1024 px, f = 1000 px, legs of 15 mm).
