@@ -5,10 +5,11 @@ use crate::error::{OrValueError, value_error};
 use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
+use legsight_solver::camera::accuracy::{CameraAccuracy, camera_accuracy};
 use legsight_solver::map::{LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
 use legsight_solver::{accuracy as acc, singularity};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 
 /// Largest map (points in all), as on the command line.
 const MAX_POINTS: usize = 10_000_000;
@@ -16,36 +17,62 @@ const MAX_POINTS: usize = 10_000_000;
 /// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
 ///
 /// The document of ``legsight accuracy --json``: each observed direction lies within a cone
-/// of half angle ``phi_deg`` (degrees) about its true value.
+/// of half angle ``phi_deg`` (degrees) about its true value, or with ``camera`` within the
+/// k-sigma ellipse of its direction covariance through the camera (docs/camera.md).
+///
+/// Parameters
+/// ----------
+/// legs : 3 to 6 observed legs. pose : the pose.
+/// phi_deg : observation cone half angle (degrees), without ``camera``.
+/// robot : ``"deltalab"``, a robot file path or a dict of its keys.
+/// camera : ``"deltalab"``, a camera file path or a dict of its keys.
+/// sigma_px : edge noise (px, default 0.1), points : edge points per limb (default 50),
+///     k_sigma : ``k`` of the k-sigma ellipses (default 3); with ``camera`` only.
 ///
 /// Returns
 /// -------
 /// dict with keys ``max_position_error_m``, ``max_orientation_error_rad`` (the true maxima,
 /// first order), ``bound_position_m``, ``bound_orientation_rad`` (guaranteed bounds),
 /// ``singularity_distance``, ``singular``, ``near_singular``, ``min_leg_length_m``,
-/// ``legs``, ``phi_deg``. Errors are None at a Type 2 singularity (unbounded).
+/// ``legs``, ``phi_deg`` (None with ``camera``). Errors are None at a Type 2 singularity
+/// (unbounded). With ``camera`` also ``position_std_m``, ``orientation_std_rad`` (1-sigma
+/// spreads of the controller), ``weighted_position_std_m``,
+/// ``weighted_orientation_std_rad`` (of the weighted controller, 4 to 6 legs, else None),
+/// ``observable``, ``kappa_max``, ``camera_legs`` (dicts ``leg``, ``observable``, ``kappa``,
+/// ``sigma_in_image_rad``, ``sigma_depth_rad``), ``k_sigma``, ``sigma_px``, ``points``.
 ///
 /// Raises
 /// ------
-/// ValueError : a bad leg set, pose, robot or ``phi_deg``.
+/// ValueError : a bad leg set, pose, robot, ``phi_deg``, camera or camera setting.
 #[pyfunction]
-#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None), text_signature = "(legs, pose, phi_deg=0.01, robot='deltalab')")]
+#[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None, camera=None, sigma_px=None, points=None, k_sigma=None), text_signature = "(legs, pose, phi_deg=0.01, robot='deltalab', camera=None, sigma_px=None, points=None, k_sigma=None)")]
+#[allow(clippy::too_many_arguments)]
 pub fn accuracy<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
     pose: &Bound<'py, PyAny>,
     phi_deg: f64,
     robot: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
+    k_sigma: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot_given = robot;
     let robot = inputs::robot(robot)?;
     let legs = inputs::legs(legs)?;
     let pose = inputs::pose(pose, None)?;
     let phi = inputs::phi(phi_deg)?;
-    let (a, sing) = py
-        .detach(|| {
-            let a = acc::accuracy(&robot, &legs, &pose, phi)?;
-            let sing = singularity::analyse(&robot, &legs, &pose)?;
-            Ok::<_, legsight_solver::SolverError>((a, sing))
+    let sing = py
+        .detach(|| singularity::analyse(&robot, &legs, &pose))
+        .or_value_error()?;
+    let model = inputs::camera_model(robot_given, camera, sigma_px, points, k_sigma)?;
+    let (a, through) = py
+        .detach(|| match &model {
+            None => acc::accuracy(&robot, &legs, &pose, phi).map(|a| (a, None)),
+            Some((camera, m)) => {
+                camera_accuracy(&robot, camera, &legs, &pose, m).map(|c| (cone_shaped(&c), Some(c)))
+            }
         })
         .or_value_error()?;
     let d = dict(py);
@@ -61,8 +88,65 @@ pub fn accuracy<'py>(
     d.set_item("near_singular", a.near_singular)?;
     d.set_item("min_leg_length_m", json_f64(sing.min_leg_length))?;
     d.set_item("legs", legs.one_based())?;
-    d.set_item("phi_deg", json_f64(phi_deg))?;
+    match (&through, &model) {
+        (Some(c), Some((_, m))) => {
+            d.set_item("phi_deg", py.None())?;
+            camera_keys(py, &d, c, m.noise().points)?;
+        }
+        _ => d.set_item("phi_deg", json_f64(phi_deg))?,
+    }
     Ok(d)
+}
+
+/// The maxima and bounds of a camera accuracy in the cone's record (the keys both share).
+fn cone_shaped(c: &CameraAccuracy) -> acc::Accuracy {
+    let f = &c.figures;
+    acc::Accuracy {
+        phi: f64::NAN,
+        max_position_error: f.max_position_error,
+        max_orientation_error: f.max_orientation_error,
+        bound_position: f.bound_position,
+        bound_orientation: f.bound_orientation,
+        singularity_distance: c.singularity_distance,
+        singular: c.singular,
+        near_singular: c.near_singular,
+    }
+}
+
+/// The keys `accuracy --camera` adds.
+fn camera_keys(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    c: &CameraAccuracy,
+    points: usize,
+) -> PyResult<()> {
+    d.set_item("position_std_m", json_f64(c.figures.position_std))?;
+    d.set_item("orientation_std_rad", json_f64(c.figures.orientation_std))?;
+    d.set_item(
+        "weighted_position_std_m",
+        c.weighted.and_then(|w| json_f64(w.0)),
+    )?;
+    d.set_item(
+        "weighted_orientation_std_rad",
+        c.weighted.and_then(|w| json_f64(w.1)),
+    )?;
+    d.set_item("observable", c.observable)?;
+    d.set_item("kappa_max", json_f64(c.kappa_max))?;
+    let legs = PyList::empty(py);
+    for l in &c.legs {
+        let x = dict(py);
+        x.set_item("leg", l.leg + 1)?;
+        x.set_item("observable", l.observable)?;
+        x.set_item("kappa", json_f64(l.kappa))?;
+        x.set_item("sigma_in_image_rad", l.sigma_in_image)?;
+        x.set_item("sigma_depth_rad", l.sigma_depth)?;
+        legs.append(x)?;
+    }
+    d.set_item("camera_legs", legs)?;
+    d.set_item("k_sigma", c.k_sigma)?;
+    d.set_item("sigma_px", c.sigma_px)?;
+    d.set_item("points", points)?;
+    Ok(())
 }
 
 /// The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4).

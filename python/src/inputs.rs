@@ -6,7 +6,9 @@
 
 use crate::error::{OrValueError, type_error, value_error, with_context};
 use crate::pyjson;
+use legsight_solver::camera::accuracy::CameraErrorModel;
 use legsight_solver::camera::{Camera, EdgeNoise};
+use legsight_solver::gs::GsPlatform;
 use legsight_solver::map::GridAxis;
 use legsight_solver::track::PathKind;
 use legsight_solver::{LegSet, LegTriple, Pose, Robot, SolverError};
@@ -17,6 +19,11 @@ use pyo3::types::{PyDict, PyString};
 /// The text of `obj` when it is a `str`.
 pub fn text(obj: &Bound<'_, PyAny>) -> Option<String> {
     obj.cast::<PyString>().ok().map(|s| s.to_string())
+}
+
+/// `obj` unless it is absent or `None`.
+pub fn given<'a, 'py>(obj: Option<&'a Bound<'py, PyAny>>) -> Option<&'a Bound<'py, PyAny>> {
+    obj.filter(|o| !o.is_none())
 }
 
 /// Where a robot, camera or plan comes from: a file (`str` or `os.PathLike`) or a dict.
@@ -63,6 +70,16 @@ pub fn robot(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
     }
 }
 
+/// The Gough-Stewart platform of a robot argument (docs/gs.md): `"deltalab"`, a robot file path
+/// or a dict of its keys, read as `gsfk --robot` reads the file.
+pub fn gs_platform(obj: Option<&Bound<'_, PyAny>>) -> PyResult<GsPlatform> {
+    match source(obj, "robot")? {
+        None => Ok(GsPlatform::deltalab()),
+        Some(Source::Spec(spec)) => GsPlatform::from_spec(&spec).or_value_error(),
+        Some(Source::Json(json)) => GsPlatform::from_text(&json).or_value_error(),
+    }
+}
+
 /// The robot of `robot` and the camera of `camera` (docs/camera.md): `camera` is
 /// `"deltalab"` (the DeltaLab camera), a camera file path or a dict of a camera file's keys;
 /// without it, the camera table of the robot file (or the `camera` key of the robot dict),
@@ -105,6 +122,51 @@ pub fn robot_and_camera(
         },
     };
     Ok((robot, camera))
+}
+
+/// The camera error model of `accuracy`, `accuracy_map` and `select` (the k-sigma ellipses
+/// of the direction covariances, docs/camera.md): `None` without `camera`, where `sigma_px`,
+/// `points` and `k_sigma` are refused as the command line refuses them.
+pub fn camera_model(
+    robot: Option<&Bound<'_, PyAny>>,
+    camera: Option<&Bound<'_, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
+    k_sigma: Option<f64>,
+) -> PyResult<Option<(Camera, CameraErrorModel)>> {
+    use legsight_solver::camera::accuracy::DEFAULT_K_SIGMA;
+    use legsight_solver::camera::{DEFAULT_POINTS, DEFAULT_SIGMA_PX};
+    let Some(camera) = given(camera) else {
+        for (flag, is_given) in [
+            ("--sigma-px", sigma_px.is_some()),
+            ("--points", points.is_some()),
+            ("--k-sigma", k_sigma.is_some()),
+        ] {
+            if is_given {
+                return Err(value_error(format!(
+                    "{flag} needs --camera (deltalab or a camera file)"
+                )));
+            }
+        }
+        return Ok(None);
+    };
+    let (_, camera) = robot_and_camera(robot, Some(camera))?;
+    let points = match points {
+        None => DEFAULT_POINTS,
+        Some(p) if p >= 2 => usize::try_from(p).unwrap_or(usize::MAX),
+        Some(p) => {
+            return Err(value_error(format!("--points must be at least 2, got {p}")));
+        }
+    };
+    let noise = edge_noise(sigma_px.unwrap_or(DEFAULT_SIGMA_PX), points)?;
+    let k = k_sigma.unwrap_or(DEFAULT_K_SIGMA);
+    if !(k.is_finite() && k > 0.0) {
+        return Err(value_error(format!(
+            "--k-sigma must be finite and positive, got {k}"
+        )));
+    }
+    let model = CameraErrorModel::new(noise, k).or_value_error()?;
+    Ok(Some((camera, model)))
 }
 
 /// The edge-noise model of `sigma_px` (finite, non-negative) and `points` per limb.

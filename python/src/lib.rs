@@ -18,6 +18,7 @@ mod error;
 mod files;
 mod fk;
 mod geometry;
+mod gsfk;
 mod inputs;
 mod observe;
 mod out;
@@ -43,6 +44,7 @@ fn _legsight(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(select::select, m)?)?;
     m.add_function(wrap_pyfunction!(observe::observe, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(gsfk::gsfk, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::inverse, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::load_robot, m)?)?;
     Ok(())

@@ -82,13 +82,13 @@ pub fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = inputs::robot(robot)?;
     let motion = Motion {
-        legs: given(legs),
-        from: given(from_),
-        to: given(to),
+        legs: inputs::given(legs),
+        from: inputs::given(from_),
+        to: inputs::given(to),
         trajectory,
         duration,
-        via: given(via),
-        plan: given(plan),
+        via: inputs::given(via),
+        plan: inputs::given(plan),
     };
     let mode = motion.mode(&robot)?;
     let joint_map: JointMap = joint_map.parse().or_value_error()?;
@@ -128,11 +128,6 @@ pub fn simulate<'py>(
     let d = document(py, &sim, joint_map, is_plan)?;
     d.set_item("series", series(py, &sim)?)?;
     Ok(d)
-}
-
-/// `obj` unless it is absent or `None`.
-fn given<'a, 'py>(obj: Option<&'a Bound<'py, PyAny>>) -> Option<&'a Bound<'py, PyAny>> {
-    obj.filter(|o| !o.is_none())
 }
 
 /// The motion arguments of a `simulate` call, as given.
