@@ -103,6 +103,10 @@ def accuracy(
     pose: PoseLike,
     phi_deg: float = 0.01,
     robot: RobotLike = "deltalab",
+    camera: CameraLike = None,
+    sigma_px: Optional[float] = None,
+    points: Optional[int] = None,
+    k_sigma: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
 
@@ -275,6 +279,10 @@ def select(
     phi_deg: float = 0.01,
     simulate: bool = False,
     robot: RobotLike = "deltalab",
+    camera: CameraLike = None,
+    sigma_px: Optional[float] = None,
+    points: Optional[int] = None,
+    k_sigma: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Leg-set selection for a motion (the paper's Section IV.B).
 
@@ -387,6 +395,14 @@ def plan(
     ------
     ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg`` or robot.
     """
+
+def gsfk(
+    lengths: Optional[Union[str, Sequence[float], npt.ArrayLike]] = None,
+    pose: Optional[PoseLike] = None,
+    robot: RobotLike = "deltalab",
+    certify: bool = False,
+) -> Dict[str, Any]:
+    """DOC"""
 
 def inverse(
     pose: Union[PoseLike, npt.ArrayLike], robot: RobotLike = "deltalab"

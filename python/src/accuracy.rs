@@ -113,8 +113,8 @@ fn cone_shaped(c: &CameraAccuracy) -> acc::Accuracy {
     }
 }
 
-/// The keys `accuracy --camera` adds.
-fn camera_keys(
+/// The keys `accuracy --camera` adds (also those of each set of `select --camera`).
+pub fn camera_keys(
     py: Python<'_>,
     d: &Bound<'_, PyDict>,
     c: &CameraAccuracy,

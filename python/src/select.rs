@@ -3,7 +3,7 @@
 use crate::error::OrValueError;
 use crate::inputs;
 use crate::out::{arr1, dict, json_f64, pose7};
-use legsight_solver::select::{SelectOptions, SetReport, select as rank_sets};
+use legsight_solver::select::{CameraSelect, SelectOptions, SetReport, select_with_camera};
 use legsight_solver::servo::SimOptions;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -23,6 +23,10 @@ use pyo3::types::{PyDict, PyList};
 /// phi_deg : observation cone half angle (degrees) for the accuracy at the goal.
 /// simulate : confirm every set by a 10 s simulation at 1 kHz (leg range reported, not
 ///     stopping the run).
+/// robot : ``"deltalab"``, a robot file path or a dict of its keys.
+/// camera : rank by the accuracy at the goal through this camera (``"deltalab"``, a camera
+///     file path or a dict of its keys); a set whose leg the camera loses along the path is
+///     not feasible. sigma_px, points, k_sigma : its error model, as in ``accuracy``.
 ///
 /// Returns
 /// -------
@@ -30,14 +34,17 @@ use pyo3::types::{PyDict, PyList};
 /// (list of dicts: ``legs``, ``feasible``, ``reason``, ``goal_max_position_error_m``,
 /// ``goal_max_orientation_error_rad``, ``min_singularity_distance``,
 /// ``within_leg_range``, ``simulated`` (None unless ``simulate``), ``n_real_start``,
-/// ``n_real_goal``, ``start_branch_end_pose`` (7,) or None).
+/// ``n_real_goal``, ``start_branch_end_pose`` (7,) or None; with ``camera`` also the camera
+/// keys of ``accuracy`` at the goal and ``lost_leg``: dict ``leg``, ``s``, ``pose`` (7,) of
+/// the first place along the path where an observed leg is lost, or None).
 ///
 /// Raises
 /// ------
-/// ValueError : a bad pose, size, path, ``lam``, ``phi_deg`` or robot.
+/// ValueError : a bad pose, size, path, ``lam``, ``phi_deg``, robot, camera or camera
+///     setting.
 #[pyfunction]
 #[pyo3(signature = (from_, to, sizes=None, path="servo", lam=5.0, phi_deg=0.01, simulate=false,
-                    robot=None), text_signature = "(from_, to, sizes=3, path='servo', lam=5.0, phi_deg=0.01, simulate=False, robot='deltalab')")]
+                    robot=None, camera=None, sigma_px=None, points=None, k_sigma=None), text_signature = "(from_, to, sizes=3, path='servo', lam=5.0, phi_deg=0.01, simulate=False, robot='deltalab', camera=None, sigma_px=None, points=None, k_sigma=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn select<'py>(
     py: Python<'py>,
@@ -49,7 +56,12 @@ pub fn select<'py>(
     phi_deg: f64,
     simulate: bool,
     robot: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
+    k_sigma: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot_given = robot;
     let robot = inputs::robot(robot)?;
     let from = inputs::pose(from_, Some("--from"))?;
     let to = inputs::pose(to, Some("--to"))?;
@@ -66,12 +78,15 @@ pub fn select<'py>(
             ..SimOptions::default()
         }),
     };
+    let camera = inputs::camera_model(robot_given, camera, sigma_px, points, k_sigma)?
+        .map(|(camera, model)| CameraSelect { camera, model });
     let reports = py
-        .detach(|| rank_sets(&robot, &from, &to, &options))
+        .detach(|| select_with_camera(&robot, &from, &to, &options, camera.as_ref()))
         .or_value_error()?;
+    let points = camera.as_ref().map_or(0, |c| c.model.noise().points);
     let sets = PyList::empty(py);
     for r in &reports {
-        sets.append(set_document(py, r)?)?;
+        sets.append(set_document(py, r, points)?)?;
     }
     let d = dict(py);
     d.set_item("from", arr1(py, &pose7(&from)))?;
@@ -82,19 +97,23 @@ pub fn select<'py>(
 }
 
 /// One set of the `select --json` document.
-fn set_document<'py>(py: Python<'py>, r: &SetReport) -> PyResult<Bound<'py, PyDict>> {
+fn set_document<'py>(
+    py: Python<'py>,
+    r: &SetReport,
+    points: usize,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = dict(py);
     d.set_item("legs", r.legs.one_based())?;
     d.set_item("feasible", r.feasible)?;
     d.set_item("reason", r.reason.clone())?;
+    let errors = r.ranking_errors();
     d.set_item(
         "goal_max_position_error_m",
-        r.goal_accuracy.and_then(|a| json_f64(a.max_position_error)),
+        errors.and_then(|e| json_f64(e.0)),
     )?;
     d.set_item(
         "goal_max_orientation_error_rad",
-        r.goal_accuracy
-            .and_then(|a| json_f64(a.max_orientation_error)),
+        errors.and_then(|e| json_f64(e.1)),
     )?;
     d.set_item(
         "min_singularity_distance",
@@ -123,5 +142,21 @@ fn set_document<'py>(py: Python<'py>, r: &SetReport) -> PyResult<Bound<'py, PyDi
         "start_branch_end_pose",
         r.end_pose.as_ref().map(|p| arr1(py, &pose7(p))),
     )?;
+    if let Some(c) = &r.camera {
+        if let Some(goal) = &c.goal {
+            crate::accuracy::camera_keys(py, &d, goal, points)?;
+        }
+        let lost = match &c.lost {
+            Some(l) => {
+                let x = dict(py);
+                x.set_item("leg", l.leg + 1)?;
+                x.set_item("s", l.s)?;
+                x.set_item("pose", arr1(py, &pose7(&l.pose)))?;
+                Some(x)
+            }
+            None => None,
+        };
+        d.set_item("lost_leg", lost)?;
+    }
     Ok(d)
 }

@@ -14,7 +14,7 @@ from legsight import _legsight
 STUB = pathlib.Path(legsight.__file__).with_name("_legsight.pyi")
 FUNCTIONS = [
     "fk", "fk_batch", "accuracy", "accuracy_map", "track", "simulate", "select", "observe",
-    "plan", "inverse", "load_robot",
+    "plan", "gsfk", "inverse", "load_robot",
 ]
 
 
