@@ -111,18 +111,33 @@ def accuracy(
     """Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
 
     The document of ``legsight accuracy --json``: each observed direction lies within a cone
-    of half angle ``phi_deg`` (degrees) about its true value.
+    of half angle ``phi_deg`` (degrees) about its true value, or with ``camera`` within the
+    k-sigma ellipse of its direction covariance through the camera (docs/camera.md).
+
+    Parameters
+    ----------
+    legs : 3 to 6 observed legs. pose : the pose.
+    phi_deg : observation cone half angle (degrees), without ``camera``.
+    robot : ``"deltalab"``, a robot file path or a dict of its keys.
+    camera : ``"deltalab"``, a camera file path or a dict of its keys.
+    sigma_px : edge noise (px, default 0.1), points : edge points per limb (default 50),
+        k_sigma : ``k`` of the k-sigma ellipses (default 3); with ``camera`` only.
 
     Returns
     -------
     dict with keys ``max_position_error_m``, ``max_orientation_error_rad`` (the true maxima,
     first order), ``bound_position_m``, ``bound_orientation_rad`` (guaranteed bounds),
     ``singularity_distance``, ``singular``, ``near_singular``, ``min_leg_length_m``,
-    ``legs``, ``phi_deg``. Errors are None at a Type 2 singularity (unbounded).
+    ``legs``, ``phi_deg`` (None with ``camera``). Errors are None at a Type 2 singularity
+    (unbounded). With ``camera`` also ``position_std_m``, ``orientation_std_rad`` (1-sigma
+    spreads of the controller), ``weighted_position_std_m``,
+    ``weighted_orientation_std_rad`` (of the weighted controller, 4 to 6 legs, else None),
+    ``observable``, ``kappa_max``, ``camera_legs`` (dicts ``leg``, ``observable``, ``kappa``,
+    ``sigma_in_image_rad``, ``sigma_depth_rad``), ``k_sigma``, ``sigma_px``, ``points``.
 
     Raises
     ------
-    ValueError : a bad leg set, pose, robot or ``phi_deg``.
+    ValueError : a bad leg set, pose, robot, ``phi_deg``, camera or camera setting.
     """
 
 def accuracy_map(
@@ -299,6 +314,10 @@ def select(
     phi_deg : observation cone half angle (degrees) for the accuracy at the goal.
     simulate : confirm every set by a 10 s simulation at 1 kHz (leg range reported, not
         stopping the run).
+    robot : ``"deltalab"``, a robot file path or a dict of its keys.
+    camera : rank by the accuracy at the goal through this camera (``"deltalab"``, a camera
+        file path or a dict of its keys); a set whose leg the camera loses along the path is
+        not feasible. sigma_px, points, k_sigma : its error model, as in ``accuracy``.
 
     Returns
     -------
@@ -306,11 +325,14 @@ def select(
     (list of dicts: ``legs``, ``feasible``, ``reason``, ``goal_max_position_error_m``,
     ``goal_max_orientation_error_rad``, ``min_singularity_distance``,
     ``within_leg_range``, ``simulated`` (None unless ``simulate``), ``n_real_start``,
-    ``n_real_goal``, ``start_branch_end_pose`` (7,) or None).
+    ``n_real_goal``, ``start_branch_end_pose`` (7,) or None; with ``camera`` also the camera
+    keys of ``accuracy`` at the goal and ``lost_leg``: dict ``leg``, ``s``, ``pose`` (7,) of
+    the first place along the path where an observed leg is lost, or None).
 
     Raises
     ------
-    ValueError : a bad pose, size, path, ``lam``, ``phi_deg`` or robot.
+    ValueError : a bad pose, size, path, ``lam``, ``phi_deg``, robot, camera or camera
+        setting.
     """
 
 def observe(
@@ -402,7 +424,35 @@ def gsfk(
     robot: RobotLike = "deltalab",
     certify: bool = False,
 ) -> Dict[str, Any]:
-    """DOC"""
+    """All assembly modes of the Gough-Stewart platform for six leg lengths (docs/gs.md).
+
+    The document of ``legsight gsfk --json`` and the solutions as arrays.
+
+    Parameters
+    ----------
+    lengths : the six leg lengths (m), ``"l1,l2,l3,l4,l5,l6"`` or 6 numbers.
+    pose : instead of ``lengths``: solve for the leg lengths the robot has at this pose
+        (then the pose is one of the real solutions).
+    robot : ``"deltalab"``, a robot file path (TOML or JSON) or a dict of its keys.
+    certify : prove each solution with a Krawczyk certificate (and its realness) and the set
+        complete (40 disjoint certified solutions).
+
+    Returns
+    -------
+    dict with keys ``id`` (None), ``lengths`` (6,), ``n_solutions``, ``n_real``,
+    ``complete`` (None unless certified), ``singular`` (why an architecturally singular
+    platform was not solved, or None), ``attempts``, ``at_infinity``, ``solutions`` (list of
+    dicts, real first: ``real``, ``position`` (3,) or None, ``quaternion`` (4,) ``w >= 0`` or
+    None, ``position_complex`` (3, 2) ``[re, im]`` or None, ``residual``, ``certified``), and
+    ``solution_arrays``: ``real`` bool (k,), ``position`` (k, 3) and ``quaternion`` (k, 4)
+    (NaN where not real), ``position_complex`` complex (k, 3) (NaN where None),
+    ``residual`` (k,).
+
+    Raises
+    ------
+    ValueError : lengths that are not six finite positive numbers, a bad pose or robot, or
+        not exactly one of ``lengths`` and ``pose``.
+    """
 
 def inverse(
     pose: Union[PoseLike, npt.ArrayLike], robot: RobotLike = "deltalab"
