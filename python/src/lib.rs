@@ -18,11 +18,16 @@ mod error;
 mod files;
 mod fk;
 mod geometry;
+mod gsfk;
 mod inputs;
+mod observe;
 mod out;
+mod plan;
+mod pyjson;
 mod select;
 mod simulate;
 mod track;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -37,6 +42,9 @@ fn _legsight(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(select::select, m)?)?;
+    m.add_function(wrap_pyfunction!(observe::observe, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(gsfk::gsfk, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::inverse, m)?)?;
     m.add_function(wrap_pyfunction!(geometry::load_robot, m)?)?;
     Ok(())
