@@ -358,7 +358,7 @@ pub fn measure_fits<R: rand::Rng + ?Sized>(
     let mut out = [fits[0].line; 2];
     for (j, f) in fits.iter().enumerate() {
         out[j] = match mode {
-            NoiseMode::EdgePoints => f.fit_points(|_| noise.sigma_px * g.sample(rng)),
+            NoiseMode::EdgePoints => f.sample_fit(noise.sigma_px, &mut g, rng),
             NoiseMode::Linearised => {
                 let (va, vo) = f.variances(noise.sigma_px);
                 let a = va.sqrt() * g.sample(rng);

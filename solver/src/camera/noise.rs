@@ -22,9 +22,11 @@
 //! tilting towards or away from the camera) limb tilts are amplified by `kappa = d / (2 r)`,
 //! along `h^` (in the image) by `1 / (2 cos th) ~ 1/2`.
 //!
-//! **Sampler.** [`NoiseMode::EdgePoints`] draws the `N` noisy points and fits them (what a
-//! detector does); [`NoiseMode::Linearised`] draws the fitted line's angle and offset from
-//! their first-order law (two Gaussians per limb instead of `N`).
+//! **Sampler.** [`NoiseMode::EdgePoints`] gives the total-least-squares fit of the `N` noisy
+//! points (what a detector does), drawn from the fit's sufficient statistics (two Gaussians and
+//! one `chi^2_(N-2)`, [`LimbFit::sample_fit`]: the same law as drawing the points, at a cost
+//! independent of `N`); [`NoiseMode::Linearised`] draws the fitted line's angle and offset from
+//! their first-order law (two Gaussians per limb).
 
 use super::model::{Camera, DEFAULT_POINTS, DEFAULT_SIGMA_PX, Intrinsics};
 use super::projection::{LegProjection, PixelLine};
@@ -263,9 +265,40 @@ impl LimbFit {
             see += e * e;
         }
         let (mx, me) = (sx / n, se / n);
-        let cxx = sxx - sx * mx;
-        let cxe = sxe - sx * me;
-        let cee = see - se * me;
+        self.fit_from_moments(mx, me, sxx - sx * mx, sxe - sx * me, see - se * me)
+    }
+
+    /// One fit of `N` edge points with independent `N(0, sigma^2)` offsets, drawn from the
+    /// fit's sufficient statistics instead of the points: with `e` the offsets and
+    /// `S = sum (x_k - x_bar)^2`, the unit vectors `1/sqrt(N)` and `(x - x_bar)/sqrt(S)` are
+    /// orthogonal, so `z1 = sum e_k / sqrt(N)` and `z2 = sum (x_k - x_bar) e_k / sqrt(S)` are
+    /// independent `N(0, sigma^2)` and the rest of `|e|^2` is `sigma^2 chi^2_(N-2)`,
+    /// independent of both. The fit needs only `mean e = z1 / sqrt(N)`, `c_xx = S`,
+    /// `c_xe = sqrt(S) z2` and `c_ee = z2^2 + sigma^2 chi^2_(N-2)`: the same law as
+    /// [`LimbFit::fit_points`] with Gaussian offsets, at a cost independent of `N`.
+    pub fn sample_fit<R: rand::Rng + ?Sized>(
+        &self,
+        sigma: f64,
+        g: &mut Gaussian,
+        rng: &mut R,
+    ) -> PixelLine {
+        let z1 = sigma * g.sample(rng);
+        let z2 = sigma * g.sample(rng);
+        let rest = sigma * sigma * chi_square(self.points.saturating_sub(2), g, rng);
+        self.fit_from_moments(
+            0.0,
+            z1 / (self.points as f64).sqrt(),
+            self.spread,
+            self.spread.sqrt() * z2,
+            z2 * z2 + rest,
+        )
+    }
+
+    /// The total-least-squares line of points whose abscissae (from the centroid) and offsets
+    /// have means `mx`, `me` and centred sums of products `cxx`, `cxe`, `cee`: the principal
+    /// axis, at angle `phi = atan2(2 c_xe, c_xx - c_ee) / 2` from the tangent, through the mean.
+    fn fit_from_moments(&self, mx: f64, me: f64, cxx: f64, cxe: f64, cee: f64) -> PixelLine {
+        let x_ref = self.centroid;
         // Direction of the principal axis in the (tangent, normal) frame.
         let phi = 0.5 * (2.0 * cxe).atan2(cxx - cee);
         let t = self.tangent;
@@ -362,6 +395,29 @@ impl Gaussian {
                 self.spare = Some(y * f);
                 return x * f;
             }
+        }
+    }
+}
+
+/// A draw of `chi^2` with `k` degrees of freedom: the sum of `k` squared `N(0, 1)` for
+/// `k <= 4`, else `2 Gamma(k / 2)` by Marsaglia and Tsang's method (shape at least 2).
+pub fn chi_square<R: rand::Rng + ?Sized>(k: usize, g: &mut Gaussian, rng: &mut R) -> f64 {
+    use rand::RngExt as _;
+    if k <= 4 {
+        return (0..k).map(|_| g.sample(rng).powi(2)).sum();
+    }
+    let d = k as f64 / 2.0 - 1.0 / 3.0;
+    let c = 1.0 / (9.0 * d).sqrt();
+    loop {
+        let x = g.sample(rng);
+        let v = 1.0 + c * x;
+        if v <= 0.0 {
+            continue;
+        }
+        let v = v * v * v;
+        let u: f64 = rng.random();
+        if u < 1.0 - 0.0331 * x.powi(4) || u.ln() < 0.5 * x * x + d * (1.0 - v + v.ln()) {
+            return 2.0 * d * v;
         }
     }
 }
@@ -470,6 +526,70 @@ mod tests {
     }
 
     use rand::SeedableRng as _;
+
+    #[test]
+    fn chi_square_moments() {
+        let mut g = Gaussian::new();
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+        for k in [0usize, 1, 3, 5, 48, 998] {
+            let n = 40_000;
+            let draws: Vec<f64> = (0..n).map(|_| chi_square(k, &mut g, &mut rng)).collect();
+            let mean = draws.iter().sum::<f64>() / n as f64;
+            let var = draws.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+            let kf = k as f64;
+            assert!((mean - kf).abs() <= 0.03 * kf, "k {k}: mean {mean}");
+            assert!((var - 2.0 * kf).abs() <= 0.06 * kf, "k {k}: var {var}");
+        }
+    }
+
+    /// The fit drawn from its sufficient statistics has the law of the fit of the drawn
+    /// points: the same means and spreads of the fitted angle and offset, also where the
+    /// noise is large enough for the fit to be nonlinear.
+    #[test]
+    fn sufficient_statistics_sample_the_point_fit() {
+        let angle_offset = |f: &LimbFit, l: &PixelLine| {
+            let nu = Vector2::new(l.0.x, l.0.y);
+            let n0 = f.normal;
+            let angle = (n0.x * nu.y - n0.y * nu.x).atan2(n0.dot(&nu));
+            let m = f.centroid_px();
+            (angle, l.0.x * m.x + l.0.y * m.y + l.0.z)
+        };
+        for (l, n, sigma) in [(60.0, 7, 2.0), (120.0, 50, 0.1), (40.0, 3, 4.0)] {
+            let f = fit_one(l, n);
+            let mut g = Gaussian::new();
+            let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(9);
+            let draws = 20_000;
+            let mut stats = [[0.0f64; 4]; 2];
+            for _ in 0..draws {
+                let by_points = f.fit_points(|_| sigma * g.sample(&mut rng));
+                let by_stats = f.sample_fit(sigma, &mut g, &mut rng);
+                for (k, line) in [by_points, by_stats].iter().enumerate() {
+                    let (a, o) = angle_offset(&f, line);
+                    stats[k][0] += a;
+                    stats[k][1] += a * a;
+                    stats[k][2] += o;
+                    stats[k][3] += o * o;
+                }
+            }
+            let d = draws as f64;
+            let moments = |s: &[f64; 4]| {
+                let (ma, mo) = (s[0] / d, s[2] / d);
+                (ma, s[1] / d - ma * ma, mo, s[3] / d - mo * mo)
+            };
+            let (pa, pva, po, pvo) = moments(&stats[0]);
+            let (sa, sva, so, svo) = moments(&stats[1]);
+            assert!((sva / pva - 1.0).abs() < 0.05, "angle var {sva} {pva}");
+            assert!((svo / pvo - 1.0).abs() < 0.05, "offset var {svo} {pvo}");
+            assert!(
+                (sa - pa).abs() < 4.0 * (pva * 2.0 / d).sqrt(),
+                "angle mean {sa} {pa}"
+            );
+            assert!(
+                (so - po).abs() < 4.0 * (pvo * 2.0 / d).sqrt(),
+                "offset mean {so} {po}"
+            );
+        }
+    }
 
     #[test]
     fn noise_validation() {
