@@ -13,6 +13,8 @@
 //! - [`kinematics`]: inverse geometry, the GS Jacobians (eqs. 3-5), `M_n^T` (eq. 10), local FK;
 //! - [`hidden`]: the hidden 3-UPS forward model (eq. 14): all 8 assembly modes, their
 //!   certificates ([`hidden::certified`]) and redundant (4-6 leg) observations;
+//! - [`gs`]: the Gough-Stewart platform's own forward geometry (all 40 assembly modes,
+//!   certified) and its comparison with the hidden robot's;
 //! - [`roots`]: the two root finders of its octic and the [`RootFinder`] choice;
 //! - [`rigid`]: the pose that carries platform points onto measured points;
 //! - [`batch`]: the JSON-lines batch input of `legsight fk --batch`;

@@ -77,6 +77,10 @@ pub struct SimulateArgs {
     /// Measure the directions from the noisy limbs of a camera instead of `--noise-deg`.
     #[command(flatten)]
     pub camera: CameraNoiseArgs,
+    /// Weight the control law by the camera's direction covariances (docs/camera.md; needs
+    /// `--camera`; with three legs the law is the same).
+    #[arg(long)]
+    pub weighted: bool,
     #[command(flatten)]
     pub common: Common,
 }
@@ -103,6 +107,8 @@ struct SimJson {
     steps: usize,
     leg_range_exit: Option<ExitJson>,
     min_rcond: f64,
+    /// The law was weighted by the camera's covariances.
+    weighted: bool,
     figures: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     max_tracking_error_m: Option<f64>,
@@ -280,6 +286,9 @@ fn run_motion(
     let sensor: &mut dyn Measurement = match camera {
         Some((c, noise)) => {
             seen = CameraNoise::new(c, robot, *noise, options.seed);
+            if options.weighted {
+                seen = seen.with_covariances();
+            }
             &mut seen
         }
         None if options.noise > 0.0 => &mut cone,
@@ -331,6 +340,11 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
     let mode = mode(a, &robot)?;
     let joint_map: JointMap = a.joint_map.parse()?;
     let camera = camera(a)?;
+    if a.weighted && camera.is_none() {
+        anyhow::bail!(
+            "--weighted needs --camera (the weights are the camera's direction covariances)"
+        );
+    }
     check_outputs(a)?;
     let options = SimOptions {
         lambda: a.lambda,
@@ -340,6 +354,7 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         seed: a.seed,
         joint_map,
         ignore_leg_range: a.ignore_leg_range,
+        weighted: a.weighted,
         ..Default::default()
     };
     let sim = run_motion(&robot, &mode, &options, camera.as_ref())?;
@@ -367,6 +382,7 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
             length_m: e.length,
         }),
         min_rcond: sim.min_rcond,
+        weighted: a.weighted,
         figures,
         max_tracking_error_m: sim.max_tracking_error,
         switches: matches!(mode, Mode::Schedule { plan: true, .. }).then(|| switches(&sim)),

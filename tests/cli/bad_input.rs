@@ -184,6 +184,22 @@ rows! {
     accuracy_phi_not_a_number: Fail, "--phi-deg", "not a number", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "abc"], [], "invalid value";
     map_z_not_a_number: Fail, "map --z", "not a number", ["map", "--legs", "1,2,5", "--z", "abc"], [], "invalid value";
     simulate_seed_negative: Fail, "simulate --seed", "negative", ["simulate", "--legs", "2,3,6", "--from=0,0,0.3", "--to=-0.1,0.1,0.3", "--seed", "-1"], [], "invalid value";
+    accuracy_sigma_px_without_camera: Fail, "accuracy --sigma-px", "without --camera", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--sigma-px", "0.2"], [], "--sigma-px needs --camera";
+    accuracy_k_sigma_without_camera: Fail, "accuracy --k-sigma", "without --camera", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--k-sigma", "2"], [], "--k-sigma needs --camera";
+    accuracy_camera_missing_file: Fail, "accuracy --camera", "no such file", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "{dir}/none.toml"], [], "cannot read camera file";
+    accuracy_sigma_px_negative: Fail, "accuracy --sigma-px", "negative", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "deltalab", "--sigma-px=-0.1"], [], "--sigma-px";
+    accuracy_sigma_px_nan: Fail, "accuracy --sigma-px", "NaN", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "deltalab", "--sigma-px", "nan"], [], "--sigma-px";
+    accuracy_points_one: Fail, "accuracy --points", "1 (a line needs 2)", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "deltalab", "--points", "1"], [], "--points";
+    accuracy_k_sigma_zero: Fail, "accuracy --k-sigma", "0", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "deltalab", "--k-sigma", "0"], [], "--k-sigma";
+    accuracy_k_sigma_huge: Fail, "accuracy --k-sigma", "above 1000", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.4", "--camera", "deltalab", "--k-sigma", "1e9"], [], "k-sigma";
+    map_camera_missing_z: Fail, "map --camera", "no --z", ["map", "--legs", "1,2,5", "--camera", "deltalab"], [], "--z is required";
+    map_over_unknown: Fail, "map --over", "unknown kind", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "sky"], [], "--over";
+    map_over_camera_without_camera: Fail, "map --over camera", "without --camera", ["map", "--legs", "1,2,5", "--z", "0.4", "--over", "camera"], [], "needs --camera";
+    map_over_camera_without_pose: Fail, "map --over camera", "no --pose", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "camera"], [], "--pose";
+    map_pose_on_platform_map: Fail, "map --pose", "with --over platform", ["map", "--legs", "1,2,5", "--z", "0.4", "--camera", "deltalab", "--pose", "0,0,0.4"], [], "--over camera";
+    map_target_two_numbers: Fail, "map --target", "2 numbers", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "camera", "--pose", "0,0,0.4", "--target", "1,2"], [], "--target";
+    map_eye_z_inf: Fail, "map --eye-z", "inf", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "camera", "--pose", "0,0,0.4", "--eye-z", "inf"], [], "--eye-z";
+    select_k_sigma_without_camera: Fail, "select --k-sigma", "without --camera", ["select", "--from=0,0,0.3", "--to=-0.1,0.1,0.3", "--k-sigma", "2"], [], "--k-sigma needs --camera";
     accuracy_phi_zero: Fail, "--phi-deg", "0", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "0"], [], "--phi-deg";
     accuracy_phi_nan: Fail, "--phi-deg", "NaN", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "nan"], [], "--phi-deg";
     accuracy_phi_90: Fail, "--phi-deg", "90 or more", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "90"], [], "(0, 90)";
@@ -330,6 +346,21 @@ rows! {
     fk_limbs_and_directions: Fail, "fk", "--limbs and --directions", ["fk", "--legs", "1,2,4", "--directions=0,0,1;0,0,1;0,0,1", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [], "cannot be used with";
     fk_directions_with_camera: Fail, "fk --camera", "with --directions", ["fk", "--legs", "1,2,4", "--directions=0,0,1;0,0,1;0,0,1", "--camera", "deltalab"], [], "--camera rebuilds --limbs";
     fk_limbs_no_camera: Fail, "fk --limbs", "robot file without a camera, no --camera", ["fk", "--robot", "{dir}/robot.toml", "--legs", "1,2,4", "--limbs=1,0,-600;1,0,-700|0.6,0.8,-900;0.6,0.8,-950|-0.8,0.6,100;-0.8,0.6,130"], [("robot.toml", b"[symmetric]\nbase_radius = 0.27\nplatform_radius = 0.195\nbase_half_angle_deg = 4.25\nplatform_half_angle_deg = 5.885\n")], "no camera";
+    gsfk_five_lengths: Fail, "gsfk --lengths", "5 lengths", ["gsfk", "--lengths", "0.4,0.4,0.4,0.4,0.4"], [], "6 legs, got 5 lengths";
+    gsfk_seven_lengths: Fail, "gsfk --lengths", "7 lengths", ["gsfk", "--lengths", "0.4,0.4,0.4,0.4,0.4,0.4,0.4"], [], "6 legs, got 7 lengths";
+    gsfk_length_zero: Fail, "gsfk --lengths", "a zero length", ["gsfk", "--lengths", "0.4,0.4,0,0.4,0.4,0.4"], [], "leg 3 must be positive";
+    gsfk_length_negative: Fail, "gsfk --lengths", "a negative length", ["gsfk", "--lengths", "0.4,0.4,-1,0.4,0.4,0.4"], [], "must be positive";
+    gsfk_length_nan: Fail, "gsfk --lengths", "NaN", ["gsfk", "--lengths", "0.4,0.4,nan,0.4,0.4,0.4"], [], "not finite";
+    gsfk_length_inf: Fail, "gsfk --lengths", "inf", ["gsfk", "--lengths", "0.4,0.4,inf,0.4,0.4,0.4"], [], "not finite";
+    gsfk_length_not_a_number: Fail, "gsfk --lengths", "not a number", ["gsfk", "--lengths", "0.4,a,0.4,0.4,0.4,0.4"], [], "not a number";
+    gsfk_pose_nan: Fail, "gsfk --pose", "NaN", ["gsfk", "--pose=0,0,nan"], [], "not finite";
+    gsfk_no_input: Fail, "gsfk", "neither --lengths, --pose nor --batch", ["gsfk"], [], "--lengths";
+    gsfk_lengths_and_pose: Fail, "gsfk", "--lengths and --pose", ["gsfk", "--lengths", "1,1,1,1,1,1", "--pose=0,0,0.3"], [], "cannot be used with";
+    gsfk_compare_without_pose: Fail, "gsfk --compare", "without --pose", ["gsfk", "--compare", "--lengths", "1,1,1,1,1,1"], [], "--pose";
+    gsfk_robot_missing: Fail, "gsfk --robot", "missing file", ["gsfk", "--robot", "{dir}/missing.toml", "--lengths", "1,1,1,1,1,1"], [], "cannot read robot file";
+    gsfk_batch_missing: Fail, "gsfk --batch", "missing file", ["gsfk", "--batch", "{dir}/missing.jsonl"], [], "cannot open batch file";
+    gsfk_robot_coincident_legs: Fail, "gsfk --robot", "two legs with the same joints", ["gsfk", "--robot", "{dir}/dup.json", "--lengths", "1,1,1,1,1,1"], [("dup.json", b"{\"base\": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,0,0],[0,0,0]], \"platform\": [[0,0,0],[1,0,0],[0,1,0],[1,1,0],[2,0,0],[0,0,0]]}")], "legs 1 and 6";
+    gsfk_robot_one_leg: Fail, "gsfk --robot", "1 joint each", ["gsfk", "--robot", "{dir}/bad.toml", "--lengths", "1,1,1,1,1,1"], [("bad.toml", b"base = [[0,0,0]]\nplatform = [[0,0,0]]\n")], "6 legs";
     batch_limbs_not_a_line: Batch, "fk --batch (line)", "limbs: a = b = 0", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"limbs\": [[[0,0,1],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]],[[-0.8,0.6,100],[-0.8,0.6,130]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "not a line";
     batch_limbs_two_legs: Batch, "fk --batch (line)", "limbs of 2 legs", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"limbs\": [[[1,0,-600],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "limbs of 3 legs";
     batch_limbs_and_pose: Batch, "fk --batch (line)", "limbs and pose", ["fk", "--batch", "{dir}/batch.jsonl"], [("batch.jsonl", b"{\"id\": 1, \"legs\": [1,2,4], \"pose\": {\"position\": [0,0,0.3]}, \"limbs\": [[[1,0,-600],[1,0,-700]],[[0.6,0.8,-900],[0.6,0.8,-950]],[[-0.8,0.6,100],[-0.8,0.6,130]]]}\n{\"id\": \"next\", \"legs\": [1,2,4], \"pose\": {\"position\": [-0.1, 0.1, 0.3]}}\n")], "exactly one of";
@@ -416,6 +447,8 @@ fn closed_pipe_is_quiet_for_every_command() {
         &["select", f, t, "--json"],
         &["observe", "--pose=0,0,0.3"],
         &["observe", "--pose=0,0,0.3", "--json"],
+        &["gsfk", "--pose=-0.1,0.1,0.3"],
+        &["gsfk", "--pose=-0.1,0.1,0.3", "--json"],
     ];
     for args in runs {
         closed_pipe(args, dir.path());

@@ -115,12 +115,31 @@ fn to_iv(v: Option<MidRad>) -> Interval {
 impl IntervalStudySystem {
     /// The system of the interval leg quadrics in the real chart `r.e = 1`.
     pub fn new(legs: &[LegQuadric<Interval>; 6], chart: &[f64; 4]) -> Self {
-        let dense = dense_quadrics(
+        Self::with_g_scale(legs, chart, 1.0)
+    }
+
+    /// The system in the unknowns `(e, g')` with `g = sigma g'` for a power of two `sigma`
+    /// (exact scaling of the coefficients: a coefficient of a monomial of degree `k` in `g` is
+    /// multiplied by `sigma^k`). Solutions far from the origin in `g` (poses far away) are
+    /// better conditioned in these unknowns.
+    pub fn with_g_scale(legs: &[LegQuadric<Interval>; 6], chart: &[f64; 4], sigma: f64) -> Self {
+        let mut dense = dense_quadrics(
             legs,
             &chart.map(Interval::point),
             Interval::ZERO,
             Interval::ONE,
         );
+        if sigma != 1.0 {
+            let w = |j: usize| if j >= 4 { sigma } else { 1.0 };
+            for i in 0..DIM {
+                for j in 0..DIM {
+                    dense.lin[i][j] = dense.lin[i][j].scale(w(j));
+                    for k in j..DIM {
+                        dense.quad[i][j][k] = dense.quad[i][j][k].scale(w(j) * w(k));
+                    }
+                }
+            }
+        }
         let zero = MidRad::point(0.0);
         let mut terms = [[(zero, 0u8, 0u8); TERMS]; DIM];
         let mut d = [[[zero; DIM]; DIM]; DIM];
