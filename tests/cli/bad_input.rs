@@ -199,6 +199,7 @@ rows! {
     map_pose_on_platform_map: Fail, "map --pose", "with --over platform", ["map", "--legs", "1,2,5", "--z", "0.4", "--camera", "deltalab", "--pose", "0,0,0.4"], [], "--over camera";
     map_target_two_numbers: Fail, "map --target", "2 numbers", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "camera", "--pose", "0,0,0.4", "--target", "1,2"], [], "--target";
     map_eye_z_inf: Fail, "map --eye-z", "inf", ["map", "--legs", "1,2,5", "--camera", "deltalab", "--over", "camera", "--pose", "0,0,0.4", "--eye-z", "inf"], [], "--eye-z";
+    simulate_weighted_without_camera: Fail, "simulate --weighted", "without --camera", ["simulate", "--legs", "1,2,3,4", "--from=0,0,0.3", "--to=-0.1,0.1,0.3", "--weighted"], [], "--weighted needs --camera";
     select_k_sigma_without_camera: Fail, "select --k-sigma", "without --camera", ["select", "--from=0,0,0.3", "--to=-0.1,0.1,0.3", "--k-sigma", "2"], [], "--k-sigma needs --camera";
     accuracy_phi_zero: Fail, "--phi-deg", "0", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "0"], [], "--phi-deg";
     accuracy_phi_nan: Fail, "--phi-deg", "NaN", ["accuracy", "--legs", "1,2,5", "--pose=0,0,0.3", "--phi-deg", "nan"], [], "--phi-deg";

@@ -254,3 +254,37 @@ fn simulate_camera_loses_sight_of_a_leg() {
         "{out}"
     );
 }
+
+#[test]
+fn simulate_weighted_by_the_camera() {
+    let run = |weighted: bool| {
+        let mut args = vec![
+            "simulate",
+            "--legs",
+            "1,2,3,4,5,6",
+            "--from",
+            "0,0,0.3",
+            "--to",
+            "0,-0.06,0.4",
+            "--camera",
+            "deltalab",
+            "--t-end",
+            "2",
+            "--seed",
+            "3",
+            "--json",
+        ];
+        if weighted {
+            args.push("--weighted");
+        }
+        json(&args)
+    };
+    let (plain, weighted) = (run(false), run(true));
+    assert_eq!(plain["weighted"], false);
+    assert_eq!(weighted["weighted"], true);
+    for v in [&plain, &weighted] {
+        assert!(v["final_position_error_m"].as_f64().unwrap() < 1e-3, "{v}");
+    }
+    // Same seed, other law: another end point.
+    assert_ne!(plain["final_position"], weighted["final_position"]);
+}
