@@ -249,16 +249,16 @@ pub fn assess_with_camera(
         None => redundant_test(robot, legs, from, to)?,
     };
     let camera = camera.map(|c| camera_findings(robot, legs, to, &test.samples, c));
-    if let Some(lost) = camera.as_ref().and_then(|c| c.lost.as_ref()) {
-        if test.feasible {
-            test.feasible = false;
-            test.reason = Some(format!(
-                "the camera loses leg {} at s = {:.3} ({}): not observable there",
-                lost.leg + 1,
-                lost.s,
-                describe(&lost.pose)
-            ));
-        }
+    if let Some(lost) = camera.as_ref().and_then(|c| c.lost.as_ref())
+        && test.feasible
+    {
+        test.feasible = false;
+        test.reason = Some(format!(
+            "the camera loses leg {} at s = {:.3} ({}): not observable there",
+            lost.leg + 1,
+            lost.s,
+            describe(&lost.pose)
+        ));
     }
     let (min_singularity_distance, within_leg_range) = along(robot, legs, &test.samples);
     let simulated = match &options.simulate {

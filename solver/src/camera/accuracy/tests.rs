@@ -252,10 +252,10 @@ proptest! {
         for _ in 0..200 {
             let (mut dx, mut dw) = (Vector3::zeros(), Vector3::zeros());
             let boundary = g.next_f64() < 0.5;
-            for i in 0..b.k {
+            for (i, l) in ls.iter().enumerate() {
                 let t = g.range(0.0, std::f64::consts::TAU);
                 let r = if boundary { k } else { k * g.next_f64().sqrt() };
-                let c = ls[i] * Vector2::new(t.cos(), t.sin()) * r;
+                let c = l * Vector2::new(t.cos(), t.sin()) * r;
                 dx += b.position[i] * c;
                 dw += b.orientation[i] * c;
             }
