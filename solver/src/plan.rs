@@ -35,10 +35,17 @@
 //! cost is a sum and a maximum, so the per-(interval, set) optimum is global. Each switch is
 //! then moved, within the stretch where both sets are usable and without raising the worst
 //! error, to the sample with the largest safety margin of the two sets. When no plan exists,
-//! [`Plan::reason`] names the first interval no set can use and why the closest set fails.
+//! [`Plan::reason`] names the first interval no set can use and why the closest set fails,
+//! and the legs the observer does not observe there (each with the instant and why).
 //!
-//! Cost: one hidden FK solve per triple and sample, one singularity and accuracy evaluation per
-//! safe set and sample, one continuation per triple.
+//! **Order of the work** (each step only where the previous ones leave it needed; the plan is
+//! the one full evaluation would give): one continuation per triple; the margins of a set
+//! only at the samples of the intervals its continuation verifies (one hidden FK solve per
+//! triple and sample, one singularity distance per set and sample); the fewest switches
+//! (`schedule::fewest_switches`: a set is used on an interval by a fewest-switch plan
+//! exactly when the forward and backward switch counts there add up to the fewest); the
+//! accuracy only at the samples where such a plan may use the set. Continuations, samples and
+//! accuracies each run in parallel.
 
 mod document;
 mod observability;
@@ -272,7 +279,8 @@ fn plan_pruned(
     let near = |rows: &[Vec<bool>], j: usize, i: usize| {
         !prune || rows[j][i.min(n - 1)] || (i > 0 && rows[j][i - 1])
     };
-    let mut margins = safety::margins(robot, &poses, &c, observer, &|j, i| near(&clear, j, i));
+    let need = |j, i| near(&clear, j, i);
+    let mut margins = safety::margins(robot, &poses, &c, options, observer, &need, !prune);
     let usable: Vec<Vec<bool>> = (0..c.sets.len())
         .map(|j| {
             let m = &margins[j];
@@ -296,7 +304,7 @@ fn plan_pruned(
         Err(i) => {
             // The margins of every set at the interval's two samples, for the reason.
             let both = [poses[i], poses[i + 1]];
-            let at = safety::margins(robot, &both, &c, observer, &|_, _| true);
+            let at = safety::margins(robot, &both, &c, options, observer, &|_, _| true, true);
             plan.reason = Some(no_plan_reason(
                 trajectory, &c, &at, &checks, options, observer, i,
             ));

@@ -229,18 +229,28 @@ pub(crate) fn fill_errors(
 
 /// The margins of the sets at the samples (`[set][sample]`), computed in parallel over the
 /// samples, for the `(set, sample)` pairs with `need(set, sample)` (the others are left
-/// unevaluated: never safe). Every margin except the accuracy ([`fill_errors`]).
+/// unevaluated: never safe). Every margin except the accuracy ([`fill_errors`]); the
+/// singularity distance only where the set is observable, holds the actual pose and is
+/// separated by at least [`PlanOptions::min_separation`] (elsewhere it cannot make the set
+/// safe), unless `complete` (for a reason).
 pub(crate) fn margins(
     robot: &Robot,
     poses: &[Pose],
     c: &Candidates,
+    options: &PlanOptions,
     observer: &dyn Observability,
     need: &(dyn Fn(usize, usize) -> bool + Sync),
+    complete: bool,
 ) -> Vec<Vec<SampleMargin>> {
+    let min_separation = if complete {
+        0.0
+    } else {
+        options.min_separation
+    };
     let per_sample: Vec<Vec<SampleMargin>> = poses
         .par_iter()
         .enumerate()
-        .map(|(i, pose)| sample_margins(robot, pose, i, c, observer, need))
+        .map(|(i, pose)| sample_margins(robot, pose, i, c, observer, need, min_separation))
         .collect();
     // Transpose to [set][sample].
     (0..c.sets.len())
@@ -250,7 +260,7 @@ pub(crate) fn margins(
 
 /// The margins of the needed sets at sample `i` (pose `pose`): one hidden FK solve per
 /// triple of a needed set, then per needed set the observability, the solution test, the
-/// separation and the singularity distance.
+/// separation and, where it is at least `min_separation`, the singularity distance.
 fn sample_margins(
     robot: &Robot,
     pose: &Pose,
@@ -258,6 +268,7 @@ fn sample_margins(
     c: &Candidates,
     observer: &dyn Observability,
     need: &(dyn Fn(usize, usize) -> bool + Sync),
+    min_separation: f64,
 ) -> Vec<SampleMargin> {
     let unevaluated = SampleMargin {
         singularity_distance: 0.0,
@@ -292,15 +303,17 @@ fn sample_margins(
             }
             let observable = set.indices().iter().all(|&n| seen[n]);
             let holds_actual = valid && sub.iter().all(|&k| tri(k).0);
-            let singularity_distance = if valid && observable && holds_actual {
-                crate::singularity::singularity_distance(robot, set, pose).unwrap_or(0.0)
-            } else {
-                0.0
-            };
+            let separation = sub.iter().map(|&k| tri(k).1).fold(0.0, f64::max);
+            let singularity_distance =
+                if valid && observable && holds_actual && separation >= min_separation {
+                    crate::singularity::singularity_distance(robot, set, pose).unwrap_or(0.0)
+                } else {
+                    0.0
+                };
             SampleMargin {
                 observable,
                 holds_actual,
-                separation: sub.iter().map(|&k| tri(k).1).fold(0.0, f64::max),
+                separation,
                 singularity_distance,
                 evaluated: true,
                 ..unevaluated

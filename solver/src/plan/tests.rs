@@ -1,5 +1,6 @@
 use super::*;
 use crate::camera::Camera;
+use crate::legs::LegTriple;
 use crate::servo::{self, SimOptions, Switching, Verdict};
 use crate::testutil::{Lcg, RandomPose};
 use crate::track::{self, TrackOptions};
@@ -23,16 +24,25 @@ fn schedule_of(p: &Plan) -> Vec<(f64, LegSet)> {
         .collect()
 }
 
-/// Every stretch of a triple, tracked on its own, keeps the actual branch clear.
+/// Every stretch, tracked on its own (one continuation of all 8 branches over just that
+/// stretch), keeps the actual branch clear of every other branch: for a triple its own, for
+/// 4 to 6 legs one of its triples'. Its margins meet the thresholds.
 fn check_stretches(robot: &Robot, p: &Plan) {
     for g in &p.segments {
-        let Some(triple) = g.legs.as_triple() else {
-            continue;
-        };
-        let path = TrajectoryPath::new(robot, &p.trajectory, triple, g.s_start, g.s_end).unwrap();
-        let t = track::track(robot, &path, &TrackOptions::default()).unwrap();
-        let b = t.branch_at(&p.trajectory.pose_at(g.s_start)).unwrap();
-        assert!(t.branches[b].collision_s.is_none(), "{g:?}");
+        let triples: Vec<LegTriple> = LegSet::all_of_size(3)
+            .unwrap()
+            .iter()
+            .filter_map(LegSet::as_triple)
+            .filter(|t| t.0.iter().all(|l| g.legs.indices().contains(l)))
+            .collect();
+        let clear = triples.iter().any(|&triple| {
+            let path =
+                TrajectoryPath::new(robot, &p.trajectory, triple, g.s_start, g.s_end).unwrap();
+            let t = track::track(robot, &path, &TrackOptions::default()).unwrap();
+            let b = t.branch_at(&p.trajectory.pose_at(g.s_start)).unwrap();
+            t.branches[b].collision_s.is_none()
+        });
+        assert!(clear, "{g:?}");
         assert!(g.min_singularity_distance >= p.options.min_singularity);
         assert!(g.min_separation >= p.options.min_separation);
     }
@@ -66,55 +76,80 @@ fn section_v_motion_1_is_planned_and_reaches_the_goal_at_every_dt() {
     }
 }
 
+/// 30 random DeltaLab motions (a quarter through a via point; singularity margins 0.01, 0.04
+/// and 0.08 in turn: the stricter ones force switches and leave some without a plan): every
+/// motion with a plan passes the stretch check and its simulation reaches the goal at
+/// `dt = 1e-3` and `1e-4`, switching without a jump in the commanded joint rates (each switch
+/// changes them by no more than the largest change between two ordinary periods); every
+/// motion without one has a reason naming the interval.
 #[test]
 fn random_motions_reach_the_goal_whenever_a_plan_exists() {
     let robot = Robot::deltalab();
     let mut g = Lcg(77);
-    let motions: Vec<(Pose, Pose)> = (0..30).map(|_| (g.pose(), g.pose())).collect();
-    let outcomes: Vec<(bool, usize)> = motions
+    let motions: Vec<(Trajectory, PlanOptions)> = (0..30)
+        .map(|case| {
+            let (a, v, b) = (g.pose(), g.pose(), g.pose());
+            let via = if case % 4 == 0 { vec![v] } else { vec![] };
+            let o = PlanOptions {
+                min_singularity: [0.01, 0.04, 0.08][case % 3],
+                ..Default::default()
+            };
+            (Trajectory::new(&robot, &a, &via, &b, 2.0).unwrap(), o)
+        })
+        .collect();
+    let outcomes: Vec<Option<usize>> = motions
         .par_iter()
         .enumerate()
-        .map(|(case, (a, b))| {
-            let tr = Trajectory::new(&robot, a, &[], b, 2.0).unwrap();
-            let p = plan(&robot, &tr, &PlanOptions::default()).unwrap();
+        .map(|(case, (tr, o))| {
+            let p = plan(&robot, tr, o).unwrap();
             if !p.feasible {
                 let r = p.reason.as_deref().unwrap_or_default();
                 assert!(
-                    r.contains("no leg set is safe between s ="),
+                    r.contains("no leg set is safe between s =") && r.contains("the closest is {"),
                     "case {case}: {r}"
                 );
-                assert!(r.contains("the closest is {"), "case {case}: {r}");
-                return (false, 0);
+                return None;
             }
             check_stretches(&robot, &p);
             for dt in [1e-3, 1e-4] {
-                let o = SimOptions {
-                    dt,
-                    t_end: 3.0,
-                    ignore_leg_range: true,
-                    record_every: 0,
-                    ..Default::default()
-                };
-                let sim =
-                    servo::execute_schedule(&robot, &tr, &schedule_of(&p), &o, Switching::Blend)
-                        .unwrap();
+                let sim = servo::execute_schedule(
+                    &robot,
+                    tr,
+                    &schedule_of(&p),
+                    &SimOptions {
+                        dt,
+                        t_end: 4.0,
+                        ignore_leg_range: true,
+                        record_every: 0,
+                        ..Default::default()
+                    },
+                    Switching::Blend,
+                )
+                .unwrap();
                 assert_eq!(
                     sim.verdict,
                     Verdict::ConvergedToGoal,
-                    "case {case}, dt {dt}"
+                    "case {case}, dt {dt}: tracking error up to {:?} m, final errors {:?}",
+                    sim.max_tracking_error,
+                    sim.samples.last().map(|s| s.leg_errors)
                 );
-                // The commanded rates never jump at a switch (module docs of servo::motion).
+                assert_eq!(sim.switches.len(), p.switches, "case {case}, dt {dt}");
                 for e in &sim.switches {
-                    assert!(e.rate_jump <= sim.max_rate_step * (1.0 + 1e-9) + 1e-15);
+                    assert!(
+                        e.rate_jump <= sim.max_rate_step * (1.0 + 1e-9) + 1e-15,
+                        "case {case}, dt {dt}: {e:?}, ordinary steps up to {}",
+                        sim.max_rate_step
+                    );
                 }
             }
-            (true, p.switches)
+            Some(p.switches)
         })
         .collect();
-    let planned = outcomes.iter().filter(|o| o.0).count();
-    let switched = outcomes.iter().filter(|o| o.1 > 0).count();
+    let planned = outcomes.iter().flatten().count();
+    let switched = outcomes.iter().flatten().filter(|&&k| k > 0).count();
     eprintln!("{planned} of 30 motions planned, {switched} with switches");
-    assert!(planned >= 20, "{planned}");
+    assert!((15..30).contains(&planned), "{planned}");
+    assert!(switched >= 3, "{switched}");
 }
 
 #[test]
