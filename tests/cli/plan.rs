@@ -217,7 +217,8 @@ fn plan_through_a_camera_uses_only_the_legs_it_sees() {
 const HEX: &str = "legs = [{ base = [0.3, 0.0, 0.0], platform = [0.1, 0.0, 0.0] }, { base = [0.15, 0.259808, 0.0], platform = [0.0866, 0.05, 0.0] }, { base = [-0.15, 0.259808, 0.0], platform = [0.0, 0.1, 0.0] }, { base = [-0.3, 0.0, 0.0], platform = [-0.0866, -0.05, 0.0] }, { base = [-0.15, -0.259808, 0.0], platform = [0.0, -0.1, 0.0] }, { base = [0.15, -0.259808, 0.0], platform = [0.05, -0.0866, 0.0] }]\n";
 
 /// `(test name, arguments, a word the message must contain)`; `plan.json` is Section V
-/// motion 1's plan, `bad.json`, `extra.json`, `gap.json`, `infeasible.json` broken ones.
+/// motion 1's plan, `bad.json`, `extra.json`, `gap.json`, `infeasible.json`, `legs.json`,
+/// `count.json`, `negative.json` broken ones, `bad.toml` a malformed camera file.
 const ROWS: &[(&str, &[&str], &str)] = &[
     (
         "plan_via_unreachable",
@@ -346,6 +347,46 @@ const ROWS: &[(&str, &[&str], &str)] = &[
     ),
     ("simulate_no_legs", &["simulate", FROM, TO], "--legs"),
     (
+        "plan_min_separation_zero",
+        &["plan", FROM, TO, "--min-separation", "0"],
+        "separation",
+    ),
+    (
+        "plan_phi_zero",
+        &["plan", FROM, TO, "--phi-deg", "0"],
+        "phi",
+    ),
+    (
+        "simulate_trajectory_via_unreachable",
+        &[
+            "simulate",
+            "--trajectory",
+            "--robot",
+            "hex.toml",
+            "--legs",
+            "1,3,5",
+            "--from=0,0,0.3",
+            "--to=0.05,0,0.3",
+            "--via=0.2,0,0",
+        ],
+        "via point 1",
+    ),
+    (
+        "simulate_plan_bad_legs",
+        &["simulate", "--plan", "legs.json"],
+        "segment 1",
+    ),
+    (
+        "simulate_plan_switch_count",
+        &["simulate", "--plan", "count.json"],
+        "switches",
+    ),
+    (
+        "simulate_plan_negative_duration",
+        &["simulate", "--plan", "negative.json"],
+        "duration",
+    ),
+    (
         "plan_camera_missing_file",
         &["plan", FROM, TO, "--camera", "nosuch.toml"],
         "nosuch.toml",
@@ -369,6 +410,9 @@ fn setup(d: &Path) {
         std::fs::write(d.join(name), v.to_string()).unwrap();
     };
     edit("extra.json", &|v| v["extra"] = 1.into());
+    edit("legs.json", &|v| v["segments"][0]["legs"] = serde_json::json!([1, 2, 9]));
+    edit("count.json", &|v| v["switches"] = 3.into());
+    edit("negative.json", &|v| v["duration"] = (-2.0).into());
     edit("infeasible.json", &|v| {
         v["feasible"] = false.into();
         v["reason"] = "no leg set is safe".into();
