@@ -80,6 +80,9 @@ impl PathArgs {
 pub enum Command {
     /// Hidden-robot forward geometry: all 8 assembly modes for three observed leg directions.
     Fk(crate::commands::fk::FkArgs),
+    /// GS platform forward geometry: all 40 assembly modes for six leg lengths, proved complete
+    /// with --certify; --compare sets them beside the hidden robots' modes.
+    Gsfk(crate::commands::gsfk::GsfkArgs),
     /// Maximal pose errors (eq. 15) at one pose for 3 to 6 observed legs.
     Accuracy(crate::commands::accuracy::AccuracyArgs),
     /// Accuracy map over an (x, y) grid at fixed z and orientation (Fig. 4), CSV and PNG.
@@ -196,4 +199,87 @@ pub fn check_output_path(flag: &str, path: &str, exts: &[&str]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// A camera and its edge noise (docs/camera.md): `simulate` measures the observed directions
+/// from its noisy limbs; `accuracy`, `map` and `select` take its error regions (with
+/// [`CameraArgs`]).
+#[derive(Debug, Clone, clap::Args)]
+pub struct CameraNoiseArgs {
+    /// `deltalab` (the default DeltaLab camera) or a camera file (TOML or JSON; a robot file
+    /// with a `[camera]` table is one).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Edge noise of each edge point across its limb (px; default 0.1).
+    #[arg(long, allow_hyphen_values = true)]
+    pub sigma_px: Option<f64>,
+    /// Edge points per limb (default 50).
+    #[arg(long, allow_hyphen_values = true)]
+    pub points: Option<i64>,
+}
+
+impl CameraNoiseArgs {
+    /// Whether a flag of the camera is given without `--camera`.
+    fn refuse_without_camera(flags: &[(&str, bool)]) -> Result<()> {
+        match flags.iter().find(|(_, given)| *given) {
+            Some((flag, _)) => anyhow::bail!("{flag} needs --camera (deltalab or a camera file)"),
+            None => Ok(()),
+        }
+    }
+
+    /// The camera and its edge noise, `None` without `--camera` (then `--sigma-px` and
+    /// `--points` are refused).
+    pub fn camera(&self, common: &Common) -> Result<Option<(Camera, EdgeNoise)>> {
+        use legsight_solver::camera::{DEFAULT_POINTS, DEFAULT_SIGMA_PX};
+        let Some(spec) = &self.camera else {
+            Self::refuse_without_camera(&[
+                ("--sigma-px", self.sigma_px.is_some()),
+                ("--points", self.points.is_some()),
+            ])?;
+            return Ok(None);
+        };
+        let (_, camera) = robot_and_camera(common, Some(spec))?;
+        let points = match self.points {
+            None => DEFAULT_POINTS,
+            Some(p) if p >= 2 => usize::try_from(p).unwrap_or(usize::MAX),
+            Some(p) => anyhow::bail!("--points must be at least 2, got {p}"),
+        };
+        let noise = edge_noise(self.sigma_px.unwrap_or(DEFAULT_SIGMA_PX), points)?;
+        Ok(Some((camera, noise)))
+    }
+}
+
+/// The camera error model of `accuracy`, `map` and `select` (docs/camera.md): without
+/// `--camera` the cone of `--phi-deg` is used and the other flags are refused.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CameraArgs {
+    /// The camera and its edge noise: each leg's error region is the k-sigma ellipse of its
+    /// direction covariance instead of the cone.
+    #[command(flatten)]
+    pub noise: CameraNoiseArgs,
+    /// `k` of the k-sigma error ellipses (default 3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub k_sigma: Option<f64>,
+}
+
+impl CameraArgs {
+    /// The camera and its error model, `None` without `--camera`; `--sigma-px`, `--points` and
+    /// `--k-sigma` without `--camera` are refused.
+    pub fn model(
+        &self,
+        common: &Common,
+    ) -> Result<Option<(Camera, legsight_solver::camera::accuracy::CameraErrorModel)>> {
+        use legsight_solver::camera::accuracy::{CameraErrorModel, DEFAULT_K_SIGMA};
+        if self.noise.camera.is_none() {
+            CameraNoiseArgs::refuse_without_camera(&[("--k-sigma", self.k_sigma.is_some())])?;
+        }
+        let Some((camera, noise)) = self.noise.camera(common)? else {
+            return Ok(None);
+        };
+        let k = self.k_sigma.unwrap_or(DEFAULT_K_SIGMA);
+        if !(k.is_finite() && k > 0.0) {
+            anyhow::bail!("--k-sigma must be finite and positive, got {k}");
+        }
+        Ok(Some((camera, CameraErrorModel::new(noise, k)?)))
+    }
 }

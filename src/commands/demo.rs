@@ -2,15 +2,18 @@
 //! tables at the Section V poses, selection tables for both motions, the simulations, Fig. 4-7
 //! style figures in `--out DIR`, and a short printed summary to check against the paper.
 
-use crate::args::Common;
+use crate::args::{Common, robot_and_camera};
 use crate::atomic_file::write_atomic;
 use crate::commands::{fk, select as select_cmd, simulate as simulate_cmd};
 use crate::output::emit;
 use crate::plot::servo::write_figures;
 use anyhow::{Context, Result};
+use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::map::{MapSpec, accuracy_map};
 use legsight_solver::select::{self, SelectOptions};
-use legsight_solver::servo::{JointMap, SimOptions, Simulation, simulate};
+use legsight_solver::servo::{
+    CameraNoise, JointMap, SimOptions, Simulation, simulate, simulate_with,
+};
 use legsight_solver::track::PathKind;
 use legsight_solver::{LegSet, Pose, Robot, hidden};
 use std::fmt::Write as _;
@@ -156,15 +159,21 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     );
     fk_section(&robot, dir, &mut summary)?;
     selection_section(&robot, dir, &mut summary)?;
-    simulation_section(&robot, dir, &mut summary)?;
+    let noisy = simulation_section(&robot, dir, &mut summary)?;
+    camera_section(a, &robot, dir, &noisy, &mut summary)?;
     // A planned trajectory against the set-point (docs/trajectory.md).
     trajectory_demo(&robot, dir, &mut summary)?;
     map_section(&robot, dir)?;
+    if let Ok((_, camera)) = robot_and_camera(&a.common, None) {
+        camera_accuracy_section(&robot, &camera, dir, &mut summary)?;
+    }
     let _ = writeln!(
         summary,
         "\nfigures: fig4-125.png, fig4-135.png (Fig. 4), sim-*.png (Fig. 5), \
          sim-*-trajectory.png (Fig. 6), sim-*-pose-error.png (Fig. 7), plan-motion1.png \
-         (schedule); tables: fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
+         (schedule), camera-goal2.png (the camera at the goal of motion 2), fig4-camera-125.png, \
+         fig4-camera-135.png and camera-eye-125.png (through the camera); tables: \
+         fk-section-v.txt, select-motion1.txt, select-motion2.txt, \
          plan-motion1.json; done in {:.1} s",
         t0.elapsed().as_secs_f64()
     );
@@ -273,8 +282,13 @@ fn selection_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<
     Ok(())
 }
 
-/// The six simulations of Section V (leg ranges ignored, as in the paper).
-fn simulation_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result<()> {
+/// The six simulations of Section V (leg ranges ignored, as in the paper); returns the three
+/// with cone noise (the second simulation).
+fn simulation_section(
+    robot: &Robot,
+    dir: &Path,
+    summary: &mut String,
+) -> Result<Vec<(&'static str, Simulation)>> {
     let _ = writeln!(
         summary,
         "\nsimulations (lambda 5, dt 1 ms, 10 s, leg ranges ignored):"
@@ -293,11 +307,129 @@ fn simulation_section(robot: &Robot, dir: &Path, summary: &mut String) -> Result
             0.01,
         ),
     ];
+    let mut noisy = Vec::new();
     for (name, legs, goal, map, noise) in runs {
         let sim = run_sim(robot, dir, name, legs, &goal, map, noise)?;
         let _ = writeln!(summary, "{}", sim_line(name, &sim));
+        if noise > 0.0 {
+            noisy.push((legs, sim));
+        }
     }
+    Ok(noisy)
+}
+
+/// Standard deviations of the position (mm) and orientation (deg) errors over the last
+/// `window` seconds of a run: the spread the noise leaves once the run has converged.
+fn spread(sim: &Simulation, window: f64) -> (f64, f64) {
+    let tail: Vec<_> = sim
+        .samples
+        .iter()
+        .filter(|s| s.t >= sim.last.t - window)
+        .collect();
+    let std = |f: &dyn Fn(&legsight_solver::servo::Sample) -> f64| {
+        let n = tail.len().max(1) as f64;
+        let mean = tail.iter().map(|s| f(s)).sum::<f64>() / n;
+        (tail.iter().map(|s| (f(s) - mean).powi(2)).sum::<f64>() / n).sqrt()
+    };
+    (
+        1e3 * std(&|s| s.position_error),
+        std(&|s| s.orientation_error).to_degrees(),
+    )
+}
+
+/// The second simulation again with the directions rebuilt from the noisy limbs of the
+/// DeltaLab camera (0.1 px on 50 edge points per limb), beside the cone noise, and the camera
+/// image at the goal.
+fn camera_section(
+    a: &DemoArgs,
+    robot: &Robot,
+    dir: &Path,
+    cone: &[(&str, Simulation)],
+    summary: &mut String,
+) -> Result<()> {
+    let Ok((_, camera)) = robot_and_camera(&a.common, None) else {
+        let _ = writeln!(
+            summary,
+            "
+no camera for this robot: the camera runs are skipped"
+        );
+        return Ok(());
+    };
+    crate::commands::observe::write_png(
+        robot,
+        &camera,
+        &goal_2(),
+        "deltalab",
+        &dir.join("camera-goal2.png"),
+    )?;
+    let _ = writeln!(
+        summary,
+        "
+motion 2 with camera noise (0.1 px on 50 edge points per limb, seed 1) beside the \
+         cone (0.01 deg); spread: standard deviation over the last 2 s\n  {:<14}{:<42}| {:<42}",
+        "legs", "cone: final error, spread", "camera: final error, spread"
+    );
+    let cell = |s: &Simulation| {
+        let (sp, so) = spread(s, 2.0);
+        format!(
+            "{:.3} mm {:.4} deg, {:.3} mm {:.4} deg",
+            1e3 * s.last.position_error,
+            s.last.orientation_error.to_degrees(),
+            sp,
+            so
+        )
+    };
+    for (legs, cone_sim) in cone {
+        let sim = camera_sim(robot, &camera, dir, legs, false)?;
+        let _ = writeln!(
+            summary,
+            "  {:<14}{:<42}| {:<42}{}",
+            format!("{{{legs}}}"),
+            cell(cone_sim),
+            cell(&sim),
+            sim.verdict.name()
+        );
+    }
+    // The weighted law on all six legs (docs/camera.md).
+    let sim = camera_sim(robot, &camera, dir, "1,2,3,4,5,6", true)?;
+    let _ = writeln!(
+        summary,
+        "  {:<14}{:<42}| {:<42}{}",
+        "six, weighted",
+        "",
+        cell(&sim),
+        sim.verdict.name()
+    );
     Ok(())
+}
+
+/// One camera-noise run of motion 2 observing `legs`, its CSV and figures.
+fn camera_sim(
+    robot: &Robot,
+    camera: &Camera,
+    dir: &Path,
+    legs: &str,
+    weighted: bool,
+) -> Result<Simulation> {
+    let options = SimOptions {
+        ignore_leg_range: true,
+        weighted,
+        ..SimOptions::default()
+    };
+    let mut sensor = CameraNoise::new(camera, robot, EdgeNoise::default(), 1);
+    if weighted {
+        sensor = sensor.with_covariances();
+    }
+    let set = LegSet::parse(legs)?;
+    let sim = simulate_with(robot, &set, &start(), &goal_2(), &options, &mut sensor)?;
+    let name = format!(
+        "sim-{}-camera{}",
+        legs.replace(',', ""),
+        if weighted { "-weighted" } else { "" }
+    );
+    simulate_cmd::write_csv(&sim, &dir.join(format!("{name}.csv")))?;
+    write_figures(&sim, &dir.join(format!("{name}.png")))?;
+    Ok(sim)
 }
 
 /// The Fig. 4 maps of {1,2,5} and {1,3,5}.
@@ -310,6 +442,122 @@ fn map_section(robot: &Robot, dir: &Path) -> Result<()> {
         write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
             .with_context(|| format!("cannot write {}", csv.display()))?;
         crate::plot::map::draw_position_heatmap(&map, &dir.join(format!("{stem}.png")))?;
+    }
+    Ok(())
+}
+
+/// The median of the finite values.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.retain(|x| x.is_finite());
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Fig. 4 and Fig. 7 through the default DeltaLab camera: the maps of {1,2,5} and {1,3,5} (51 x
+/// 51), their medians over the central window against the cone's, the accuracy at the goal of
+/// motion 2, and where the camera should stand for {1,2,5} there.
+fn camera_accuracy_section(
+    robot: &Robot,
+    camera: &Camera,
+    dir: &Path,
+    summary: &mut String,
+) -> Result<()> {
+    use legsight_solver::camera::accuracy::{CameraErrorModel, LARGE_KAPPA, camera_accuracy};
+    use legsight_solver::camera::map::{CameraMapSpec, MapOver, camera_map, legs_centre};
+    use legsight_solver::map::GridAxis;
+    let model = CameraErrorModel::default();
+    let axis = GridAxis::new(-0.15, 0.15, 51)?;
+    let _ = writeln!(
+        summary,
+        "\nthrough the DeltaLab camera (3-sigma ellipses, 0.1 px, 50 points per limb), z = 0.4, \
+         |x|, |y| <= 0.1: median max position error (mm), camera / cone of 0.01 deg:"
+    );
+    let central = |x: f64, y: f64| x.abs() <= 0.1 + 1e-12 && y.abs() <= 0.1 + 1e-12;
+    for legs in ["1,2,5", "1,3,5"] {
+        let set = LegSet::parse(legs)?;
+        let spec = CameraMapSpec {
+            legs: set.clone(),
+            over: MapOver::Platform {
+                z: 0.4,
+                orientation: Default::default(),
+            },
+            x: axis,
+            y: axis,
+            model,
+        };
+        let map = camera_map(robot, camera, &spec, None)?;
+        let stem = format!("fig4-camera-{}", legs.replace(',', ""));
+        let csv = dir.join(format!("{stem}.csv"));
+        write_atomic(&csv, |w| -> Result<()> { Ok(map.write_csv(w)?) })
+            .with_context(|| format!("cannot write {}", csv.display()))?;
+        crate::plot::map::draw_camera_heatmap(&map, LARGE_KAPPA, &dir.join(format!("{stem}.png")))?;
+        let mut cone = MapSpec::fig4(set.clone());
+        (cone.x, cone.y) = (axis, axis);
+        let cone = accuracy_map(robot, &cone, None)?;
+        let cam_median = median(
+            map.points
+                .iter()
+                .filter(|p| central(p.x, p.y))
+                .map(|p| p.max_position_error)
+                .collect(),
+        );
+        let cone_median = median(
+            cone.points
+                .iter()
+                .filter(|p| central(p.x, p.y))
+                .map(|p| p.max_position_error)
+                .collect(),
+        );
+        let goal = camera_accuracy(robot, camera, &set, &goal_2(), &model)?;
+        let _ = writeln!(
+            summary,
+            "  {{{legs}}}: map median {:.2} / {:.4} mm, {} points with a leg not observable; at {}: \
+             {:.2} mm (1-sigma {:.2} mm, kappa max {:.1})",
+            cam_median * 1e3,
+            cone_median * 1e3,
+            map.unobservable().count(),
+            goal_2(),
+            goal.figures.max_position_error * 1e3,
+            goal.figures.position_std * 1e3,
+            goal.kappa_max
+        );
+    }
+    let pose = goal_2();
+    let eye_axis = GridAxis::new(-2.0, 2.0, 31)?;
+    let spec = CameraMapSpec {
+        legs: LegSet::parse("1,2,5")?,
+        over: MapOver::Eye {
+            pose,
+            eye_z: camera.pose().position.z,
+            target: legs_centre(robot, &pose)?,
+            up: nalgebra::Vector3::z(),
+        },
+        x: eye_axis,
+        y: eye_axis,
+        model,
+    };
+    let eye = camera_map(robot, camera, &spec, None)?;
+    crate::plot::map::draw_camera_heatmap(&eye, LARGE_KAPPA, &dir.join("camera-eye-125.png"))?;
+    if let Some(b) = eye
+        .points
+        .iter()
+        .filter(|p| p.observable && p.max_position_error.is_finite())
+        .min_by(|p, q| p.max_position_error.total_cmp(&q.max_position_error))
+    {
+        let _ = writeln!(
+            summary,
+            "  where the camera should stand for {{1,2,5}} at {pose} (eye at z = {}): best eye \
+             ({:.2}, {:.2}) with {:.2} mm; {} of {} eyes lose a leg",
+            camera.pose().position.z,
+            b.x,
+            b.y,
+            b.max_position_error * 1e3,
+            eye.unobservable().count(),
+            eye.points.len()
+        );
     }
     Ok(())
 }

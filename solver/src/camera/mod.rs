@@ -10,6 +10,8 @@
 //! | [`projection`] | a leg to its two limb planes (normals `n1`, `n2`), pixel lines, ViSP's `(rho, theta)` |
 //! | [`visibility`] | limb segments clipped to the front half-space and the image; occlusion by nearer legs; observability |
 //! | [`reconstruction`] | two limb lines to `u` and the leg's Plucker line; FK from limbs |
+//! | [`accuracy`] | eq. 15 over the k-sigma ellipses of the direction covariances; unweighted and weighted 1-sigma pose spreads |
+//! | [`map`] | accuracy maps through the camera: over the platform's `(x, y)` or over the camera's eye |
 //! | [`noise`] | the edge-noise model: covariance of `u`, principal standard deviations, noisy-limb sampler |
 //!
 //! # The mapping in brief
@@ -63,6 +65,8 @@
 //! assert!((u.norm() - 1.0).abs() < 1e-12);
 //! ```
 
+pub mod accuracy;
+pub mod map;
 pub mod model;
 pub mod noise;
 pub mod projection;
@@ -75,7 +79,7 @@ pub use model::{
 };
 pub use noise::{EdgeNoise, Gaussian, LimbFit, NoiseMode};
 pub use projection::{LegProjection, PixelLine, normal_from_rho_theta, rho_theta};
-pub use reconstruction::{PluckerLine, Rebuilt, direction_jacobian, parse_limbs};
+pub use reconstruction::{CameraAxis, PluckerLine, Rebuilt, direction_jacobian, parse_limbs};
 pub use visibility::{LegVisibility, LimbVisibility, Pieces};
 
 use crate::error::{Result, SolverError};
@@ -213,13 +217,11 @@ impl<'a> Scene<'a> {
         let k = &self.camera.intrinsics;
         let p = &self.legs[leg];
         let line = |j: usize| {
-            k.pixel_line(&p.normals[j]).ok_or_else(|| {
-                SolverError::Unobservable(format!(
-                    "limb {} of leg {} lies in the focal plane: no image line",
-                    j + 1,
-                    leg + 1
-                ))
-            })
+            k.pixel_line(&p.normals[j])
+                .ok_or_else(|| SolverError::Unobservable {
+                    leg: leg + 1,
+                    reason: format!("limb {} lies in the focal plane: no image line", j + 1),
+                })
         };
         Ok([line(0)?, line(1)?])
     }
@@ -308,7 +310,10 @@ impl<'a> Scene<'a> {
                     )
                 })
                 .collect();
-            SolverError::Unobservable(format!("leg {}: {}", leg + 1, why.join(", ")))
+            SolverError::Unobservable {
+                leg: leg + 1,
+                reason: why.join(", "),
+            }
         })
     }
 

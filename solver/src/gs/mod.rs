@@ -48,8 +48,15 @@
 //! ```
 //! use legsight_solver::gs::{self, GsOptions, GsPlatform};
 //! use legsight_solver::Pose;
-//! let robot = GsPlatform::deltalab();
-//! let pose = Pose::from_position(-0.1, 0.1, 0.3);
+//! use nalgebra::{UnitQuaternion, Vector3};
+//! // A general (non-planar, non-symmetric) platform.
+//! let base = [[0.28, 0.03, 0.01], [0.12, 0.25, -0.02], [-0.16, 0.22, 0.02],
+//!             [-0.27, -0.05, 0.0], [-0.06, -0.26, -0.01], [0.19, -0.17, 0.03]];
+//! let platform = [[0.15, 0.09, 0.0], [0.02, 0.18, 0.01], [-0.12, 0.13, -0.01],
+//!                 [-0.17, -0.03, 0.02], [-0.02, -0.16, 0.0], [0.14, -0.1, -0.02]];
+//! let robot = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
+//! let pose = Pose::new(Vector3::new(0.03, -0.02, 0.36),
+//!                      UnitQuaternion::from_euler_angles(0.1, -0.15, 0.3));
 //! let fk = gs::solve_at_pose(&robot, &pose, &GsOptions::certified()).unwrap();
 //! // At most 40 isolated solutions; `complete` says whether all of them were proved.
 //! assert!(fk.solutions.len() <= 40);
@@ -59,6 +66,7 @@
 //! assert!(d < 1e-9);
 //! ```
 
+pub mod batch;
 pub mod certified;
 pub mod compare;
 pub mod error;
@@ -72,6 +80,7 @@ pub mod rng;
 pub mod singular;
 pub mod solve;
 pub mod start;
+#[rustfmt::skip]
 mod start_data;
 pub mod study;
 pub mod track;
@@ -161,6 +170,11 @@ pub struct GsFk {
     pub attempts: usize,
     /// Paths that failed, over all runs.
     pub failed_paths: usize,
+    /// Paths of the last run that ended at infinity (no pose; see [`solve::AT_INFINITY`]). A
+    /// special geometry (e.g. the DeltaLab robot: planar base and platform with three-fold
+    /// symmetry) has fewer than 40 finite solutions; its set cannot be proved complete by the
+    /// root count.
+    pub at_infinity: usize,
 }
 
 impl GsFk {
@@ -202,6 +216,7 @@ pub fn solve(platform: &GsPlatform, lengths: &[f64; 6], options: &GsOptions) -> 
             singular: Some(reason),
             attempts: 0,
             failed_paths: 0,
+            at_infinity: 0,
         });
     }
     let mut pool = solve::Pool::new(Problem::new(platform, &lengths));
@@ -213,6 +228,7 @@ pub fn solve(platform: &GsPlatform, lengths: &[f64; 6], options: &GsOptions) -> 
         singular: None,
         attempts: pool.attempts,
         failed_paths: pool.failed_paths,
+        at_infinity: pool.at_infinity,
     })
 }
 

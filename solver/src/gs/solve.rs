@@ -20,8 +20,23 @@ pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
 /// Relative imaginary size under which an uncertified solution counts as real.
 pub const REAL_TOLERANCE: f64 = 1e-8;
 
+/// Largest relative residual of an uncertified, unconverged end point still reported as a
+/// solution (see [`Pool::solutions`]).
+pub const REPORT_RESIDUAL: f64 = 1e-9;
+
 /// Pivot ratio under which a solution counts as numerically singular.
 pub const SINGULAR_PIVOT_RATIO: f64 = 1e-13;
+
+/// An end point with `|g| > AT_INFINITY |e|` (normalised units: a position beyond
+/// `AT_INFINITY` robot sizes) or `|e.e| < 1e-10 |e|^2` (an isotropic Study point) is a path
+/// that went to infinity: no pose.
+pub const AT_INFINITY: f64 = 1e4;
+
+/// Newton iterations for an end point that the first polish did not converge.
+const SLOW_POLISH_ITERATIONS: usize = 60;
+
+/// A failed path that reached this `s` is polished at the target from where it stopped.
+pub const ENDGAME_S: f64 = 0.999;
 
 /// Newton iterations of the final polish.
 const POLISH_ITERATIONS: usize = 8;
@@ -56,11 +71,13 @@ pub(crate) struct Pool {
     pub interval: Option<IntervalStudySystem>,
     pub candidates: Vec<Candidate>,
     pub failed_paths: usize,
+    /// Paths of the last run that ended at infinity.
+    pub at_infinity: usize,
     pub attempts: usize,
 }
 
-/// Candidate real charts: the axes, the 16 vectors `(+-1, +-1, +-1, +-1) / 2` up to sign, and
-/// the 24 vectors with two non-zero entries `(+-1, +-1) / sqrt(2)` up to sign.
+/// Candidate real charts (24): the 4 axes, the 8 vectors `(1, +-1, +-1, +-1) / 2` and the 12
+/// vectors with two non-zero entries `(1, +-1) / sqrt(2)` (each up to sign).
 fn real_charts() -> Vec<[f64; 4]> {
     let mut v = Vec::new();
     for k in 0..4 {
@@ -112,6 +129,7 @@ impl Pool {
             interval: None,
             candidates: Vec::new(),
             failed_paths: 0,
+            at_infinity: 0,
             attempts: 0,
         }
     }
@@ -121,14 +139,28 @@ impl Pool {
     fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> Vec<Vec8> {
         self.attempts += 1;
         let data = start::data();
-        let gamma = rng.unit_complex();
+        // gamma = exp(i theta) with 0.4 <= |theta| <= 1.2: away from 1 (the straight real
+        // segment, near which paths of real targets come close) and from -1 (where lambda(s)
+        // makes a long excursion).
+        let u = rng.uniform();
+        let theta = if u < 0.5 {
+            0.4 + 1.6 * u
+        } else {
+            -0.4 - 1.6 * (u - 0.5)
+        };
+        let gamma = C::new(theta.cos(), theta.sin());
         let hom = Homotopy::new(&data.params, &self.problem.params, gamma);
         let mut ends = Vec::with_capacity(ROOT_COUNT);
         for x0 in &data.solutions {
             let end = track(&hom, x0, &opts.track);
             if end.failure.is_some() {
                 self.failed_paths += 1;
-                continue;
+                // Endgame: a path that stalls just before the end (two solutions of the
+                // target very close together, whose branch point is near s = 1) is polished
+                // from where it stopped; certification decides what it found.
+                if end.s < ENDGAME_S {
+                    continue;
+                }
             }
             ends.push(end.x);
         }
@@ -136,8 +168,12 @@ impl Pool {
     }
 
     /// Adds the end points of one attempt to the pool (certification chart, polished,
-    /// deduplicated; certified when asked).
-    fn merge(&mut self, ends: &[Vec8], certify: bool) {
+    /// deduplicated; certified when asked); returns the number of new solutions.
+    fn merge(&mut self, ends: &[Vec8], certify: bool) -> usize {
+        let before = self.candidates.len();
+        let (ends, infinite): (Vec<Vec8>, Vec<Vec8>) = ends.iter().partition(|x| !at_infinity(x));
+        self.at_infinity = infinite.len();
+        let ends = &ends[..];
         if self.chart.is_none() {
             let r = choose_chart(ends);
             self.chart = Some(r);
@@ -151,6 +187,15 @@ impl Pool {
         for x in ends {
             let Some(y) = to_chart(x, &r) else { continue };
             let mut p = polish(&sys, &y, POLISH_ITERATIONS);
+            if !p.converged {
+                // Near a singular configuration (two solutions close together) Newton's
+                // method converges linearly until it is closer to one of them than to the
+                // other: give it more iterations.
+                let q = polish(&sys, &p.x, SLOW_POLISH_ITERATIONS);
+                if q.converged || sys.relative_residual(&q.x) < sys.relative_residual(&p.x) {
+                    p = q;
+                }
+            }
             if is_nearly_real(&p.x) {
                 let real: Vec8 = p.x.map(|v| C::new(v.re, 0.0));
                 let q = polish(&sys, &real, POLISH_ITERATIONS);
@@ -184,6 +229,10 @@ impl Pool {
             {
                 continue;
             }
+            if at_infinity(&p.x) {
+                self.at_infinity += 1;
+                continue;
+            }
             self.candidates.push(Candidate {
                 x: p.x,
                 converged: p.converged,
@@ -191,6 +240,7 @@ impl Pool {
                 cert,
             });
         }
+        self.candidates.len() - before
     }
 
     /// Proved complete: 40 certified, pairwise disjoint, realness decided.
@@ -209,29 +259,45 @@ impl Pool {
         self.candidates.iter().filter(|c| c.good()).count() >= ROOT_COUNT
     }
 
-    /// Runs attempts until complete (or enough, uncertified) or out of attempts.
+    /// Runs attempts until complete (or enough, uncertified), out of attempts, or until a
+    /// run adds no new solution (the missing ones went to infinity or are singular: another
+    /// `gamma` finds the same set).
     pub fn run(&mut self, opts: &GsOptions) {
         let mut rng = SplitMix(opts.seed);
-        for _ in 0..opts.attempts.max(1) {
+        for k in 0..opts.attempts.max(1) {
             let ends = self.attempt(&mut rng, opts);
-            self.merge(&ends, opts.certify);
+            let fresh = self.merge(&ends, opts.certify);
             let done = if opts.certify {
                 self.complete()
             } else {
                 self.enough()
             };
-            if done {
+            if done || (k > 0 && fresh == 0) {
                 break;
             }
         }
     }
 
-    /// The solutions, real first.
+    /// The solutions, real first: when the set is proved complete, the 40 certified ones;
+    /// otherwise every certified one and every uncertified one whose polish converged or whose
+    /// relative residual is at most [`REPORT_RESIDUAL`] (a solution near a singular
+    /// configuration, where Newton's method converges slowly, is reported uncertified rather
+    /// than dropped; an end point with a larger residual is not a solution).
     pub fn solutions(&self) -> Vec<GsSolution> {
         let sys = self.system;
+        let complete = self.complete();
+        let small =
+            |c: &Candidate| sys.is_some_and(|s| s.relative_residual(&c.x) <= REPORT_RESIDUAL);
         let mut out: Vec<GsSolution> = self
             .candidates
             .iter()
+            .filter(|c| {
+                if complete {
+                    c.proved()
+                } else {
+                    c.proved() || c.converged || small(c)
+                }
+            })
             .map(|c| {
                 let real = match c.cert.as_ref().filter(|k| k.status.is_unique()) {
                     Some(k) if k.realness == Realness::ProvedReal => true,
@@ -263,6 +329,15 @@ impl Pool {
     }
 }
 
+/// Whether an end point is at infinity (see [`AT_INFINITY`]).
+pub fn at_infinity(x: &Vec8) -> bool {
+    let en = (0..4).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
+    let gn = (4..8).map(|k| x[k].norm_sqr()).sum::<f64>().sqrt();
+    let ee = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]).norm();
+    let finite = gn <= AT_INFINITY * en && ee >= 1e-10 * en * en;
+    !finite
+}
+
 fn is_nearly_real(x: &Vec8) -> bool {
     let size = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.norm()));
     x.iter().all(|v| v.im.abs() <= REAL_TOLERANCE * size)
@@ -274,4 +349,71 @@ fn order_key(s: &GsSolution) -> (u8, f64, f64, f64) {
         .position_complex
         .unwrap_or([C::new(f64::INFINITY, 0.0); 3]);
     (u8::from(!s.real), p[0].re, p[1].re, p[2].re)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn far_and_isotropic_points_are_at_infinity() {
+        let c = |re: f64, im: f64| C::new(re, im);
+        let finite: Vec8 = [
+            c(1.0, 0.0),
+            c(0.1, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.1, 0.0),
+            c(0.2, 0.0),
+            c(0.05, 0.0),
+        ];
+        assert!(!at_infinity(&finite));
+        let mut far = finite;
+        far[5] = c(1e5, 0.0);
+        assert!(at_infinity(&far));
+        // e.e = 0 with e != 0: an isotropic Study point, no pose.
+        let iso: Vec8 = [
+            c(1.0, 0.0),
+            c(0.0, 1.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+            c(0.0, 0.0),
+        ];
+        assert!(at_infinity(&iso));
+        assert!(at_infinity(&[c(f64::NAN, 0.0); 8]));
+    }
+
+    #[test]
+    fn the_chart_keeps_every_point_away_from_its_hyperplane() {
+        let c = |re: f64| C::new(re, 0.0);
+        // Two points with e orthogonal to the first axis: the chart e0 = 1 is not chosen.
+        let a: Vec8 = [
+            c(0.0),
+            c(1.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+        ];
+        let b: Vec8 = [
+            c(0.0),
+            c(0.0),
+            c(1.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+            c(0.0),
+        ];
+        let r = choose_chart(&[a, b]);
+        let rc = r.map(|v| C::new(v, 0.0));
+        assert!(chart_quality(&a, &rc) > 0.5 && chart_quality(&b, &rc) > 0.5);
+        assert_eq!(real_charts().len(), 24);
+    }
 }
