@@ -124,30 +124,21 @@ pub fn robot_and_camera(
     Ok((robot, camera))
 }
 
-/// The camera error model of `accuracy`, `accuracy_map` and `select` (the k-sigma ellipses
-/// of the direction covariances, docs/camera.md): `None` without `camera`, where `sigma_px`,
-/// `points` and `k_sigma` are refused as the command line refuses them.
-pub fn camera_model(
+/// The camera and edge noise of `simulate` (the directions measured from noisy limbs,
+/// docs/camera.md): `None` without `camera`, where `sigma_px` and `points` are refused as
+/// the command line refuses them.
+pub fn camera_noise(
     robot: Option<&Bound<'_, PyAny>>,
     camera: Option<&Bound<'_, PyAny>>,
     sigma_px: Option<f64>,
     points: Option<i64>,
-    k_sigma: Option<f64>,
-) -> PyResult<Option<(Camera, CameraErrorModel)>> {
-    use legsight_solver::camera::accuracy::DEFAULT_K_SIGMA;
+) -> PyResult<Option<(Camera, EdgeNoise)>> {
     use legsight_solver::camera::{DEFAULT_POINTS, DEFAULT_SIGMA_PX};
     let Some(camera) = given(camera) else {
-        for (flag, is_given) in [
+        refuse_without_camera(&[
             ("--sigma-px", sigma_px.is_some()),
             ("--points", points.is_some()),
-            ("--k-sigma", k_sigma.is_some()),
-        ] {
-            if is_given {
-                return Err(value_error(format!(
-                    "{flag} needs --camera (deltalab or a camera file)"
-                )));
-            }
-        }
+        ])?;
         return Ok(None);
     };
     let (_, camera) = robot_and_camera(robot, Some(camera))?;
@@ -159,6 +150,40 @@ pub fn camera_model(
         }
     };
     let noise = edge_noise(sigma_px.unwrap_or(DEFAULT_SIGMA_PX), points)?;
+    Ok(Some((camera, noise)))
+}
+
+/// The command line's refusal of the first camera setting given without a camera.
+fn refuse_without_camera(flags: &[(&str, bool)]) -> PyResult<()> {
+    match flags.iter().find(|(_, is_given)| *is_given) {
+        Some((flag, _)) => Err(value_error(format!(
+            "{flag} needs --camera (deltalab or a camera file)"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The camera error model of `accuracy` and `select` (the k-sigma ellipses of the direction
+/// covariances, docs/camera.md): [`camera_noise`] and `k_sigma`; `None` without `camera`.
+pub fn camera_model(
+    robot: Option<&Bound<'_, PyAny>>,
+    camera: Option<&Bound<'_, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
+    k_sigma: Option<f64>,
+) -> PyResult<Option<(Camera, CameraErrorModel)>> {
+    use legsight_solver::camera::accuracy::DEFAULT_K_SIGMA;
+    if given(camera).is_none() {
+        refuse_without_camera(&[
+            ("--sigma-px", sigma_px.is_some()),
+            ("--points", points.is_some()),
+            ("--k-sigma", k_sigma.is_some()),
+        ])?;
+        return Ok(None);
+    }
+    let Some((camera, noise)) = camera_noise(robot, camera, sigma_px, points)? else {
+        return Ok(None);
+    };
     let k = k_sigma.unwrap_or(DEFAULT_K_SIGMA);
     if !(k.is_finite() && k > 0.0) {
         return Err(value_error(format!(

@@ -6,7 +6,7 @@ use crate::error::{OrValueError, type_error, value_error};
 use crate::inputs::{self, text};
 use crate::out::{arr1, array, dict, json_f64, pose7};
 use crate::trajectory;
-use legsight_solver::plan::{Plan, PlanOptions};
+use legsight_solver::plan::{Plan, PlanOptions, plan_with_camera};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -26,6 +26,9 @@ use pyo3::types::{PyDict, PyList};
 /// min_separation : smallest distance (m) from the actual pose to another real solution.
 /// samples : sampling intervals along the trajectory.
 /// phi_deg : observation cone half angle (degrees) of the accuracy figures.
+/// robot : ``"deltalab"``, a robot file path or a dict of its keys.
+/// camera : observe only the legs this camera sees at each instant (``"deltalab"``, a camera
+///     file path or a dict of its keys); without it every leg is observable.
 ///
 /// Returns
 /// -------
@@ -39,10 +42,10 @@ use pyo3::types::{PyDict, PyList};
 ///
 /// Raises
 /// ------
-/// ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg`` or robot.
+/// ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg``, robot or camera.
 #[pyfunction]
 #[pyo3(signature = (from_, to, via=None, duration=2.0, sizes=None, min_singularity=1e-2,
-                    min_separation=0.02, samples=200, phi_deg=0.01, robot=None), text_signature = "(from_, to, via=None, duration=2.0, sizes=3, min_singularity=0.01, min_separation=0.02, samples=200, phi_deg=0.01, robot='deltalab')")]
+                    min_separation=0.02, samples=200, phi_deg=0.01, robot=None, camera=None), text_signature = "(from_, to, via=None, duration=2.0, sizes=3, min_singularity=0.01, min_separation=0.02, samples=200, phi_deg=0.01, robot='deltalab', camera=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
     py: Python<'py>,
@@ -56,8 +59,15 @@ pub fn plan<'py>(
     samples: usize,
     phi_deg: f64,
     robot: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let robot = inputs::robot(robot)?;
+    let (robot, camera) = match inputs::given(camera) {
+        Some(c) => {
+            let (robot, camera) = inputs::robot_and_camera(robot, Some(c))?;
+            (robot, Some(camera))
+        }
+        None => (inputs::robot(robot)?, None),
+    };
     let trajectory = trajectory::trajectory(&robot, from_, via, to, duration)?;
     let options = PlanOptions {
         sizes: plan_sizes(sizes)?,
@@ -67,7 +77,10 @@ pub fn plan<'py>(
         phi: inputs::phi(phi_deg)?,
     };
     let planned = py
-        .detach(|| legsight_solver::plan::plan(&robot, &trajectory, &options))
+        .detach(|| match &camera {
+            Some(c) => plan_with_camera(&robot, &trajectory, &options, c),
+            None => legsight_solver::plan::plan(&robot, &trajectory, &options),
+        })
         .or_value_error()?;
     let d = document(py, &planned)?;
     d.set_item("schedule", schedule(py, &planned)?)?;

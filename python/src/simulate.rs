@@ -5,7 +5,11 @@ use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use crate::trajectory;
-use legsight_solver::servo::{self, JointMap, SimOptions, Simulation, Switching};
+use legsight_solver::camera::{Camera, EdgeNoise};
+use legsight_solver::servo::{
+    self, CameraNoise, ConeNoise, Exact, JointMap, Measurement, SimOptions, Simulation, Switching,
+    Verdict,
+};
 use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
 use pyo3::prelude::*;
@@ -34,11 +38,14 @@ use pyo3::types::{PyDict, PyList};
 ///     match). via : waypoints of the trajectory, one pose or a sequence of poses.
 /// plan : execute a plan, switching the observed legs at its instants: the dict ``plan``
 ///     returns or a plan file path (the JSON of ``legsight plan --json``).
+/// camera : measure the directions from the noisy limbs of this camera (``"deltalab"``, a
+///     camera file path or a dict of its keys) instead of the noise cone; sigma_px : its
+///     edge noise (px, default 0.1); points : edge points per limb (default 50).
 ///
 /// Returns
 /// -------
 /// dict with keys ``legs``, ``joint_map``, ``verdict`` (``converged_to_goal``,
-/// ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``),
+/// ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``, ``unobservable``),
 /// ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
 /// ``final_leg_errors`` (6,) (``e_n^T e_n``), ``final_position_error_m``,
 /// ``final_orientation_error_rad``, ``t_final``, ``steps``, ``leg_range_exit`` (dict ``t``,
@@ -48,17 +55,21 @@ use pyo3::types::{PyDict, PyList};
 /// (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
 /// ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
 /// ``schedule`` (dicts ``t``, ``legs``); along a plan also ``switches`` (dicts ``t``,
-/// ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``).
+/// ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``); with ``camera``
+/// also ``sigma_px``, ``points`` and ``unobservable`` (dict ``t``, ``leg``, ``reason`` when
+/// the camera lost an observed leg and the run stopped, verdict ``unobservable``; else None).
 ///
 /// Raises
 /// ------
 /// ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
 ///     plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
-///     without ``trajectory``; ``legs`` or ``via`` with ``plan``.
+///     without ``trajectory``; ``legs`` or ``via`` with ``plan``; a bad camera or camera
+///     setting, or ``camera`` with ``noise_deg``.
 #[pyfunction]
 #[pyo3(signature = (legs=None, from_=None, to=None, lam=5.0, dt=1e-3, t_end=10.0, noise_deg=0.0,
                     seed=0, joint_map="base", ignore_leg_range=false, record_every=1, csv=None,
-                    robot=None, trajectory=false, duration=None, via=None, plan=None), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None)")]
+                    robot=None, trajectory=false, duration=None, via=None, plan=None, camera=None,
+                    sigma_px=None, points=None), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None, camera=None, sigma_px=None, points=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -79,7 +90,11 @@ pub fn simulate<'py>(
     duration: Option<f64>,
     via: Option<&Bound<'py, PyAny>>,
     plan: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot_given = robot;
     let robot = inputs::robot(robot)?;
     let motion = Motion {
         legs: inputs::given(legs),
@@ -97,6 +112,12 @@ pub fn simulate<'py>(
             "--noise-deg must be finite, got {noise_deg}"
         )));
     }
+    let camera = inputs::camera_noise(robot_given, camera, sigma_px, points)?;
+    if camera.is_some() && noise_deg != 0.0 {
+        return Err(value_error(
+            "--noise-deg and --camera are two noise models: give one of them",
+        ));
+    }
     if let Some(path) = &csv {
         check_output(path)?;
     }
@@ -112,22 +133,78 @@ pub fn simulate<'py>(
         ..Default::default()
     };
     let sim = py
-        .detach(|| match &mode {
-            Mode::SetPoint { legs, from, to } => servo::simulate(&robot, legs, from, to, &options),
-            Mode::Schedule {
-                trajectory,
-                schedule,
-                ..
-            } => servo::execute_schedule(&robot, trajectory, schedule, &options, Switching::Blend),
-        })
+        .detach(|| run_motion(&robot, &mode, &options, camera.as_ref()))
         .or_value_error()?;
     if let Some(path) = &csv {
         write_csv(path, |w| sim.write_csv(w))?;
     }
     let is_plan = matches!(mode, Mode::Schedule { plan: true, .. });
     let d = document(py, &sim, joint_map, is_plan)?;
+    if let Some((_, noise)) = &camera {
+        camera_keys(py, &d, &sim, noise)?;
+    }
     d.set_item("series", series(py, &sim)?)?;
     Ok(d)
+}
+
+/// Runs the motion, measuring the directions from the camera's noisy limbs, within the noise
+/// cone, or exactly.
+fn run_motion(
+    robot: &Robot,
+    mode: &Mode,
+    options: &SimOptions,
+    camera: Option<&(Camera, EdgeNoise)>,
+) -> legsight_solver::Result<Simulation> {
+    let (mut exact, mut cone) = (Exact, ConeNoise::new(options.noise, options.seed));
+    let mut seen;
+    let sensor: &mut dyn Measurement = match camera {
+        Some((c, noise)) => {
+            seen = CameraNoise::new(c, robot, *noise, options.seed);
+            &mut seen
+        }
+        None if options.noise > 0.0 => &mut cone,
+        None => &mut exact,
+    };
+    match mode {
+        Mode::SetPoint { legs, from, to } => {
+            servo::simulate_with(robot, legs, from, to, options, sensor)
+        }
+        Mode::Schedule {
+            trajectory,
+            schedule,
+            ..
+        } => servo::execute_schedule_with(
+            robot,
+            trajectory,
+            schedule,
+            options,
+            Switching::Blend,
+            sensor,
+        ),
+    }
+}
+
+/// The keys `simulate --camera` adds: `sigma_px`, `points` and `unobservable` (dict `t`,
+/// `leg`, `reason` of the loss of an observed leg that stopped the run, or None).
+fn camera_keys(
+    py: Python<'_>,
+    d: &Bound<'_, PyDict>,
+    sim: &Simulation,
+    noise: &EdgeNoise,
+) -> PyResult<()> {
+    d.set_item("sigma_px", noise.sigma_px)?;
+    d.set_item("points", noise.points)?;
+    let unobservable = match &sim.verdict {
+        Verdict::Unobservable { t, leg, reason } => {
+            let x = dict(py);
+            x.set_item("t", t)?;
+            x.set_item("leg", leg)?;
+            x.set_item("reason", reason)?;
+            Some(x)
+        }
+        _ => None,
+    };
+    d.set_item("unobservable", unobservable)
 }
 
 /// The motion arguments of a `simulate` call, as given.
