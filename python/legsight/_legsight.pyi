@@ -238,6 +238,9 @@ def simulate(
     duration: Optional[float] = None,
     via: Optional[Union[PoseLike, Sequence[PoseLike]]] = None,
     plan: Optional[Union[str, "os.PathLike[str]", Mapping[str, Any]]] = None,
+    camera: CameraLike = None,
+    sigma_px: Optional[float] = None,
+    points: Optional[int] = None,
 ) -> Dict[str, Any]:
     """Visual-servo simulation of the real robot under leg observation: to a set-point, along a
     trajectory (``trajectory=True``) or along a plan (``plan=``), docs/trajectory.md.
@@ -262,11 +265,14 @@ def simulate(
         match). via : waypoints of the trajectory, one pose or a sequence of poses.
     plan : execute a plan, switching the observed legs at its instants: the dict ``plan``
         returns or a plan file path (the JSON of ``legsight plan --json``).
+    camera : measure the directions from the noisy limbs of this camera (``"deltalab"``, a
+        camera file path or a dict of its keys) instead of the noise cone; sigma_px : its
+        edge noise (px, default 0.1); points : edge points per limb (default 50).
 
     Returns
     -------
     dict with keys ``legs``, ``joint_map``, ``verdict`` (``converged_to_goal``,
-    ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``),
+    ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``, ``unobservable``),
     ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
     ``final_leg_errors`` (6,) (``e_n^T e_n``), ``final_position_error_m``,
     ``final_orientation_error_rad``, ``t_final``, ``steps``, ``leg_range_exit`` (dict ``t``,
@@ -276,13 +282,16 @@ def simulate(
     (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
     ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
     ``schedule`` (dicts ``t``, ``legs``); along a plan also ``switches`` (dicts ``t``,
-    ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``).
+    ``from_legs``, ``to_legs``, ``rate_jump_m_s``, ``law_difference_m_s``); with ``camera``
+    also ``sigma_px``, ``points`` and ``unobservable`` (dict ``t``, ``leg``, ``reason`` when
+    the camera lost an observed leg and the run stopped, verdict ``unobservable``; else None).
 
     Raises
     ------
     ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
         plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
-        without ``trajectory``; ``legs`` or ``via`` with ``plan``.
+        without ``trajectory``; ``legs`` or ``via`` with ``plan``; a bad camera or camera
+        setting, or ``camera`` with ``noise_deg``.
     """
 
 def select(
@@ -385,6 +394,7 @@ def plan(
     samples: int = 200,
     phi_deg: float = 0.01,
     robot: RobotLike = "deltalab",
+    camera: CameraLike = None,
 ) -> Dict[str, Any]:
     """Which legs to observe along a trajectory, and where to switch (docs/trajectory.md).
 
@@ -402,6 +412,9 @@ def plan(
     min_separation : smallest distance (m) from the actual pose to another real solution.
     samples : sampling intervals along the trajectory.
     phi_deg : observation cone half angle (degrees) of the accuracy figures.
+    robot : ``"deltalab"``, a robot file path or a dict of its keys.
+    camera : observe only the legs this camera sees at each instant (``"deltalab"``, a camera
+        file path or a dict of its keys); without it every leg is observable.
 
     Returns
     -------
@@ -415,7 +428,7 @@ def plan(
 
     Raises
     ------
-    ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg`` or robot.
+    ValueError : a bad pose, waypoint, duration, size, setting, ``phi_deg``, robot or camera.
     """
 
 def gsfk(

@@ -126,3 +126,49 @@ def test_same_message_as_cli(name, call, args, cli_error):
 def test_gsfk_lengths_and_pose_together():
     with pytest.raises(ValueError, match="give either lengths or pose, not both"):
         legsight.gsfk(lengths=[0.4] * 6, pose=P)
+
+
+def test_simulate_measuring_through_a_camera(cli_json, tmp_path):
+    args = ["simulate", "--legs", "1,3,5", "--from", "0,0,0.3", "--to", "0,-0.06,0.4",
+            "--t-end", "3", "--ignore-leg-range", "--camera", "deltalab", "--sigma-px", "0.2",
+            "--points", "30", "--seed", "4"]
+    py = legsight.simulate("1,3,5", "0,0,0.3", "0,-0.06,0.4", t_end=3, ignore_leg_range=True,
+                           camera="deltalab", sigma_px=0.2, points=30, seed=4)
+    same_document(py, cli_json(*args), extra=["series"])
+    assert (py["sigma_px"], py["points"], py["unobservable"]) == (0.2, 30, None)
+    # The side camera loses leg 2 behind leg 1 (docs/camera.md): the run stops, as the CLI's.
+    path = tmp_path / "side.json"
+    path.write_text(json.dumps(SIDE))
+    js = cli_json("simulate", "--legs", "1,2,4", "--from=0.05,0,0.3", "--to", GOAL_1,
+                  "--t-end", "3", "--ignore-leg-range", "--camera", path, "--sigma-px", "0")
+    py = legsight.simulate("1,2,4", "0.05,0,0.3", GOAL_1, t_end=3, ignore_leg_range=True,
+                           camera=SIDE, sigma_px=0)
+    same_document(py, js, extra=["series"])
+    assert py["verdict"] == "unobservable" and py["unobservable"]["leg"] == 2
+
+
+def test_plan_through_a_camera(cli_json, tmp_path):
+    side = {"width": 1280, "height": 1024, "fx": 1000.0, "eye": [-0.9, -0.6, 0.15],
+            "target": [0.0, 0.0, 0.15], "leg_radius": 0.015}
+    path = tmp_path / "side.json"
+    path.write_text(json.dumps(side))
+    js = cli_json("plan", "--from", "0,0,0.3", "--to", GOAL_1, "--camera", path)
+    py = legsight.plan("0,0,0.3", GOAL_1, camera=side)
+    same_document(py, js, extra=["schedule"])
+    assert py["switches"] >= 1 and 1 not in py["segments"][-1]["legs"]
+    same_document(legsight.plan("0,0,0.3", GOAL_1, camera=path), js, extra=["schedule"])
+
+
+CAMERA_BAD = [
+    ("simulate sigma without camera", lambda: legsight.simulate("1,2,4", P, G, sigma_px=0.2), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--sigma-px", "0.2"]),
+    ("simulate camera and noise cone", lambda: legsight.simulate("1,2,4", P, G, camera="deltalab", noise_deg=0.1), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--camera", "deltalab", "--noise-deg", "0.1"]),
+    ("simulate one point", lambda: legsight.simulate("1,2,4", P, G, camera="deltalab", points=1), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--camera", "deltalab", "--points", "1"]),
+    ("plan missing camera", lambda: legsight.plan(P, G, camera="/nonexistent/c.toml"), ["plan", "--from", P, "--to", G, "--camera", "/nonexistent/c.toml"]),
+]
+
+
+@pytest.mark.parametrize("name, call, args", CAMERA_BAD, ids=[r[0] for r in CAMERA_BAD])
+def test_camera_refusals_as_cli(name, call, args, cli_error):
+    with pytest.raises(ValueError) as e:
+        call()
+    assert str(e.value) == cli_error(*args)
