@@ -241,6 +241,7 @@ def simulate(
     camera: CameraLike = None,
     sigma_px: Optional[float] = None,
     points: Optional[int] = None,
+    weighted: bool = False,
 ) -> Dict[str, Any]:
     """Visual-servo simulation of the real robot under leg observation: to a set-point, along a
     trajectory (``trajectory=True``) or along a plan (``plan=``), docs/trajectory.md.

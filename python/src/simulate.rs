@@ -41,16 +41,18 @@ use pyo3::types::{PyDict, PyList};
 /// camera : measure the directions from the noisy limbs of this camera (``"deltalab"``, a
 ///     camera file path or a dict of its keys) instead of the noise cone; sigma_px : its
 ///     edge noise (px, default 0.1); points : edge points per limb (default 50).
+/// weighted : with ``camera``, weight the control law by the camera's direction covariances
+///     (docs/camera.md; with three legs the law is the same).
 ///
 /// Returns
 /// -------
 /// dict with keys ``legs``, ``joint_map``, ``verdict`` (``converged_to_goal``,
-/// ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``, ``unobservable``),
-/// ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
+/// ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``,
+/// ``unobservable``), ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
 /// ``final_leg_errors`` (6,) (``e_n^T e_n``), ``final_position_error_m``,
 /// ``final_orientation_error_rad``, ``t_final``, ``steps``, ``leg_range_exit`` (dict ``t``,
-/// ``leg``, ``length_m``, or None), ``min_rcond``, ``figures`` (empty), and ``series``:
-/// ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
+/// ``leg``, ``length_m``, or None), ``min_rcond``, ``weighted``, ``figures`` (empty), and
+/// ``series``: ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
 /// ``joint_rates``, ``lengths`` (n, 6), ``position_error_m``, ``orientation_error_rad``
 /// (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
 /// ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
@@ -64,12 +66,12 @@ use pyo3::types::{PyDict, PyList};
 /// ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
 ///     plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
 ///     without ``trajectory``; ``legs`` or ``via`` with ``plan``; a bad camera or camera
-///     setting, or ``camera`` with ``noise_deg``.
+///     setting, ``camera`` with ``noise_deg``, or ``weighted`` without ``camera``.
 #[pyfunction]
 #[pyo3(signature = (legs=None, from_=None, to=None, lam=5.0, dt=1e-3, t_end=10.0, noise_deg=0.0,
                     seed=0, joint_map="base", ignore_leg_range=false, record_every=1, csv=None,
                     robot=None, trajectory=false, duration=None, via=None, plan=None, camera=None,
-                    sigma_px=None, points=None), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None, camera=None, sigma_px=None, points=None)")]
+                    sigma_px=None, points=None, weighted=false), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None, camera=None, sigma_px=None, points=None, weighted=False)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -93,6 +95,7 @@ pub fn simulate<'py>(
     camera: Option<&Bound<'py, PyAny>>,
     sigma_px: Option<f64>,
     points: Option<i64>,
+    weighted: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot_given = robot;
     let robot = inputs::robot(robot)?;
@@ -118,6 +121,11 @@ pub fn simulate<'py>(
             "--noise-deg and --camera are two noise models: give one of them",
         ));
     }
+    if weighted && camera.is_none() {
+        return Err(value_error(
+            "--weighted needs --camera (the weights are the camera's direction covariances)",
+        ));
+    }
     if let Some(path) = &csv {
         check_output(path)?;
     }
@@ -130,6 +138,7 @@ pub fn simulate<'py>(
         joint_map,
         ignore_leg_range,
         record_every,
+        weighted,
         ..Default::default()
     };
     let sim = py
@@ -139,7 +148,7 @@ pub fn simulate<'py>(
         write_csv(path, |w| sim.write_csv(w))?;
     }
     let is_plan = matches!(mode, Mode::Schedule { plan: true, .. });
-    let d = document(py, &sim, joint_map, is_plan)?;
+    let d = document(py, &sim, joint_map, is_plan, weighted)?;
     if let Some((_, noise)) = &camera {
         camera_keys(py, &d, &sim, noise)?;
     }
@@ -160,6 +169,9 @@ fn run_motion(
     let sensor: &mut dyn Measurement = match camera {
         Some((c, noise)) => {
             seen = CameraNoise::new(c, robot, *noise, options.seed);
+            if options.weighted {
+                seen = seen.with_covariances();
+            }
             &mut seen
         }
         None if options.noise > 0.0 => &mut cone,
@@ -320,6 +332,7 @@ fn document<'py>(
     sim: &Simulation,
     joint_map: JointMap,
     is_plan: bool,
+    weighted: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let detail = sim.verdict_detail();
     let end = sim.final_pose();
@@ -356,6 +369,7 @@ fn document<'py>(
     };
     d.set_item("leg_range_exit", exit)?;
     d.set_item("min_rcond", json_f64(sim.min_rcond))?;
+    d.set_item("weighted", weighted)?;
     d.set_item("figures", Vec::<String>::new())?;
     if let Some(e) = sim.max_tracking_error {
         d.set_item("max_tracking_error_m", e)?;

@@ -147,6 +147,18 @@ def test_simulate_measuring_through_a_camera(cli_json, tmp_path):
     assert py["verdict"] == "unobservable" and py["unobservable"]["leg"] == 2
 
 
+def test_simulate_weighted_by_the_camera(cli_json):
+    args = ["simulate", "--legs", "1,2,3,5,6", "--from", "0,0,0.3", "--to", GOAL_1,
+            "--t-end", "1", "--ignore-leg-range", "--camera", "deltalab", "--seed", "2"]
+    weighted = legsight.simulate("1,2,3,5,6", "0,0,0.3", GOAL_1, t_end=1,
+                                 ignore_leg_range=True, camera="deltalab", seed=2, weighted=True)
+    same_document(weighted, cli_json(*args, "--weighted"), extra=["series"])
+    plain = legsight.simulate("1,2,3,5,6", "0,0,0.3", GOAL_1, t_end=1, ignore_leg_range=True,
+                              camera="deltalab", seed=2)
+    assert weighted["weighted"] is True and plain["weighted"] is False
+    assert not np.array_equal(weighted["series"]["position"], plain["series"]["position"])
+
+
 def test_plan_through_a_camera(cli_json, tmp_path):
     side = {"width": 1280, "height": 1024, "fx": 1000.0, "eye": [-0.9, -0.6, 0.15],
             "target": [0.0, 0.0, 0.15], "leg_radius": 0.015}
@@ -163,6 +175,7 @@ CAMERA_BAD = [
     ("simulate sigma without camera", lambda: legsight.simulate("1,2,4", P, G, sigma_px=0.2), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--sigma-px", "0.2"]),
     ("simulate camera and noise cone", lambda: legsight.simulate("1,2,4", P, G, camera="deltalab", noise_deg=0.1), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--camera", "deltalab", "--noise-deg", "0.1"]),
     ("simulate one point", lambda: legsight.simulate("1,2,4", P, G, camera="deltalab", points=1), ["simulate", "--legs", "1,2,4", "--from", P, "--to", G, "--camera", "deltalab", "--points", "1"]),
+    ("simulate weighted without camera", lambda: legsight.simulate("1,2,3,4", P, G, weighted=True), ["simulate", "--legs", "1,2,3,4", "--from", P, "--to", G, "--weighted"]),
     ("plan missing camera", lambda: legsight.plan(P, G, camera="/nonexistent/c.toml"), ["plan", "--from", P, "--to", G, "--camera", "/nonexistent/c.toml"]),
 ]
 
