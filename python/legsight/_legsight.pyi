@@ -269,16 +269,18 @@ def simulate(
     camera : measure the directions from the noisy limbs of this camera (``"deltalab"``, a
         camera file path or a dict of its keys) instead of the noise cone; sigma_px : its
         edge noise (px, default 0.1); points : edge points per limb (default 50).
+    weighted : with ``camera``, weight the control law by the camera's direction covariances
+        (docs/camera.md; with three legs the law is the same).
 
     Returns
     -------
     dict with keys ``legs``, ``joint_map``, ``verdict`` (``converged_to_goal``,
-    ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``, ``unobservable``),
-    ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
+    ``converged_elsewhere``, ``not_converged``, ``diverged``, ``left_leg_range``,
+    ``unobservable``), ``verdict_detail``, ``final_position`` (3,), ``final_quaternion`` (4,),
     ``final_leg_errors`` (6,) (``e_n^T e_n``), ``final_position_error_m``,
     ``final_orientation_error_rad``, ``t_final``, ``steps``, ``leg_range_exit`` (dict ``t``,
-    ``leg``, ``length_m``, or None), ``min_rcond``, ``figures`` (empty), and ``series``:
-    ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
+    ``leg``, ``length_m``, or None), ``min_rcond``, ``weighted``, ``figures`` (empty), and
+    ``series``: ``t`` (n,), ``position`` (n, 3), ``quaternion`` (n, 4), ``leg_errors``,
     ``joint_rates``, ``lengths`` (n, 6), ``position_error_m``, ``orientation_error_rad``
     (n,). Along a trajectory also ``max_tracking_error_m`` and, in ``series``,
     ``tracking_error_m``, ``tracking_orientation_error_rad`` (n,), ``segment`` int (n,) and
@@ -292,7 +294,7 @@ def simulate(
     ValueError : a bad leg set, pose, waypoint, gain, step, duration, noise, joint map, robot,
         plan or CSV path; a missing ``legs``, ``from_`` or ``to``; ``via`` or ``duration``
         without ``trajectory``; ``legs`` or ``via`` with ``plan``; a bad camera or camera
-        setting, or ``camera`` with ``noise_deg``.
+        setting, ``camera`` with ``noise_deg``, or ``weighted`` without ``camera``.
     """
 
 def select(
