@@ -20,7 +20,7 @@ pub enum GsError {
     #[error("{0}")]
     InvalidInput(String),
     /// An error of the shared solver code (robot files, poses, hidden-robot solves).
-    #[error("{0}")]
+    #[error(transparent)]
     Solver(#[from] SolverError),
 }
 
