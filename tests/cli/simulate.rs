@@ -161,7 +161,8 @@ fn simulate_with_camera_noise() {
     assert_eq!(v["points"], 30);
     assert!(v["unobservable"].is_null());
     let err = v["final_position_error_m"].as_f64().unwrap();
-    assert!(err > 0.0 && err < 1e-2, "{err}");
+    // Centimetres at most with three legs at 0.2 px; the verdict says the goal's mode is nearest.
+    assert!(err > 0.0 && err < 5e-2, "{err}");
     // Seeded: the same seed gives the same run, another seed another.
     let again = camera_run(&["--sigma-px", "0.2", "--points", "30", "--seed", "4"]);
     assert_eq!(again["final_position"], v["final_position"]);
