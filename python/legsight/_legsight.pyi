@@ -142,30 +142,51 @@ def accuracy(
 
 def accuracy_map(
     legs: LegsLike,
-    z: float,
-    x: AxisLike = "-0.15:0.15:101",
-    y: AxisLike = "-0.15:0.15:101",
+    z: Optional[float] = None,
+    x: Optional[AxisLike] = None,
+    y: Optional[AxisLike] = None,
     orientation: Optional[Union[str, Sequence[float]]] = None,
     phi_deg: float = 0.01,
     csv: Optional[Union[str, "os.PathLike[str]"]] = None,
     robot: RobotLike = "deltalab",
+    camera: CameraLike = None,
+    sigma_px: Optional[float] = None,
+    points: Optional[int] = None,
+    k_sigma: Optional[float] = None,
+    over: str = "platform",
+    pose: Optional[PoseLike] = None,
+    eye_z: Optional[float] = None,
+    target: Optional[Union[str, Sequence[float]]] = None,
 ) -> Dict[str, Any]:
-    """The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4).
+    """The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4), through the cones
+    or through a camera, over the platform or over the camera's eye.
 
-    The document of ``legsight map --json`` and the grids. Computed on all cores with the
-    GIL released.
+    The document of ``legsight map --json`` (``map --camera --json`` with ``camera``) and the
+    grids. Computed on all cores with the GIL released.
 
     Parameters
     ----------
     legs : 3 to 6 observed legs.
-    z : height of the platform origin (m).
-    x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included).
+    z : height of the platform origin (m); required unless ``over="camera"``.
+    x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included; default
+        ``"-0.15:0.15:101"``, with ``over="camera"`` ``"-2:2:41"``).
     orientation : fixed platform orientation ``"qw,qx,qy,qz"`` or 4 numbers (default
         identity).
-    phi_deg : observation cone half angle (degrees).
+    phi_deg : observation cone half angle (degrees), without ``camera``.
     csv : also write the grid as CSV here (columns ``x,y,max_position_error_m,
-        max_orientation_error_rad,singularity_distance``).
+        max_orientation_error_rad,singularity_distance``, with ``camera`` also
+        ``position_std_m,kappa_max,observable``).
     robot : ``"deltalab"``, a robot file path or a dict.
+    camera : ``"deltalab"``, a camera file path or a dict: each leg's error region is the
+        k-sigma ellipse of its direction covariance through the camera (docs/camera.md).
+    sigma_px : edge noise (px, default 0.1), points : edge points per limb (default 50),
+        k_sigma : ``k`` of the k-sigma ellipses (default 3); with ``camera`` only.
+    over : ``"platform"`` (the platform origin moves over the grid) or ``"camera"`` (the
+        camera's eye moves, the platform at ``pose``; with ``camera`` only).
+    pose : the platform pose of ``over="camera"``.
+    eye_z : height of the eye for ``over="camera"`` (m; default the camera's own).
+    target : the point the camera looks at for ``over="camera"``, ``"x,y,z"`` or 3 numbers
+        (default the centre of the six legs' midpoints at ``pose``).
 
     Returns
     -------
@@ -176,10 +197,22 @@ def accuracy_map(
     ``max_position_error_m``, ``max_orientation_error_rad`` (inf at a Type 2 singularity,
     NaN where the legs are undefined), ``singularity_distance``, ``det_sign`` (sign of
     det H for three legs, else 0) and ``locus`` (bool: on the singularity locus).
+    With ``camera`` the keys of ``map --camera --json``: ``legs``, ``over``, ``z``,
+    ``pose`` (7,), ``eye_z``, ``target`` (3,) (None when not used), ``k_sigma``,
+    ``sigma_px``, ``points_per_limb``, ``nx``, ``ny``, ``points``,
+    ``min_max_position_error_m``, ``max_max_position_error_m`` (over observable points),
+    ``best`` (dict ``x``, ``y``, ``max_position_error_m``, ``position_std_m``,
+    ``kappa_max`` of the smallest error, or None), ``unobservable_points``,
+    ``large_kappa_points``, ``large_kappa``, ``singular_points``, ``undefined_points``,
+    ``locus_cells`` (None over the camera), ``csv``, ``png``; ``grid`` then also has
+    ``position_std_m``, ``kappa_max`` and ``observable`` (bool) (errors inf where a leg is
+    not observable, NaN where the scene cannot be built), ``x``, ``y`` those of the eye over
+    the camera, and ``locus`` only over the platform.
 
     Raises
     ------
-    ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot or CSV path.
+    ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot, CSV path,
+    camera, camera setting, ``over``, ``pose``, ``eye_z`` or ``target``.
     """
 
 def track(

@@ -6,10 +6,13 @@ use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use legsight_solver::camera::accuracy::{CameraAccuracy, camera_accuracy};
-use legsight_solver::map::{LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
+use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
 use legsight_solver::{accuracy as acc, singularity};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+
+mod camera_map;
+use camera_map::{EyeArgs, MapArgs};
 
 /// Largest map (points in all), as on the command line.
 const MAX_POINTS: usize = 10_000_000;
@@ -149,22 +152,35 @@ pub fn camera_keys(
     Ok(())
 }
 
-/// The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4).
+/// The accuracy map (eq. 15) over an (x, y) grid at height ``z`` (Fig. 4), through the cones
+/// or through a camera, over the platform or over the camera's eye.
 ///
-/// The document of ``legsight map --json`` and the grids. Computed on all cores with the
-/// GIL released.
+/// The document of ``legsight map --json`` (``map --camera --json`` with ``camera``) and the
+/// grids. Computed on all cores with the GIL released.
 ///
 /// Parameters
 /// ----------
 /// legs : 3 to 6 observed legs.
-/// z : height of the platform origin (m).
-/// x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included).
+/// z : height of the platform origin (m); required unless ``over="camera"``.
+/// x, y : grid axes ``"min:max:n"`` or ``(min, max, n)`` (n values, ends included; default
+///     ``"-0.15:0.15:101"``, with ``over="camera"`` ``"-2:2:41"``).
 /// orientation : fixed platform orientation ``"qw,qx,qy,qz"`` or 4 numbers (default
 ///     identity).
-/// phi_deg : observation cone half angle (degrees).
+/// phi_deg : observation cone half angle (degrees), without ``camera``.
 /// csv : also write the grid as CSV here (columns ``x,y,max_position_error_m,
-///     max_orientation_error_rad,singularity_distance``).
+///     max_orientation_error_rad,singularity_distance``, with ``camera`` also
+///     ``position_std_m,kappa_max,observable``).
 /// robot : ``"deltalab"``, a robot file path or a dict.
+/// camera : ``"deltalab"``, a camera file path or a dict: each leg's error region is the
+///     k-sigma ellipse of its direction covariance through the camera (docs/camera.md).
+/// sigma_px : edge noise (px, default 0.1), points : edge points per limb (default 50),
+///     k_sigma : ``k`` of the k-sigma ellipses (default 3); with ``camera`` only.
+/// over : ``"platform"`` (the platform origin moves over the grid) or ``"camera"`` (the
+///     camera's eye moves, the platform at ``pose``; with ``camera`` only).
+/// pose : the platform pose of ``over="camera"``.
+/// eye_z : height of the eye for ``over="camera"`` (m; default the camera's own).
+/// target : the point the camera looks at for ``over="camera"``, ``"x,y,z"`` or 3 numbers
+///     (default the centre of the six legs' midpoints at ``pose``).
 ///
 /// Returns
 /// -------
@@ -175,43 +191,87 @@ pub fn camera_keys(
 /// ``max_position_error_m``, ``max_orientation_error_rad`` (inf at a Type 2 singularity,
 /// NaN where the legs are undefined), ``singularity_distance``, ``det_sign`` (sign of
 /// det H for three legs, else 0) and ``locus`` (bool: on the singularity locus).
+/// With ``camera`` the keys of ``map --camera --json``: ``legs``, ``over``, ``z``,
+/// ``pose`` (7,), ``eye_z``, ``target`` (3,) (None when not used), ``k_sigma``,
+/// ``sigma_px``, ``points_per_limb``, ``nx``, ``ny``, ``points``,
+/// ``min_max_position_error_m``, ``max_max_position_error_m`` (over observable points),
+/// ``best`` (dict ``x``, ``y``, ``max_position_error_m``, ``position_std_m``,
+/// ``kappa_max`` of the smallest error, or None), ``unobservable_points``,
+/// ``large_kappa_points``, ``large_kappa``, ``singular_points``, ``undefined_points``,
+/// ``locus_cells`` (None over the camera), ``csv``, ``png``; ``grid`` then also has
+/// ``position_std_m``, ``kappa_max`` and ``observable`` (bool) (errors inf where a leg is
+/// not observable, NaN where the scene cannot be built), ``x``, ``y`` those of the eye over
+/// the camera, and ``locus`` only over the platform.
 ///
 /// Raises
 /// ------
-/// ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot or CSV path.
+/// ValueError : a bad leg set, axis, orientation, ``z``, ``phi_deg``, robot, CSV path,
+/// camera, camera setting, ``over``, ``pose``, ``eye_z`` or ``target``.
 #[pyfunction]
-#[pyo3(signature = (legs, z, x=None, y=None, orientation=None,
-                    phi_deg=0.01, csv=None, robot=None), text_signature = "(legs, z, x='-0.15:0.15:101', y='-0.15:0.15:101', orientation=None, phi_deg=0.01, csv=None, robot='deltalab')")]
+#[pyo3(signature = (legs, z=None, x=None, y=None, orientation=None,
+                    phi_deg=0.01, csv=None, robot=None, camera=None, sigma_px=None,
+                    points=None, k_sigma=None, over="platform", pose=None, eye_z=None,
+                    target=None),
+       text_signature = "(legs, z=None, x=None, y=None, orientation=None, phi_deg=0.01, csv=None, robot='deltalab', camera=None, sigma_px=None, points=None, k_sigma=None, over='platform', pose=None, eye_z=None, target=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn accuracy_map<'py>(
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
-    z: f64,
+    z: Option<f64>,
     x: Option<&Bound<'py, PyAny>>,
     y: Option<&Bound<'py, PyAny>>,
     orientation: Option<&Bound<'py, PyAny>>,
     phi_deg: f64,
     csv: Option<std::path::PathBuf>,
     robot: Option<&Bound<'py, PyAny>>,
+    camera: Option<&Bound<'py, PyAny>>,
+    sigma_px: Option<f64>,
+    points: Option<i64>,
+    k_sigma: Option<f64>,
+    over: &str,
+    pose: Option<&Bound<'py, PyAny>>,
+    eye_z: Option<f64>,
+    target: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let robot_given = robot;
     let robot = inputs::robot(robot)?;
+    let pose = inputs::given(pose);
+    let target = inputs::given(target);
+    if let Some((camera, model)) =
+        inputs::camera_model(robot_given, camera, sigma_px, points, k_sigma)?
+    {
+        let eye = EyeArgs {
+            over,
+            pose,
+            eye_z,
+            target,
+        };
+        let args = MapArgs {
+            legs,
+            z,
+            x,
+            y,
+            orientation,
+            csv,
+        };
+        return camera_map::map(py, &robot, &camera, model, &args, &eye);
+    }
+    for (flag, given) in [
+        ("--over camera", over != "platform"),
+        ("--pose", pose.is_some()),
+        ("--eye-z", eye_z.is_some()),
+        ("--target", target.is_some()),
+    ] {
+        if given {
+            return Err(value_error(format!(
+                "{flag} needs --camera (deltalab or a camera file)"
+            )));
+        }
+    }
     let legs = inputs::legs(legs)?;
     let phi = inputs::phi(phi_deg)?;
-    if !z.is_finite() {
-        return Err(value_error(format!("--z must be finite, got {z}")));
-    }
-    let default_axis = legsight_solver::map::GridAxis::new(-0.15, 0.15, 101).or_value_error()?;
-    let xa = x.map_or(Ok(default_axis), |o| inputs::axis(o, "--x"))?;
-    let ya = y.map_or(Ok(default_axis), |o| inputs::axis(o, "--y"))?;
-    if xa.n.saturating_mul(ya.n) > MAX_POINTS {
-        return Err(value_error(format!(
-            "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
-            xa.n, ya.n
-        )));
-    }
-    if let Some(path) = &csv {
-        check_output(path)?;
-    }
+    let z = height(z)?;
+    let (xa, ya) = grid(x, y, (-0.15, 0.15, 101), csv.as_deref())?;
     let spec = MapSpec {
         legs,
         z,
@@ -272,4 +332,40 @@ pub fn accuracy_map<'py>(
     grid.set_item("locus", array(py, shape, on_locus)?)?;
     d.set_item("grid", grid)?;
     Ok(d)
+}
+
+/// `z`: required and finite.
+pub(crate) fn height(z: Option<f64>) -> PyResult<f64> {
+    let Some(z) = z else {
+        return Err(value_error(
+            "--z is required (the height of the platform origin)",
+        ));
+    };
+    if !z.is_finite() {
+        return Err(value_error(format!("--z must be finite, got {z}")));
+    }
+    Ok(z)
+}
+
+/// The axes `x`, `y` (each `default` when absent), bounded in size; the CSV path is checked
+/// here too, before any work is done, as on the command line.
+pub(crate) fn grid(
+    x: Option<&Bound<'_, PyAny>>,
+    y: Option<&Bound<'_, PyAny>>,
+    default: (f64, f64, usize),
+    csv: Option<&std::path::Path>,
+) -> PyResult<(GridAxis, GridAxis)> {
+    let default_axis = GridAxis::new(default.0, default.1, default.2).or_value_error()?;
+    let xa = x.map_or(Ok(default_axis), |o| inputs::axis(o, "--x"))?;
+    let ya = y.map_or(Ok(default_axis), |o| inputs::axis(o, "--y"))?;
+    if xa.n.saturating_mul(ya.n) > MAX_POINTS {
+        return Err(value_error(format!(
+            "a grid of {} x {} points is too large (at most {MAX_POINTS} points in all)",
+            xa.n, ya.n
+        )));
+    }
+    if let Some(path) = csv {
+        check_output(path)?;
+    }
+    Ok((xa, ya))
 }
