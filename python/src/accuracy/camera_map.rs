@@ -174,14 +174,7 @@ pub fn map<'py>(
         write_csv(path, |w| map.write_csv(w))?;
     }
     let s = &map.spec;
-    let seen = || map.points.iter().filter(|p| p.observable);
-    let finite: Vec<f64> = seen()
-        .map(|p| p.max_position_error)
-        .filter(|v| v.is_finite())
-        .collect();
-    let best = seen()
-        .filter(|p| p.max_position_error.is_finite())
-        .min_by(|p, q| p.max_position_error.total_cmp(&q.max_position_error));
+    let sum = map.summary();
     let d = dict(py);
     d.set_item("legs", s.legs.one_based())?;
     match &s.over {
@@ -211,15 +204,9 @@ pub fn map<'py>(
     d.set_item("nx", s.x.n)?;
     d.set_item("ny", s.y.n)?;
     d.set_item("points", map.points.len())?;
-    d.set_item(
-        "min_max_position_error_m",
-        finite.iter().copied().reduce(f64::min),
-    )?;
-    d.set_item(
-        "max_max_position_error_m",
-        finite.iter().copied().reduce(f64::max),
-    )?;
-    match best {
+    d.set_item("min_max_position_error_m", sum.range.map(|r| r.0))?;
+    d.set_item("max_max_position_error_m", sum.range.map(|r| r.1))?;
+    match sum.best {
         None => d.set_item("best", py.None())?,
         Some(p) => {
             let b = dict(py);
@@ -231,24 +218,16 @@ pub fn map<'py>(
             d.set_item("best", b)?;
         }
     }
-    d.set_item("unobservable_points", map.unobservable().count())?;
-    d.set_item("large_kappa_points", map.large_kappa(LARGE_KAPPA).count())?;
+    d.set_item("unobservable_points", sum.unobservable)?;
+    d.set_item("large_kappa_points", sum.large_kappa)?;
     d.set_item("large_kappa", LARGE_KAPPA)?;
-    d.set_item(
-        "singular_points",
-        seen()
-            .filter(|p| p.max_position_error.is_infinite())
-            .count(),
-    )?;
-    d.set_item(
-        "undefined_points",
-        map.points.iter().filter(|p| p.kappa_max.is_nan()).count(),
-    )?;
+    d.set_item("singular_points", sum.singular)?;
+    d.set_item("undefined_points", sum.undefined)?;
     let locus = match s.over {
         MapOver::Platform { .. } => Some(map.locus(LOCUS_THRESHOLD)),
         MapOver::Eye { .. } => None,
     };
-    d.set_item("locus_cells", locus.as_ref().map(Vec::len))?;
+    d.set_item("locus_cells", sum.locus_cells)?;
     d.set_item("csv", a.csv.as_ref().map(|p| p.display().to_string()))?;
     d.set_item("png", py.None())?;
     let shape = (s.y.n, s.x.n);

@@ -17,11 +17,11 @@
 //! (a Type 1 pose, the eye inside a leg cylinder or on the target) are `NaN`. The grid is
 //! computed in parallel (rayon, one task per grid row).
 
-use super::accuracy::{CameraErrorModel, accuracy_in_scene};
+use super::accuracy::{CameraErrorModel, LARGE_KAPPA, accuracy_in_scene};
 use super::{Camera, CameraPose};
 use crate::error::{Result, SolverError};
 use crate::legs::{LEG_COUNT, LegSet};
-use crate::map::{GridAxis, locus_cells};
+use crate::map::{GridAxis, LOCUS_THRESHOLD, locus_cells};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::singularity::analyse;
@@ -99,6 +99,25 @@ pub struct CameraMap {
     pub spec: CameraMapSpec,
     /// `spec.x.n * spec.y.n` points, index `iy * nx + ix`.
     pub points: Vec<CameraMapPoint>,
+}
+
+/// The figures a map is summarised by (the `map --camera --json` document of the command line).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraMapSummary {
+    /// Smallest and largest finite k-sigma maximal position error over the observable points.
+    pub range: Option<(f64, f64)>,
+    /// The observable point of the smallest finite maximal position error.
+    pub best: Option<CameraMapPoint>,
+    /// Points where some observed leg is not observable ([`CameraMap::unobservable`]).
+    pub unobservable: usize,
+    /// Observable points with `kappa_max` above [`LARGE_KAPPA`].
+    pub large_kappa: usize,
+    /// Observable points with an infinite error (a Type 2 singularity).
+    pub singular: usize,
+    /// Points where the scene cannot be built (`kappa_max` is `NaN`).
+    pub undefined: usize,
+    /// Cells on the singularity locus ([`LOCUS_THRESHOLD`]); `None` for an eye grid.
+    pub locus_cells: Option<usize>,
 }
 
 /// The centre of the six legs' midpoints at `pose`: the default target of an eye grid.
@@ -305,6 +324,37 @@ impl CameraMap {
             .filter(|p| !p.observable && !p.kappa_max.is_nan())
     }
 
+    /// The summary of the map: error range and best point over the observable points, the
+    /// counts of unobservable, large-`kappa`, singular and undefined points, the locus cells.
+    pub fn summary(&self) -> CameraMapSummary {
+        let seen = || self.points.iter().filter(|p| p.observable);
+        let range = seen()
+            .map(|p| p.max_position_error)
+            .filter(|v| v.is_finite())
+            .fold(None, |r: Option<(f64, f64)>, v| match r {
+                None => Some((v, v)),
+                Some((a, b)) => Some((a.min(v), b.max(v))),
+            });
+        let best = seen()
+            .filter(|p| p.max_position_error.is_finite())
+            .min_by(|p, q| p.max_position_error.total_cmp(&q.max_position_error))
+            .copied();
+        CameraMapSummary {
+            range,
+            best,
+            unobservable: self.unobservable().count(),
+            large_kappa: self.large_kappa(LARGE_KAPPA).count(),
+            singular: seen()
+                .filter(|p| p.max_position_error.is_infinite())
+                .count(),
+            undefined: self.points.iter().filter(|p| p.kappa_max.is_nan()).count(),
+            locus_cells: match self.spec.over {
+                MapOver::Platform { .. } => Some(self.locus(LOCUS_THRESHOLD).len()),
+                MapOver::Eye { .. } => None,
+            },
+        }
+    }
+
     /// Observable grid points whose largest `kappa` exceeds `threshold`.
     pub fn large_kappa(&self, threshold: f64) -> impl Iterator<Item = &CameraMapPoint> {
         self.points
@@ -373,6 +423,11 @@ mod tests {
         let map = camera_map(&robot, &camera, &s, None).unwrap();
         assert!(map.unobservable().count() > 0);
         assert!(map.large_kappa(super::super::accuracy::LARGE_KAPPA).count() > 0);
+        let sum = map.summary();
+        assert_eq!(sum.unobservable, map.unobservable().count());
+        assert_eq!(sum.locus_cells, None);
+        let best = sum.best.unwrap();
+        assert!(best.observable && Some(best.max_position_error) == sum.range.map(|r| r.0));
         // Where every leg is seen, the error grows with the distance (kappa ~ d / 2r).
         let at = |x: f64| {
             map.points

@@ -1,7 +1,7 @@
 //! `legsight map --camera`: accuracy maps through the camera, over the platform's `(x, y)` or
 //! over the camera's eye (`--over camera`), as CSV and PNG (docs/camera.md).
 
-use super::{MapArgs, finite_range, grid, height, parse_orientation, row_bar};
+use super::{MapArgs, grid, height, parse_orientation, row_bar};
 use crate::args::{parse_legs, parse_pose};
 use crate::atomic_file::write_atomic;
 use crate::output::emit;
@@ -9,7 +9,6 @@ use anyhow::{Context, Result, bail};
 use legsight_solver::camera::Camera;
 use legsight_solver::camera::accuracy::{CameraErrorModel, LARGE_KAPPA};
 use legsight_solver::camera::map::{CameraMap, CameraMapSpec, MapOver, camera_map, legs_centre};
-use legsight_solver::map::LOCUS_THRESHOLD;
 use legsight_solver::{Pose, Robot};
 use nalgebra::Vector3;
 use std::fmt::Write as _;
@@ -132,11 +131,7 @@ fn eye_over(a: &MapArgs, robot: &Robot, camera: &Camera) -> Result<MapOver> {
 /// The `map --camera --json` document.
 fn summary(a: &MapArgs, map: &CameraMap) -> serde_json::Value {
     let s = &map.spec;
-    let seen = || map.points.iter().filter(|p| p.observable);
-    let range = finite_range(seen().map(|p| p.max_position_error));
-    let best = seen()
-        .filter(|p| p.max_position_error.is_finite())
-        .min_by(|p, q| p.max_position_error.total_cmp(&q.max_position_error));
+    let sum = map.summary();
     let (over, pose, eye_z, target) = match &s.over {
         MapOver::Platform { .. } => ("platform", None, None, None),
         MapOver::Eye {
@@ -164,23 +159,20 @@ fn summary(a: &MapArgs, map: &CameraMap) -> serde_json::Value {
         "nx": s.x.n,
         "ny": s.y.n,
         "points": map.points.len(),
-        "min_max_position_error_m": range.map(|r| r.0),
-        "max_max_position_error_m": range.map(|r| r.1),
-        "best": best.map(|p| serde_json::json!({
+        "min_max_position_error_m": sum.range.map(|r| r.0),
+        "max_max_position_error_m": sum.range.map(|r| r.1),
+        "best": sum.best.map(|p| serde_json::json!({
             "x": p.x, "y": p.y,
             "max_position_error_m": p.max_position_error,
             "position_std_m": p.position_std,
             "kappa_max": p.kappa_max,
         })),
-        "unobservable_points": map.unobservable().count(),
-        "large_kappa_points": map.large_kappa(LARGE_KAPPA).count(),
+        "unobservable_points": sum.unobservable,
+        "large_kappa_points": sum.large_kappa,
         "large_kappa": LARGE_KAPPA,
-        "singular_points": seen().filter(|p| p.max_position_error.is_infinite()).count(),
-        "undefined_points": map.points.iter().filter(|p| p.kappa_max.is_nan()).count(),
-        "locus_cells": match s.over {
-            MapOver::Platform { .. } => Some(map.locus(LOCUS_THRESHOLD).len()),
-            MapOver::Eye { .. } => None,
-        },
+        "singular_points": sum.singular,
+        "undefined_points": sum.undefined,
+        "locus_cells": sum.locus_cells,
         "csv": a.csv,
         "png": a.png,
     })
