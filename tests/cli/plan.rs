@@ -410,7 +410,9 @@ fn setup(d: &Path) {
         std::fs::write(d.join(name), v.to_string()).unwrap();
     };
     edit("extra.json", &|v| v["extra"] = 1.into());
-    edit("legs.json", &|v| v["segments"][0]["legs"] = serde_json::json!([1, 2, 9]));
+    edit("legs.json", &|v| {
+        v["segments"][0]["legs"] = serde_json::json!([1, 2, 9])
+    });
     edit("count.json", &|v| v["switches"] = 3.into());
     edit("negative.json", &|v| v["duration"] = (-2.0).into());
     edit("infeasible.json", &|v| {
