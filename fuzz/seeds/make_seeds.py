@@ -264,7 +264,7 @@ def poly(coeffs):
     return out
 
 
-# The five octics on which nalgebra's eigensolver hangs (SPEC 2.2).
+# The five octics on which nalgebra's eigensolver hangs (docs/solver.md).
 write("poly_roots", "x8_minus_1", poly([-1, 0, 0, 0, 0, 0, 0, 0, 1]))
 write("poly_roots", "x8_plus_1", poly([1, 0, 0, 0, 0, 0, 0, 0, 1]))
 write("poly_roots", "x2_plus_1_to_4", poly([1, 0, 4, 0, 6, 0, 4, 0, 1]))
