@@ -56,9 +56,11 @@ struct Line {
     limbs: Option<Vec<[[f64; 3]; 2]>>,
 }
 
+/// The `pose` object of a batch line (`fk --batch`, `gsfk --batch`): `position` and an optional
+/// `quaternion` (identity by default).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct PoseJson {
+pub(crate) struct PoseJson {
     position: [f64; 3],
     #[serde(default = "identity")]
     quaternion: [f64; 4],
@@ -66,6 +68,44 @@ struct PoseJson {
 
 fn identity() -> [f64; 4] {
     [1.0, 0.0, 0.0, 0.0]
+}
+
+impl PoseJson {
+    /// The validated pose ([`Pose::try_from_parts`]).
+    pub(crate) fn pose(&self) -> Result<Pose> {
+        Pose::try_from_parts(self.position, self.quaternion)
+    }
+}
+
+/// Reads one batch line as JSON: its `id` (null when absent or unreadable) and the line's
+/// object, or the message for a line that is not JSON or not an object (`keys` names the
+/// expected keys in that message).
+pub(crate) fn read_object(
+    line: &str,
+    keys: &str,
+) -> (
+    serde_json::Value,
+    std::result::Result<serde_json::Value, String>,
+) {
+    let value: serde_json::Value = match serde_json::from_str(line) {
+        Ok(v) => v,
+        Err(e) => {
+            return (
+                serde_json::Value::Null,
+                Err(format!("malformed JSON line: {e}")),
+            );
+        }
+    };
+    let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
+    if !value.is_object() {
+        return (
+            id,
+            Err(format!(
+                "invalid batch line: expected a JSON object {{{keys}}}"
+            )),
+        );
+    }
+    (id, Ok(value))
 }
 
 /// Parses one line. Returns the line's `id` (null when absent or unreadable) beside the result.
@@ -80,27 +120,16 @@ fn identity() -> [f64; 4] {
 /// assert!(p.is_err());
 /// ```
 pub fn parse_line(line: &str) -> (serde_json::Value, Result<BatchProblem>) {
-    let value: serde_json::Value = match serde_json::from_str(line) {
-        Ok(v) => v,
-        Err(e) => {
-            return (
-                serde_json::Value::Null,
-                Err(SolverError::InvalidInput(format!(
-                    "malformed JSON line: {e}"
-                ))),
-            );
-        }
-    };
-    let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
-    (id, parse_value(value))
+    let (id, value) = read_object(line, "\"id\", \"legs\", ...");
+    (
+        id,
+        value
+            .map_err(SolverError::InvalidInput)
+            .and_then(parse_value),
+    )
 }
 
 fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
-    if !value.is_object() {
-        return Err(SolverError::InvalidInput(
-            "invalid batch line: expected a JSON object {\"id\", \"legs\", ...}".into(),
-        ));
-    }
     let line: Line = serde_json::from_value(value)
         .map_err(|e| SolverError::InvalidInput(format!("invalid batch line: {e}")))?;
     let robot = line.robot.as_ref().map(RobotFile::build).transpose()?;
@@ -125,7 +154,7 @@ fn parse_value(value: serde_json::Value) -> Result<BatchProblem> {
             }
             Observation::Directions([0, 1, 2].map(|m| Vector3::from(d[m])))
         }
-        (None, Some(p), None) => Observation::Pose(Pose::try_from_parts(p.position, p.quaternion)?),
+        (None, Some(p), None) => Observation::Pose(p.pose()?),
         (None, None, Some(l)) => {
             if l.len() != 3 {
                 return Err(SolverError::InvalidLimbs(format!(

@@ -9,6 +9,7 @@
 use super::error::{GsError, GsResult};
 use super::platform::{GsPlatform, check_lengths};
 use super::{GsFk, GsOptions, solve};
+use crate::batch::{PoseJson, read_object};
 use crate::pose::Pose;
 use crate::robot::RobotFile;
 use serde::Deserialize;
@@ -41,18 +42,6 @@ struct Line {
     pose: Option<PoseJson>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PoseJson {
-    position: [f64; 3],
-    #[serde(default = "identity")]
-    quaternion: [f64; 4],
-}
-
-fn identity() -> [f64; 4] {
-    [1.0, 0.0, 0.0, 0.0]
-}
-
 /// Parses one line; returns the line's `id` (null when absent or unreadable) beside the result.
 ///
 /// ```
@@ -64,26 +53,14 @@ fn identity() -> [f64; 4] {
 /// assert!(p.unwrap_err().to_string().contains("6 legs"));
 /// ```
 pub fn parse_line(line: &str) -> (serde_json::Value, GsResult<GsBatchProblem>) {
-    let value: serde_json::Value = match serde_json::from_str(line) {
-        Ok(v) => v,
-        Err(e) => {
-            return (
-                serde_json::Value::Null,
-                Err(GsError::InvalidInput(format!("malformed JSON line: {e}"))),
-            );
-        }
-    };
-    let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
-    (id, parse_value(value))
+    let (id, value) = read_object(line, "\"id\", \"lengths\" or \"pose\", ...");
+    (
+        id,
+        value.map_err(GsError::InvalidInput).and_then(parse_value),
+    )
 }
 
 fn parse_value(value: serde_json::Value) -> GsResult<GsBatchProblem> {
-    if !value.is_object() {
-        return Err(GsError::InvalidInput(
-            "invalid batch line: expected a JSON object {\"id\", \"lengths\" or \"pose\", ...}"
-                .into(),
-        ));
-    }
     let line: Line = serde_json::from_value(value)
         .map_err(|e| GsError::InvalidInput(format!("invalid batch line: {e}")))?;
     let robot = line
@@ -93,7 +70,7 @@ fn parse_value(value: serde_json::Value) -> GsResult<GsBatchProblem> {
         .transpose()?;
     let input = match (&line.lengths, &line.pose) {
         (Some(l), None) => GsInput::Lengths(check_lengths(l)?),
-        (None, Some(p)) => GsInput::Pose(Pose::try_from_parts(p.position, p.quaternion)?),
+        (None, Some(p)) => GsInput::Pose(p.pose()?),
         _ => {
             return Err(GsError::InvalidInput(
                 "a batch line needs exactly one of `lengths` and `pose`".into(),
