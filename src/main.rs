@@ -3,6 +3,7 @@
 
 mod args;
 mod atomic_file;
+mod batch_stream;
 mod commands;
 mod output;
 mod plot;

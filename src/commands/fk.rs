@@ -1,6 +1,7 @@
 //! `legsight fk`: the hidden-robot forward geometry, single or batch.
 
 use crate::args::{Common, parse_directions, parse_legs, parse_pose, robot_and_camera};
+use crate::batch_stream::stream_batch;
 use crate::output::{FkJson, complex, emit};
 use anyhow::{Context, Result, bail};
 use legsight_solver::camera::{Camera, parse_limbs};
@@ -12,9 +13,7 @@ fn parse_root_finder(text: &str) -> std::result::Result<RootFinder, String> {
     text.parse()
         .map_err(|e: legsight_solver::SolverError| e.to_string())
 }
-use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::io::{BufRead, BufReader, BufWriter, Write};
 
 /// Arguments of `fk`.
 #[derive(Debug, clap::Args)]
@@ -255,60 +254,6 @@ fn render_line(
     }
 }
 
-/// Longest accepted batch line in bytes (a problem line is a few hundred bytes). A longer line
-/// gets an error line and is skipped without being held in memory, so memory stays bounded
-/// whatever the input: at most one chunk of lines of at most this size.
-pub const MAX_LINE_BYTES: usize = 1 << 20;
-
-/// One input line of a chunk: its text, or why it cannot be read.
-enum BatchItem {
-    Text(String),
-    Unreadable(String),
-}
-
-/// Reads the next line (without its `\n` or `\r\n`) into `buf`, reading at most `max + 1` bytes
-/// of it: `Ok(None)` at the end of the input, `Ok(Some(true))` for a line of at most `max` bytes,
-/// `Ok(Some(false))` for a longer line, whose rest is then skipped (and `buf` cleared).
-pub fn read_bounded_line<R: BufRead>(
-    r: &mut R,
-    buf: &mut Vec<u8>,
-    max: usize,
-) -> std::io::Result<Option<bool>> {
-    buf.clear();
-    let limit = u64::try_from(max).unwrap_or(u64::MAX).saturating_add(1);
-    if std::io::Read::take(&mut *r, limit).read_until(b'\n', buf)? == 0 {
-        return Ok(None);
-    }
-    if buf.last() == Some(&b'\n') {
-        buf.pop();
-        if buf.last() == Some(&b'\r') {
-            buf.pop();
-        }
-        return Ok(Some(true));
-    }
-    if buf.len() <= max {
-        return Ok(Some(true)); // the last line, without a newline
-    }
-    buf.clear();
-    loop {
-        let avail = r.fill_buf()?;
-        if avail.is_empty() {
-            break;
-        }
-        match avail.iter().position(|&b| b == b'\n') {
-            Some(i) => {
-                r.consume(i + 1);
-                break;
-            }
-            None => {
-                let n = avail.len();
-                r.consume(n);
-            }
-        }
-    }
-    Ok(Some(false))
-}
-
 fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
     let deltalab = a.common.robot()?;
     // An explicit --camera must load (a bad one is a command-line error); otherwise the robot
@@ -319,86 +264,7 @@ fn run_batch(a: &FkArgs, path: &str) -> Result<()> {
             .map(|(_, c)| c)
             .map_err(|e| format!("{e:#}")),
     };
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open batch file {path}"))?;
-    let mut reader = BufReader::new(file);
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    let chunk_size = a.chunk.max(1);
-    // Streaming: one chunk of lines in memory at a time, solved in parallel, written in order.
-    let mut chunk: Vec<BatchItem> = Vec::with_capacity(chunk_size);
-    let mut buf = Vec::new();
-    let mut line_no = 0usize;
-    loop {
-        chunk.clear();
-        while chunk.len() < chunk_size {
-            let Some(fits) = read_bounded_line(&mut reader, &mut buf, MAX_LINE_BYTES)
-                .with_context(|| format!("cannot read batch file {path}"))?
-            else {
-                break;
-            };
-            line_no += 1;
-            if !fits {
-                chunk.push(BatchItem::Unreadable(format!(
-                    "line {line_no} is longer than {MAX_LINE_BYTES} bytes"
-                )));
-                continue;
-            }
-            match std::str::from_utf8(&buf) {
-                Ok(text) if text.trim().is_empty() => {}
-                Ok(text) => chunk.push(BatchItem::Text(text.to_owned())),
-                Err(_) => chunk.push(BatchItem::Unreadable(format!(
-                    "line {line_no} is not valid UTF-8"
-                ))),
-            }
-        }
-        if chunk.is_empty() {
-            break;
-        }
-        let rendered: Vec<String> = chunk
-            .par_iter()
-            .map(|item| match item {
-                BatchItem::Text(l) => render_line(l, &deltalab, &camera, a.certify, a.roots),
-                BatchItem::Unreadable(why) => {
-                    serde_json::json!({"id": null, "error": why}).to_string()
-                }
-            })
-            .collect();
-        for r in rendered {
-            writeln!(out, "{r}")?;
-        }
-    }
-    out.flush()?;
-    Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn lines(input: &[u8], max: usize) -> Vec<Option<String>> {
-        let mut r = BufReader::with_capacity(4, input);
-        let mut buf = Vec::new();
-        let mut out = Vec::new();
-        while let Some(fits) = read_bounded_line(&mut r, &mut buf, max).unwrap() {
-            out.push(fits.then(|| String::from_utf8_lossy(&buf).into_owned()));
-        }
-        out
-    }
-
-    #[test]
-    fn bounded_lines() {
-        let some = |s: &str| Some(s.to_string());
-        assert_eq!(
-            lines(b"ab\r\ncdef\n\nxyz", 4),
-            vec![some("ab"), some("cdef"), some(""), some("xyz")]
-        );
-        // A line over the limit is reported once and skipped, whatever its length.
-        let mut long = vec![b'x'; 1000];
-        long.extend_from_slice(b"\nok\n");
-        assert_eq!(lines(&long, 8), vec![None, some("ok")]);
-        assert_eq!(lines(&[b'y'; 9], 8), vec![None]);
-        assert_eq!(lines(&[b'y'; 8], 8), vec![some("yyyyyyyy")]);
-        assert_eq!(lines(b"", 8), Vec::<Option<String>>::new());
-    }
+    stream_batch(path, a.chunk, |line| {
+        render_line(line, &deltalab, &camera, a.certify, a.roots)
+    })
 }

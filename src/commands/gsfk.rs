@@ -2,16 +2,14 @@
 //! lengths, optionally proved complete), single, batch, or compared with the hidden robots.
 
 use crate::args::{Common, parse_pose};
-use crate::commands::fk::{MAX_LINE_BYTES, read_bounded_line};
+use crate::batch_stream::stream_batch;
 use crate::output::emit;
 use anyhow::{Context, Result, bail};
 use legsight_solver::Robot;
 use legsight_solver::gs::{
     self, Comparison, ComparisonDocument, GsFk, GsFkDocument, GsOptions, GsPlatform, batch,
 };
-use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::io::{BufReader, BufWriter, Write};
 
 /// Arguments of `gsfk`.
 #[derive(Debug, clap::Args)]
@@ -271,49 +269,5 @@ fn render_line(line: &str, default: &GsPlatform, certify: bool) -> String {
 
 fn run_batch(a: &GsfkArgs, path: &str) -> Result<()> {
     let default = GsPlatform::from_spec(&a.common.robot)?;
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open batch file {path}"))?;
-    let mut reader = BufReader::new(file);
-    let mut out = BufWriter::new(std::io::stdout().lock());
-    let chunk_size = a.chunk.max(1);
-    let mut chunk: Vec<std::result::Result<String, String>> = Vec::with_capacity(chunk_size);
-    let mut buf = Vec::new();
-    let mut line_no = 0usize;
-    loop {
-        chunk.clear();
-        while chunk.len() < chunk_size {
-            let Some(fits) = read_bounded_line(&mut reader, &mut buf, MAX_LINE_BYTES)
-                .with_context(|| format!("cannot read batch file {path}"))?
-            else {
-                break;
-            };
-            line_no += 1;
-            if !fits {
-                chunk.push(Err(format!(
-                    "line {line_no} is longer than {MAX_LINE_BYTES} bytes"
-                )));
-                continue;
-            }
-            match std::str::from_utf8(&buf) {
-                Ok(text) if text.trim().is_empty() => {}
-                Ok(text) => chunk.push(Ok(text.to_owned())),
-                Err(_) => chunk.push(Err(format!("line {line_no} is not valid UTF-8"))),
-            }
-        }
-        if chunk.is_empty() {
-            break;
-        }
-        let rendered: Vec<String> = chunk
-            .par_iter()
-            .map(|item| match item {
-                Ok(l) => render_line(l, &default, a.certify),
-                Err(why) => serde_json::json!({"id": null, "error": why}).to_string(),
-            })
-            .collect();
-        for r in rendered {
-            writeln!(out, "{r}")?;
-        }
-    }
-    out.flush()?;
-    Ok(())
+    stream_batch(path, a.chunk, |line| render_line(line, &default, a.certify))
 }
