@@ -73,9 +73,8 @@ pub fn accuracy<'py>(
     let (a, through) = py
         .detach(|| match &model {
             None => acc::accuracy(&robot, &legs, &pose, phi).map(|a| (a, None)),
-            Some((camera, m)) => {
-                camera_accuracy(&robot, camera, &legs, &pose, m).map(|c| (cone_shaped(&c), Some(c)))
-            }
+            Some((camera, m)) => camera_accuracy(&robot, camera, &legs, &pose, m)
+                .map(|c| (c.as_cone_record(), Some(c))),
         })
         .or_value_error()?;
     let d = dict(py);
@@ -99,21 +98,6 @@ pub fn accuracy<'py>(
         _ => d.set_item("phi_deg", json_f64(phi_deg))?,
     }
     Ok(d)
-}
-
-/// The maxima and bounds of a camera accuracy in the cone's record (the keys both share).
-fn cone_shaped(c: &CameraAccuracy) -> acc::Accuracy {
-    let f = &c.figures;
-    acc::Accuracy {
-        phi: f64::NAN,
-        max_position_error: f.max_position_error,
-        max_orientation_error: f.max_orientation_error,
-        bound_position: f.bound_position,
-        bound_orientation: f.bound_orientation,
-        singularity_distance: c.singularity_distance,
-        singular: c.singular,
-        near_singular: c.near_singular,
-    }
 }
 
 /// The keys `accuracy --camera` adds (also those of each set of `select --camera`).

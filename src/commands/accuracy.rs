@@ -3,7 +3,7 @@
 use crate::args::{CameraArgs, Common, parse_legs, parse_pose};
 use crate::output::emit;
 use anyhow::Result;
-use legsight_solver::accuracy::{self, Accuracy};
+use legsight_solver::accuracy;
 use legsight_solver::camera::accuracy::{CameraAccuracy, camera_accuracy};
 use legsight_solver::singularity;
 use serde::Serialize;
@@ -152,7 +152,7 @@ pub fn run(a: &AccuracyArgs) -> Result<()> {
         ),
         Some((camera, model)) => {
             let c = camera_accuracy(&robot, &camera, &legs, &pose, &model)?;
-            (cone_shaped(&c), Some((c, model.noise().points)))
+            (c.as_cone_record(), Some((c, model.noise().points)))
         }
     };
     let doc = AccuracyJson {
@@ -172,21 +172,6 @@ pub fn run(a: &AccuracyArgs) -> Result<()> {
         return emit(&serde_json::to_string_pretty(&doc)?);
     }
     emit(&table(&doc, &legs, &pose, &sing)?)
-}
-
-/// The maxima and bounds of a camera accuracy in the cone's record (for the shared keys).
-fn cone_shaped(c: &CameraAccuracy) -> Accuracy {
-    let f = &c.figures;
-    Accuracy {
-        phi: f64::NAN,
-        max_position_error: f.max_position_error,
-        max_orientation_error: f.max_orientation_error,
-        bound_position: f.bound_position,
-        bound_orientation: f.bound_orientation,
-        singularity_distance: c.singularity_distance,
-        singular: c.singular,
-        near_singular: c.near_singular,
-    }
 }
 
 /// The human-readable table.

@@ -257,6 +257,25 @@ pub struct CameraAccuracy {
     pub near_singular: bool,
 }
 
+impl CameraAccuracy {
+    /// The maxima, bounds and singularity figures in the cone's record
+    /// ([`crate::accuracy::Accuracy`], `phi` NaN: there is no cone), for the keys both
+    /// analyses share.
+    pub fn as_cone_record(&self) -> crate::accuracy::Accuracy {
+        let f = &self.figures;
+        crate::accuracy::Accuracy {
+            phi: f64::NAN,
+            max_position_error: f.max_position_error,
+            max_orientation_error: f.max_orientation_error,
+            bound_position: f.bound_position,
+            bound_orientation: f.bound_orientation,
+            singularity_distance: self.singularity_distance,
+            singular: self.singular,
+            near_singular: self.near_singular,
+        }
+    }
+}
+
 /// Every figure times `s` (all are linear in the edge noise).
 fn scaled(f: &EllipseFigures, s: f64) -> EllipseFigures {
     EllipseFigures {
