@@ -48,7 +48,7 @@ pub mod motion;
 mod plant;
 
 pub use controller::{Control, ControlOutcome, Controller, Reference};
-pub use measure::{CameraNoise, ConeNoise, Exact, Measurement};
+pub use measure::{CameraNoise, ConeNoise, Exact, Measurement, Sensor};
 pub use motion::{Motion, SwitchEvent, Switching, Target, simulate_motion};
 
 use crate::error::{Result, SolverError};

@@ -12,8 +12,7 @@ use anyhow::{Context, Result};
 use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::plan::PlanDocument;
 use legsight_solver::servo::{
-    self, CameraNoise, ConeNoise, Exact, JointMap, Measurement, SimOptions, Simulation, Switching,
-    Verdict,
+    self, JointMap, Measurement, Sensor, SimOptions, Simulation, Switching, Verdict,
 };
 use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
@@ -281,19 +280,8 @@ fn run_motion(
     options: &SimOptions,
     camera: Option<&(Camera, EdgeNoise)>,
 ) -> Result<Simulation> {
-    let (mut exact, mut cone) = (Exact, ConeNoise::new(options.noise, options.seed));
-    let mut seen;
-    let sensor: &mut dyn Measurement = match camera {
-        Some((c, noise)) => {
-            seen = CameraNoise::new(c, robot, *noise, options.seed);
-            if options.weighted {
-                seen = seen.with_covariances();
-            }
-            &mut seen
-        }
-        None if options.noise > 0.0 => &mut cone,
-        None => &mut exact,
-    };
+    let mut measured = Sensor::new(robot, options, camera.map(|(c, noise)| (c, *noise)));
+    let sensor: &mut dyn Measurement = &mut measured;
     Ok(match mode {
         Mode::SetPoint { legs, from, to } => {
             servo::simulate_with(robot, legs, from, to, options, sensor)?

@@ -202,6 +202,74 @@ pub(crate) fn noisy(u: &Vector3<f64>, phi: f64, rng: &mut ChaCha8Rng) -> Vector3
     (u * cos_a + (e1 * beta.cos() + e2 * beta.sin()) * sin_a).normalize()
 }
 
+/// The sensor a simulation's options and camera ask for: the camera's noisy limbs (with their
+/// covariances when [`super::SimOptions::weighted`]), else the noise cone when
+/// [`super::SimOptions::noise`] > 0, else exact measurements.
+#[derive(Debug)]
+#[allow(clippy::large_enum_variant)] // one per simulation: boxing would gain nothing
+pub enum Sensor<'a> {
+    /// [`Exact`].
+    Exact(Exact),
+    /// [`ConeNoise`].
+    Cone(ConeNoise),
+    /// [`CameraNoise`].
+    Camera(CameraNoise<'a>),
+}
+
+impl<'a> Sensor<'a> {
+    /// The sensor for `options` and an optional camera with its edge noise.
+    pub fn new(
+        robot: &'a Robot,
+        options: &super::SimOptions,
+        camera: Option<(&'a Camera, EdgeNoise)>,
+    ) -> Self {
+        match camera {
+            Some((c, noise)) => {
+                let seen = CameraNoise::new(c, robot, noise, options.seed);
+                Sensor::Camera(if options.weighted {
+                    seen.with_covariances()
+                } else {
+                    seen
+                })
+            }
+            None if options.noise > 0.0 => {
+                Sensor::Cone(ConeNoise::new(options.noise, options.seed))
+            }
+            None => Sensor::Exact(Exact),
+        }
+    }
+
+    fn inner(&mut self) -> &mut dyn Measurement {
+        match self {
+            Sensor::Exact(m) => m,
+            Sensor::Cone(m) => m,
+            Sensor::Camera(m) => m,
+        }
+    }
+}
+
+impl Measurement for Sensor<'_> {
+    fn measure(&mut self, pose: &Pose, state: &LegState, observed: &[usize]) -> Result<LegState> {
+        self.inner().measure(pose, state, observed)
+    }
+
+    fn covariances(&self) -> Option<&[Option<Matrix3<f64>>; LEG_COUNT]> {
+        match self {
+            Sensor::Exact(m) => m.covariances(),
+            Sensor::Cone(m) => m.covariances(),
+            Sensor::Camera(m) => m.covariances(),
+        }
+    }
+
+    fn sigma(&self, state: &LegState, observed: &[usize]) -> f64 {
+        match self {
+            Sensor::Exact(m) => m.sigma(state, observed),
+            Sensor::Cone(m) => m.sigma(state, observed),
+            Sensor::Camera(m) => m.sigma(state, observed),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
