@@ -8,28 +8,6 @@ use legsight_solver::{Pose, Robot};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::hint::black_box;
 
-/// Dietmaier's platform with 40 real assembly modes.
-fn dietmaier() -> (GsPlatform, [f64; 6]) {
-    let base = [
-        [0.0, 0.0, 0.0],
-        [1.107915, 0.0, 0.0],
-        [0.549094, 0.756063, 0.0],
-        [0.735077, -0.223935, 0.525991],
-        [0.514188, -0.526063, -0.368418],
-        [0.590473, 0.094733, -0.205018],
-    ];
-    let platform = [
-        [0.0, 0.0, 0.0],
-        [0.542805, 0.0, 0.0],
-        [0.956919, -0.528915, 0.0],
-        [0.665885, -0.353482, 1.402538],
-        [0.478359, 1.158742, 0.107672],
-        [-0.137087, -0.235121, 0.353913],
-    ];
-    let p = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
-    (p, [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071])
-}
-
 /// A general (non-planar, non-symmetric) platform and a pose above it.
 fn general() -> (GsPlatform, Pose) {
     let base = [
@@ -57,7 +35,7 @@ fn general() -> (GsPlatform, Pose) {
 }
 
 fn bench(c: &mut Criterion) {
-    let (dp, dl) = dietmaier();
+    let (dp, dl) = (GsPlatform::dietmaier(), gs::DIETMAIER_LENGTHS);
     let fk = gs::solve(&dp, &dl, &GsOptions::certified()).unwrap();
     assert_eq!(fk.complete, Some(true));
     c.bench_function("gsfk_dietmaier_certified", |b| {

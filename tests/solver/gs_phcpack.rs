@@ -13,7 +13,6 @@ use legsight_solver::gs::problem::Problem;
 use legsight_solver::gs::study::ZERO;
 use legsight_solver::gs::{self, GsOptions, GsPlatform};
 use legsight_testkit::Lcg;
-use nalgebra::Vector3;
 use num_complex::Complex64;
 use std::path::Path;
 
@@ -154,24 +153,8 @@ fn phcpack_agrees_on_the_40_solutions() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    let base = [
-        [0.0, 0.0, 0.0],
-        [1.107915, 0.0, 0.0],
-        [0.549094, 0.756063, 0.0],
-        [0.735077, -0.223935, 0.525991],
-        [0.514188, -0.526063, -0.368418],
-        [0.590473, 0.094733, -0.205018],
-    ];
-    let platform = [
-        [0.0, 0.0, 0.0],
-        [0.542805, 0.0, 0.0],
-        [0.956919, -0.528915, 0.0],
-        [0.665885, -0.353482, 1.402538],
-        [0.478359, 1.158742, 0.107672],
-        [-0.137087, -0.235121, 0.353913],
-    ];
-    let dietmaier = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
-    let lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
+    let dietmaier = GsPlatform::dietmaier();
+    let lengths = legsight_solver::gs::DIETMAIER_LENGTHS;
     check(&phc, dir.path(), "dietmaier", &dietmaier, &lengths);
     let mut rng = Lcg(0x05ee_d001_80bc);
     let mut done = 0;

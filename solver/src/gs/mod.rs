@@ -89,7 +89,7 @@ pub mod track;
 pub use compare::{Comparison, HiddenMode, TripleComparison, compare_at_pose};
 pub use document::{ComparisonDocument, GsFkDocument, GsSolutionDocument};
 pub use error::{GsError, GsResult};
-pub use platform::{GsPlatform, check_lengths};
+pub use platform::{DIETMAIER_LENGTHS, GsPlatform, check_lengths};
 pub use track::TrackOptions;
 
 use crate::pose::Pose;

@@ -32,7 +32,35 @@ fn size_of(base: &[Vector3<f64>; 6], platform: &[Vector3<f64>; 6]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The leg lengths of Dietmaier's instance ([`GsPlatform::dietmaier`]), which has 40 real
+/// assembly modes.
+pub const DIETMAIER_LENGTHS: [f64; 6] = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
+
 impl GsPlatform {
+    /// Dietmaier's platform (Dietmaier 1998: `A_1 = B_1 = 0`), whose forward geometry has 40
+    /// real solutions for the lengths [`DIETMAIER_LENGTHS`]: the reference instance of the
+    /// tests, the benchmarks and docs/gs.md.
+    pub fn dietmaier() -> Self {
+        let base = [
+            [0.0, 0.0, 0.0],
+            [1.107915, 0.0, 0.0],
+            [0.549094, 0.756063, 0.0],
+            [0.735077, -0.223935, 0.525991],
+            [0.514188, -0.526063, -0.368418],
+            [0.590473, 0.094733, -0.205018],
+        ];
+        let platform = [
+            [0.0, 0.0, 0.0],
+            [0.542805, 0.0, 0.0],
+            [0.956919, -0.528915, 0.0],
+            [0.665885, -0.353482, 1.402538],
+            [0.478359, 1.158742, 0.107672],
+            [-0.137087, -0.235121, 0.353913],
+        ];
+        Self::new(base.map(Vector3::from), platform.map(Vector3::from))
+            .expect("Dietmaier's platform is valid")
+    }
+
     /// A platform from its attachment points, validated: all coordinates finite, the size
     /// (largest distance of a point from its frame origin) within [`SIZE_RANGE`], not all base
     /// points and not all platform points at one place, and no two legs with both ends in

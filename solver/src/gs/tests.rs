@@ -3,27 +3,9 @@
 use super::*;
 use nalgebra::Vector3;
 
-/// Dietmaier's platform with 40 real assembly modes (Dietmaier 1998).
+/// Dietmaier's platform and its lengths.
 pub(crate) fn dietmaier() -> (GsPlatform, [f64; 6]) {
-    let base = [
-        [0.0, 0.0, 0.0],
-        [1.107915, 0.0, 0.0],
-        [0.549094, 0.756063, 0.0],
-        [0.735077, -0.223935, 0.525991],
-        [0.514188, -0.526063, -0.368418],
-        [0.590473, 0.094733, -0.205018],
-    ];
-    let platform = [
-        [0.0, 0.0, 0.0],
-        [0.542805, 0.0, 0.0],
-        [0.956919, -0.528915, 0.0],
-        [0.665885, -0.353482, 1.402538],
-        [0.478359, 1.158742, 0.107672],
-        [-0.137087, -0.235121, 0.353913],
-    ];
-    let lengths = [1.0, 0.645275, 1.086284, 1.503439, 1.281933, 0.771071];
-    let p = GsPlatform::new(base.map(Vector3::from), platform.map(Vector3::from)).unwrap();
-    (p, lengths)
+    (GsPlatform::dietmaier(), DIETMAIER_LENGTHS)
 }
 
 /// A random general platform (base points in a disc of radius 0.3 with |z| <= 0.03, platform
