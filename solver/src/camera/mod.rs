@@ -232,6 +232,18 @@ impl<'a> Scene<'a> {
     }
 
     fn stats_with(&self, leg: usize, vis: &LegVisibility, noise: &EdgeNoise) -> LegStats {
+        let fits = noise::limb_fits(self.camera, &self.legs[leg], vis, noise);
+        self.stats_with_fits(leg, vis, fits.as_ref(), noise)
+    }
+
+    /// The stats of leg `leg` from its visibility and its limb fits (`None`: not observable).
+    fn stats_with_fits(
+        &self,
+        leg: usize,
+        vis: &LegVisibility,
+        fits: Option<&[LimbFit; 2]>,
+        noise: &EdgeNoise,
+    ) -> LegStats {
         let p = &self.legs[leg];
         let mut stats = LegStats {
             leg,
@@ -244,8 +256,8 @@ impl<'a> Scene<'a> {
             sigma_in_image: None,
             sigma_depth: None,
         };
-        if let Some(fits) = noise::limb_fits(self.camera, p, vis, noise) {
-            let cc = noise::direction_covariance_camera(&self.camera.intrinsics, p, &fits, noise);
+        if let Some(fits) = fits {
+            let cc = noise::direction_covariance_camera(&self.camera.intrinsics, p, fits, noise);
             let r = &self.camera.pose.rotation;
             let cb = r * cc * r.transpose();
             let (si, sd) = noise::principal_sigmas(p, &cc);
@@ -294,8 +306,17 @@ impl<'a> Scene<'a> {
     /// The edge-point geometry of both limbs of leg `leg`; fails when the leg is not
     /// observable.
     pub fn limb_fits(&self, leg: usize, noise: &EdgeNoise) -> Result<[LimbFit; 2]> {
-        let vis = self.visibility(leg);
-        noise::limb_fits(self.camera, &self.legs[leg], &vis, noise).ok_or_else(|| {
+        self.limb_fits_with(leg, &self.visibility(leg), noise)
+    }
+
+    /// [`Scene::limb_fits`] from the leg's visibility, already computed.
+    fn limb_fits_with(
+        &self,
+        leg: usize,
+        vis: &LegVisibility,
+        noise: &EdgeNoise,
+    ) -> Result<[LimbFit; 2]> {
+        noise::limb_fits(self.camera, &self.legs[leg], vis, noise).ok_or_else(|| {
             let why: Vec<String> = vis
                 .limbs
                 .iter()
@@ -344,6 +365,30 @@ impl<'a> Scene<'a> {
             .camera
             .rebuild(self.robot, leg, &[lines[0].to_array(), lines[1].to_array()])?
             .direction)
+    }
+
+    /// [`Scene::measure_direction`] and [`Scene::stats`] of leg `leg` together, from one
+    /// visibility computation and one set of limb fits: the same direction (the same draws
+    /// from `rng`) and the same stats as the two calls. This is what a weighted simulator
+    /// needs per observed leg and sample.
+    pub fn measure_direction_and_stats<R: rand::Rng + ?Sized>(
+        &self,
+        leg: usize,
+        noise: &EdgeNoise,
+        mode: NoiseMode,
+        rng: &mut R,
+    ) -> Result<(Vector3<f64>, LegStats)> {
+        let vis = self.visibility(leg);
+        let fits = self.limb_fits_with(leg, &vis, noise)?;
+        let lines = measure_fits(&fits, noise, mode, rng);
+        let direction = self
+            .camera
+            .rebuild(self.robot, leg, &[lines[0].to_array(), lines[1].to_array()])?
+            .direction;
+        Ok((
+            direction,
+            self.stats_with_fits(leg, &vis, Some(&fits), noise),
+        ))
     }
 }
 

@@ -97,6 +97,44 @@ fn a_limb_hidden_by_another_leg_is_reported_hidden() {
     assert!(v1.limbs.iter().any(|l| l.occluded_by == 1 << 3));
 }
 
+/// `measure_direction_and_stats` gives what `measure_direction` then `stats` give (the same
+/// draws, the same stats, the same error), on random cameras and poses with hidden legs.
+#[test]
+fn measure_direction_and_stats_is_the_two_calls() {
+    let robot = Robot::deltalab();
+    let noise = EdgeNoise::default();
+    let mut rng = Lcg(21);
+    let (mut both, mut refused) = (0, 0);
+    for _ in 0..60 {
+        let az = rng.range(0.0, std::f64::consts::TAU);
+        let eye = [1.3 * az.cos(), 1.3 * az.sin(), rng.range(0.1, 0.9)];
+        let camera = camera_at(eye, [0.0, 0.0, 0.2], rng.range(0.01, 0.03));
+        let pose = rng.pose_within(0.12, (0.27, 0.43), 0.15, 0.25);
+        let scene = camera.scene(&robot, &pose).unwrap();
+        for leg in 0..6 {
+            for mode in [NoiseMode::EdgePoints, NoiseMode::Linearised] {
+                let mut r1 = ChaCha8Rng::seed_from_u64(leg as u64);
+                let mut r2 = ChaCha8Rng::seed_from_u64(leg as u64);
+                let one = scene.measure_direction(leg, &noise, mode, &mut r1);
+                let two = scene.measure_direction_and_stats(leg, &noise, mode, &mut r2);
+                match (one, two) {
+                    (Ok(u), Ok((v, stats))) => {
+                        assert_eq!(u, v);
+                        assert_eq!(stats, scene.stats(leg, &noise));
+                        both += 1;
+                    }
+                    (Err(a), Err(b)) => {
+                        assert_eq!(a.to_string(), b.to_string());
+                        refused += 1;
+                    }
+                    (a, b) => panic!("{a:?} vs {b:?}"),
+                }
+            }
+        }
+    }
+    assert!(both > 100 && refused > 0, "{both} {refused}");
+}
+
 /// The occluded pieces agree with a dense brute-force check of every limb point.
 #[test]
 fn occlusion_intervals_match_brute_force() {

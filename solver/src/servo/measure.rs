@@ -160,10 +160,14 @@ impl Measurement for CameraNoise<'_> {
         let scene = self.camera.scene_from_state(self.robot, state)?;
         let mut measured = *state;
         for &n in observed {
-            measured.directions[n] =
-                scene.measure_direction(n, &self.noise, self.mode, &mut self.rng)?;
             if let Some(c) = &mut self.covariances {
-                c[n] = scene.stats(n, &self.noise).covariance;
+                let (u, stats) =
+                    scene.measure_direction_and_stats(n, &self.noise, self.mode, &mut self.rng)?;
+                measured.directions[n] = u;
+                c[n] = stats.covariance;
+            } else {
+                measured.directions[n] =
+                    scene.measure_direction(n, &self.noise, self.mode, &mut self.rng)?;
             }
         }
         Ok(measured)
