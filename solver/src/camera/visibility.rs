@@ -210,41 +210,80 @@ pub fn clip_to_image(
 
 /// Whether the segment from the optical centre to `x` (excluding `x` itself) meets the solid
 /// finite cylinder of `occ` (radius `occ.radius` around the axis from its base joint over its
-/// length).
+/// length): some `lambda` in `[0, 1)` puts `lambda x` within `r` of the axis and between the
+/// two joints.
 #[inline]
 pub fn ray_hits_cylinder(x: &Vector3<f64>, occ: &LegProjection) -> bool {
-    let u = occ.direction;
-    let a = occ.base_joint;
-    let xu = x.dot(&u);
-    let au = a.dot(&u);
-    let xp = x - u * xu;
-    let ap = a - u * au;
-    // Radial: |lambda xp - ap|^2 <= r^2, i.e. alpha l^2 - 2 beta l + gamma <= 0.
-    let alpha = xp.norm_squared();
-    let beta = xp.dot(&ap);
-    let gamma = ap.norm_squared() - occ.radius * occ.radius;
-    if beta <= 0.0 || alpha <= 0.0 {
-        return false; // gamma > 0 (camera outside): both roots positive needs beta > 0
+    Cylinder::new(occ).hides(x)
+}
+
+/// A leg's solid finite cylinder (camera frame) with what the ray test needs of it alone:
+/// axis direction `u`, base joint `A`, `A . u`, the axis foot `A_p = A - (A . u) u` and
+/// `gamma = |A_p|^2 - r^2`.
+#[derive(Debug, Clone, Copy)]
+struct Cylinder {
+    u: Vector3<f64>,
+    au: f64,
+    ap: Vector3<f64>,
+    gamma: f64,
+    length: f64,
+}
+
+impl Cylinder {
+    /// The cylinder of leg `occ`.
+    #[inline]
+    fn new(occ: &LegProjection) -> Self {
+        let u = occ.direction;
+        let a = occ.base_joint;
+        let au = a.dot(&u);
+        let ap = a - u * au;
+        Self {
+            u,
+            au,
+            ap,
+            gamma: ap.norm_squared() - occ.radius * occ.radius,
+            length: occ.length,
+        }
     }
-    let disc = beta * beta - alpha * gamma;
-    if disc < 0.0 {
-        return false;
+
+    /// Whether the segment from the optical centre to `x` (excluding `x` itself) meets the
+    /// cylinder: some `lambda` in `[0, 1)` with `|lambda x_p - A_p| <= r` (`x_p` the part of
+    /// `x` orthogonal to `u`; a quadratic `alpha lambda^2 - 2 beta lambda + gamma <= 0`) and
+    /// `0 <= lambda (x . u) - A . u <= length`.
+    #[inline]
+    fn hides(&self, x: &Vector3<f64>) -> bool {
+        let u = self.u;
+        let xu = x.dot(&u);
+        let au = self.au;
+        let xp = x - u * xu;
+        let ap = self.ap;
+        // Radial: |lambda xp - ap|^2 <= r^2, i.e. alpha l^2 - 2 beta l + gamma <= 0.
+        let alpha = xp.norm_squared();
+        let beta = xp.dot(&ap);
+        let gamma = self.gamma;
+        if beta <= 0.0 || alpha <= 0.0 {
+            return false; // gamma > 0 (camera outside): both roots positive needs beta > 0
+        }
+        let disc = beta * beta - alpha * gamma;
+        if disc < 0.0 {
+            return false;
+        }
+        let sq = disc.sqrt();
+        let mut l1 = gamma / (beta + sq);
+        let mut l2 = (beta + sq) / alpha;
+        // Axial: 0 <= lambda xu - au <= length.
+        if xu > 0.0 {
+            l1 = l1.max(au / xu);
+            l2 = l2.min((au + self.length) / xu);
+        } else if xu < 0.0 {
+            l1 = l1.max((au + self.length) / xu);
+            l2 = l2.min(au / xu);
+        } else if !(-au >= 0.0 && -au <= self.length) {
+            return false;
+        }
+        let l2 = l2.min(1.0 - 1e-9);
+        l1.max(0.0) <= l2
     }
-    let sq = disc.sqrt();
-    let mut l1 = gamma / (beta + sq);
-    let mut l2 = (beta + sq) / alpha;
-    // Axial: 0 <= lambda xu - au <= length.
-    if xu > 0.0 {
-        l1 = l1.max(au / xu);
-        l2 = l2.min((au + occ.length) / xu);
-    } else if xu < 0.0 {
-        l1 = l1.max((au + occ.length) / xu);
-        l2 = l2.min(au / xu);
-    } else if !(-au >= 0.0 && -au <= occ.length) {
-        return false;
-    }
-    let l2 = l2.min(1.0 - 1e-9);
-    l1.max(0.0) <= l2
 }
 
 /// Whether the leg `occ` can hide anything of limb `j` of `p`: its axis does not stay farther
@@ -259,6 +298,65 @@ fn may_occlude(p: &LegProjection, j: usize, occ: &LegProjection) -> bool {
         return false;
     }
     !(a.z < -r && b.z < -r)
+}
+
+/// Relative margin of the pre-tests ([`LimbWedge`]): far above the rounding of the ray test
+/// (about `1e-8` relative where a ray grazes a cylinder, from the square root of its
+/// discriminant), so a culled occluder is one the ray test would find hiding nothing.
+const CULL_MARGIN: f64 = 1e-6;
+
+/// A lower bound on the distance from the optical centre to the solid cylinder of `occ`: the
+/// distance to its axis segment `A + t u`, `t` in `[0, length]`, less its radius.
+fn nearest_distance(occ: &LegProjection) -> f64 {
+    let t = (-occ.base_joint.dot(&occ.direction)).clamp(0.0, occ.length);
+    (occ.base_joint + occ.direction * t).norm() - occ.radius
+}
+
+/// What the pre-tests need of a piece `[s0, s1]` of a limb, with ends `X0 = P(s0)`,
+/// `X1 = P(s1)`: the farther end's distance `max(|X0|, |X1|)` (`|P(s)|` is convex in `s`) and
+/// the two planes through the optical centre that bound the rays through the piece, with
+/// inward normals `q0 = c x X0`, `q1 = X1 x c`, `c = X0 x X1` (`q0 . X1 = q1 . X0 = |c|^2`).
+/// Every point of a segment from the optical centre to a point of the piece has
+/// `q0 . X >= 0` and `q1 . X >= 0`.
+struct LimbWedge {
+    far: f64,
+    q: [Vector3<f64>; 2],
+}
+
+impl LimbWedge {
+    /// The wedge of limb `j` of `p` over `[s0, s1]`.
+    fn new(p: &LegProjection, j: usize, (s0, s1): (f64, f64)) -> Self {
+        let (x0, x1) = (p.limb_point(j, s0), p.limb_point(j, s1));
+        let c = x0.cross(&x1);
+        Self {
+            far: x0.norm().max(x1.norm()),
+            q: [c.cross(&x0), x1.cross(&c)],
+        }
+    }
+
+    /// Whether the solid cylinder of `occ` (at least `near` from the optical centre) is
+    /// farther than the piece's far end by more than [`CULL_MARGIN`]: then no segment from
+    /// the optical centre to a point of the piece can meet it.
+    fn behind(&self, near: f64) -> bool {
+        near > self.far * (1.0 + CULL_MARGIN)
+    }
+
+    /// Whether `occ` may hide part of the piece: it is not [`LimbWedge::behind`] it, and its
+    /// cylinder does not lie wholly outside one of the two bounding planes
+    /// (`max(q . A, q . B) + r |q| < 0`, by more than [`CULL_MARGIN`] of `|q|` times the
+    /// cylinder's extent from the optical centre).
+    fn may_be_hidden_by(&self, occ: &LegProjection, near: f64) -> bool {
+        if self.behind(near) {
+            return false;
+        }
+        let a = occ.base_joint;
+        let b = a + occ.direction * occ.length;
+        let scale = a.norm().max(b.norm()) + occ.radius;
+        self.q.iter().all(|q| {
+            let qn = q.norm();
+            q.dot(&a).max(q.dot(&b)) + occ.radius * qn >= -CULL_MARGIN * qn * scale
+        })
+    }
 }
 
 /// `alpha + beta s >= 0` on an interval `[lo, hi]`.
@@ -389,18 +487,24 @@ pub const BISECTION_PX: f64 = 1e-2;
 /// The `s` intervals of `[s0, s1]` where limb `j` of `p` is hidden by `occ` (one interval in
 /// exact arithmetic). Inside the exact [`shadow_range`] the limb is sampled (at least 12
 /// samples, at most half the occluder's apparent width apart) and each change between seen and
-/// hidden is located by bisection to [`BISECTION_PX`].
+/// hidden is located by bisection to [`BISECTION_PX`]. With `near` (a lower bound on the
+/// occluder's distance, [`nearest_distance`]) nothing is sampled when the occluder lies behind
+/// the shadow range's part of the limb ([`LimbWedge::behind`]).
 fn hidden_by(
     k: &Intrinsics,
     p: &LegProjection,
     j: usize,
     occ: &LegProjection,
     range: (f64, f64),
+    near: Option<f64>,
     out: &mut Vec16,
 ) {
     let Some((s0, s1)) = shadow_range(p, j, occ, range) else {
         return;
     };
+    if near.is_some_and(|d| LimbWedge::new(p, j, (s0, s1)).behind(d)) {
+        return;
+    }
     let len_px = piece_length_px(k, p, j, (s0, s1));
     if !(len_px.is_finite() && len_px > 1e-6) {
         return;
@@ -417,7 +521,8 @@ fn hidden_by(
     let n = ((len_px * ratio / spacing).ceil() as usize).clamp(2, 4096) + 1;
     let ds = (s1 - s0) / (n - 1) as f64;
     let bisections = ((spacing * ratio / BISECTION_PX).log2().ceil() as usize).clamp(1, 40);
-    let hidden = |s: f64| ray_hits_cylinder(&p.limb_point(j, s), occ);
+    let cylinder = Cylinder::new(occ);
+    let hidden = |s: f64| cylinder.hides(&p.limb_point(j, s));
     // Boundary between a seen/hidden pair of samples.
     let edge = |mut a: f64, mut b: f64, a_hidden: bool| {
         for _ in 0..bisections {
@@ -478,12 +583,58 @@ impl Vec16 {
     }
 }
 
+/// The pieces of `range` of limb `j` of leg `leg` hidden by the other legs, and the bit set of
+/// the legs hiding some. Each other leg goes through [`may_occlude`], then (with `cull`) the
+/// conservative pre-tests of [`LimbWedge`], then [`hidden_by`]: `cull` changes the work done,
+/// never the result.
+fn hidden_pieces(
+    k: &Intrinsics,
+    legs: &[LegProjection; LEG_COUNT],
+    leg: usize,
+    j: usize,
+    range: (f64, f64),
+    cull: bool,
+) -> (Vec16, u8) {
+    let p = &legs[leg];
+    let wedge = cull.then(|| LimbWedge::new(p, j, range));
+    let mut hidden = Vec16::new();
+    let mut occluded_by = 0;
+    for (o, occ) in legs.iter().enumerate() {
+        if o == leg || !may_occlude(p, j, occ) {
+            continue;
+        }
+        let near = wedge.as_ref().map(|_| nearest_distance(occ));
+        if let (Some(w), Some(d)) = (&wedge, near)
+            && !w.may_be_hidden_by(occ, d)
+        {
+            continue;
+        }
+        let before = hidden.len;
+        hidden_by(k, p, j, occ, range, near, &mut hidden);
+        if hidden.len > before {
+            occluded_by |= 1 << o;
+        }
+    }
+    (hidden, occluded_by)
+}
+
 /// The visibility of limb `j` of leg `leg` among the six projected legs.
 pub fn limb_visibility(
     camera: &Camera,
     legs: &[LegProjection; LEG_COUNT],
     leg: usize,
     j: usize,
+) -> LimbVisibility {
+    limb_visibility_with(camera, legs, leg, j, true)
+}
+
+/// [`limb_visibility`], with or without the pre-tests (`cull`; the same result).
+fn limb_visibility_with(
+    camera: &Camera,
+    legs: &[LegProjection; LEG_COUNT],
+    leg: usize,
+    j: usize,
+    cull: bool,
 ) -> LimbVisibility {
     let k = &camera.intrinsics;
     let p = &legs[leg];
@@ -502,17 +653,8 @@ pub fn limb_visibility(
     };
     vis.in_image = Some(range);
     vis.in_image_px = piece_length_px(k, p, j, range);
-    let mut hidden = Vec16::new();
-    for (o, occ) in legs.iter().enumerate() {
-        if o == leg || !may_occlude(p, j, occ) {
-            continue;
-        }
-        let before = hidden.len;
-        hidden_by(k, p, j, occ, range, &mut hidden);
-        if hidden.len > before {
-            vis.occluded_by |= 1 << o;
-        }
-    }
+    let (mut hidden, occluded_by) = hidden_pieces(k, legs, leg, j, range, cull);
+    vis.occluded_by = occluded_by;
     let hs = &mut hidden.items[..hidden.len];
     hs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut cursor = range.0;
@@ -564,9 +706,19 @@ pub fn leg_visibility(
     legs: &[LegProjection; LEG_COUNT],
     leg: usize,
 ) -> LegVisibility {
+    leg_visibility_with(camera, legs, leg, true)
+}
+
+/// [`leg_visibility`], with or without the pre-tests (`cull`; the same result).
+fn leg_visibility_with(
+    camera: &Camera,
+    legs: &[LegProjection; LEG_COUNT],
+    leg: usize,
+    cull: bool,
+) -> LegVisibility {
     let limbs = [
-        limb_visibility(camera, legs, leg, 0),
-        limb_visibility(camera, legs, leg, 1),
+        limb_visibility_with(camera, legs, leg, 0, cull),
+        limb_visibility_with(camera, legs, leg, 1, cull),
     ];
     let (a, b) = camera.visible_extent;
     let extent = (b - a) * legs[leg].length;
@@ -653,6 +805,118 @@ mod tests {
             }
         }
         assert!(inside > 1000, "{inside}");
+    }
+
+    /// A random camera around the DeltaLab robot (from far to a few centimetres from the legs,
+    /// thin to thick legs, part of each leg observed) and a random pose of its workspace.
+    fn random_scene_parts(rng: &mut crate::testutil::Lcg) -> (Camera, crate::Pose) {
+        use crate::camera::model::CameraPose;
+        use crate::testutil::RandomPose;
+        let az = rng.range(0.0, std::f64::consts::TAU);
+        let dist = rng.range(0.25, 2.5);
+        let eye = [dist * az.cos(), dist * az.sin(), rng.range(-0.3, 1.2)];
+        let target = [
+            rng.range(-0.1, 0.1),
+            rng.range(-0.1, 0.1),
+            rng.range(0.0, 0.4),
+        ];
+        let f = rng.range(300.0, 2500.0);
+        let radii = std::array::from_fn(|_| rng.range(0.003, 0.05));
+        let extent = (rng.range(0.0, 0.3), rng.range(0.7, 1.0));
+        let camera = Camera::new(
+            Intrinsics::new(1280, 1024, f, f * rng.range(0.9, 1.1), 639.5, 511.5).unwrap(),
+            CameraPose::look_at(eye, target, [0.0, 0.0, 1.0]).unwrap(),
+            radii,
+            extent,
+            20.0,
+        )
+        .unwrap();
+        (camera, rng.pose_within(0.12, (0.27, 0.43), 0.25, 0.4))
+    }
+
+    /// The visibility with the pre-tests is the visibility without them, to the bit, and the
+    /// pre-tests do skip occluders (also ones that pass [`may_occlude`] and have a shadow
+    /// range), while the scenes have plenty of occlusion.
+    fn culls_agree(seed: u64, scenes: usize) -> (usize, usize, usize) {
+        use crate::Robot;
+        let robot = Robot::deltalab();
+        let mut rng = crate::testutil::Lcg(seed);
+        let (mut occluded, mut culled, mut culled_in_range) = (0, 0, 0);
+        for _ in 0..scenes {
+            let (camera, pose) = random_scene_parts(&mut rng);
+            let Ok(scene) = camera.scene(&robot, &pose) else {
+                continue;
+            };
+            let legs = scene.projections();
+            for leg in 0..LEG_COUNT {
+                let fast = leg_visibility_with(&camera, legs, leg, true);
+                let exact = leg_visibility_with(&camera, legs, leg, false);
+                assert_eq!(format!("{fast:?}"), format!("{exact:?}"), "leg {}", leg + 1);
+                assert_eq!(fast, exact);
+                let p = &legs[leg];
+                for (j, l) in exact.limbs.iter().enumerate() {
+                    occluded += usize::from(l.occluded_by != 0);
+                    let Some(range) = l.in_image else { continue };
+                    let w = LimbWedge::new(p, j, range);
+                    for (o, occ) in legs.iter().enumerate() {
+                        if o == leg || !may_occlude(p, j, occ) {
+                            continue;
+                        }
+                        let near = nearest_distance(occ);
+                        let sr = shadow_range(p, j, occ, range);
+                        if !w.may_be_hidden_by(occ, near) {
+                            culled += 1;
+                            culled_in_range += usize::from(sr.is_some());
+                        } else if sr.is_some_and(|r| LimbWedge::new(p, j, r).behind(near)) {
+                            culled_in_range += 1;
+                        }
+                    }
+                }
+            }
+        }
+        (occluded, culled, culled_in_range)
+    }
+
+    #[test]
+    fn pre_tests_change_no_visibility() {
+        let (occluded, culled, culled_in_range) = culls_agree(31, 1500);
+        assert!(occluded > 1000, "{occluded}");
+        assert!(
+            culled > 1000 && culled_in_range > 300,
+            "{culled} {culled_in_range}"
+        );
+    }
+
+    /// The servo benchmark's scene (DeltaLab camera, legs along the motion of
+    /// `servo/simulate_10s_1khz_legs_236_camera`): the same visibility with and without the
+    /// pre-tests, with legs partly hidden.
+    #[test]
+    fn pre_tests_change_no_visibility_along_the_servo_motion() {
+        use crate::{Pose, Robot};
+        let (robot, camera) = (Robot::deltalab(), Camera::deltalab());
+        let mut hidden = 0;
+        for i in 0..=200 {
+            let t = i as f64 / 200.0;
+            let pose = Pose::from_position(-0.1 * t, 0.1 * t, 0.3);
+            let scene = camera.scene(&robot, &pose).unwrap();
+            for leg in 0..LEG_COUNT {
+                let fast = leg_visibility_with(&camera, scene.projections(), leg, true);
+                let exact = leg_visibility_with(&camera, scene.projections(), leg, false);
+                assert_eq!(format!("{fast:?}"), format!("{exact:?}"));
+                hidden += usize::from(exact.limbs.iter().any(|l| l.occluded_by != 0));
+            }
+        }
+        assert!(hidden > 300, "{hidden}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// [`pre_tests_change_no_visibility`] on further seeds.
+        #[test]
+        fn pre_tests_change_no_visibility_prop(seed in 0u64..u64::MAX) {
+            culls_agree(seed, 20);
+        }
     }
 
     #[test]
