@@ -174,8 +174,8 @@ impl LimbFit {
         } else {
             let (mut sum, mut sum2) = (0.0, 0.0);
             let c0 = fit.abscissa(0);
-            for i in 0..points {
-                let x = fit.abscissa(i) - c0;
+            for a in fit.abscissae() {
+                let x = a - c0;
                 sum += x;
                 sum2 += x * x;
             }
@@ -203,6 +203,31 @@ impl LimbFit {
             acc += l;
         }
         self.pieces[self.n_pieces - 1].1
+    }
+
+    /// The abscissae of all the edge points in order: [`LimbFit::abscissa`] of
+    /// `0, 1, ..., points - 1`, the same values, from one walk over the pieces (the arc length
+    /// `sigma_i = length_px i / (points - 1)` grows with `i`, so each point's piece is at or
+    /// after the previous point's).
+    pub fn abscissae(&self) -> impl Iterator<Item = f64> + '_ {
+        let pieces = &self.pieces[..self.n_pieces];
+        let (mut k, mut acc) = (0, 0.0);
+        (0..self.points).map(move |i| {
+            let sigma = if self.points > 1 {
+                self.length_px * i as f64 / (self.points - 1) as f64
+            } else {
+                0.0
+            };
+            while let Some(&(x0, x1)) = pieces.get(k) {
+                let l = x1 - x0;
+                if sigma <= acc + l {
+                    return x0 + (sigma - acc).max(0.0);
+                }
+                acc += l;
+                k += 1;
+            }
+            self.pieces[self.n_pieces - 1].1
+        })
     }
 
     /// The centroid of the edge points (px).
@@ -255,8 +280,8 @@ impl LimbFit {
         let n = self.points as f64;
         let x_ref = self.centroid;
         let (mut sx, mut se, mut sxx, mut sxe, mut see) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..self.points {
-            let x = self.abscissa(i) - x_ref;
+        for (i, a) in self.abscissae().enumerate() {
+            let x = a - x_ref;
             let e = eps(i);
             sx += x;
             se += e;
@@ -463,6 +488,32 @@ mod tests {
             points: n,
             centroid: l / 2.0,
             spread: nf * (nf + 1.0) * l * l / (12.0 * (nf - 1.0)),
+        }
+    }
+
+    /// `abscissae` gives `abscissa(i)` for every `i`, to the bit, on random sets of 1 to 8
+    /// pieces (gaps between them, pieces of zero length) and 2 to 300 points.
+    #[test]
+    fn abscissae_are_the_abscissa_of_each_point() {
+        let mut rng = Lcg(17);
+        for _ in 0..2000 {
+            let mut f = fit_one(1.0, 2 + (rng.next_f64() * 299.0) as usize);
+            f.n_pieces = 1 + (rng.next_f64() * 8.0) as usize;
+            let (mut x, mut total) = (rng.range(0.0, 5.0), 0.0);
+            for piece in f.pieces.iter_mut().take(f.n_pieces) {
+                let l = if rng.next_f64() < 0.1 {
+                    0.0
+                } else {
+                    rng.range(0.0, 300.0)
+                };
+                *piece = (x, x + l);
+                total += l;
+                x += l + rng.range(0.0, 80.0);
+            }
+            f.length_px = total;
+            let walked: Vec<u64> = f.abscissae().map(f64::to_bits).collect();
+            let each: Vec<u64> = (0..f.points).map(|i| f.abscissa(i).to_bits()).collect();
+            assert_eq!(walked, each);
         }
     }
 
