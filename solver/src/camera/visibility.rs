@@ -13,7 +13,11 @@
 //!   one for the axial bound. The points hidden by one convex body form a convex set (the union
 //!   of its copies scaled by `lambda >= 1` about the optical centre), so along a limb they form
 //!   one interval of `s`. Legs whose axis stays farther than `r_k` from the limb plane on one
-//!   side cannot hide it and are skipped. For the others the range of `s` whose rays meet the
+//!   side cannot hide it and are skipped, and so are legs that two conservative pre-tests
+//!   rule out (wholly farther from the optical centre than the limb's far end, or wholly
+//!   outside one of the two planes through the optical centre that bound the rays through the
+//!   limb; margins far above the rounding of the ray test, so they skip only work whose answer
+//!   is "hides nothing"). For the others the range of `s` whose rays meet the
 //!   occluder at all is computed exactly (seen from the optical centre a finite cylinder is the
 //!   union of its two end discs and the rectangle between its contour generators: linear
 //!   bounds and two quadratics); inside it the limb is sampled (at least 12 samples, at most
