@@ -12,10 +12,12 @@
 //!
 //! The leg quadrics are evaluated by quaternion products with the interpolated points
 //! `a(lambda)`, `b(lambda)` (`K e = 4 (e b - a e)`, `S e = 2 a (e b)`), which is cheaper than
-//! forming the matrices `K`, `S` of [`super::study`].
+//! forming the matrices `K`, `S` of [`super::study`], all six legs at once, one per lane of
+//! [`Lanes`].
 
-use super::quat::{conj, dot4, mul_pure, pure_mul};
-use super::study::{C, DIM, LegQuadric, Mat8, StudySystem, Vec8, ZERO, split};
+use super::lanes::{Half, Lanes};
+use super::quat::{Ring, conj, dot4, mul_pure, pure_mul};
+use super::study::{C, DIM, LegQuadric, StudySystem, Vec8, ZERO, split};
 
 /// The parameters of one leg of a (possibly complex) problem: base point `a`, platform point
 /// `b` and `c = a.a + b.b - l^2`.
@@ -47,54 +49,72 @@ pub fn system_of(params: &Params, chart: &[C; 4]) -> StudySystem {
     }
 }
 
-/// One leg's coefficients along the path.
+/// The coefficients of the six legs along the path, one leg per lane: lane `n + 1` holds leg
+/// `n` (`n = 0..6`); lanes 0 and 7 are zero (lane 0 is the Study quadric's, filled in by
+/// [`Homotopy::eval`]). Stored as two halves of four lanes.
 #[derive(Debug, Clone, Copy)]
-struct LegPath {
-    a0: [C; 3],
-    da: [C; 3],
-    b0: [C; 3],
-    db: [C; 3],
-    c0: C,
-    dc: C,
+struct LegPaths {
+    a0: [Half; 3],
+    da: [Half; 3],
+    b0: [Half; 3],
+    db: [Half; 3],
+    c0: Half,
+    dc: Half,
 }
 
-impl LegPath {
-    fn new(p0: &LegParams, p1: &LegParams) -> Self {
+impl LegPaths {
+    /// The half `h` (lanes `4 h..4 h + 4`) of the legs from `p0` to `p1`.
+    fn half(p0: &Params, p1: &Params, h: usize) -> Self {
+        let lanes = |f: &dyn Fn(usize) -> C| {
+            let mut v = Half::ZERO;
+            for k in 0..4 {
+                let lane = 4 * h + k;
+                if (1..7).contains(&lane) {
+                    v.set(k, f(lane - 1));
+                }
+            }
+            v
+        };
         Self {
-            a0: p0.a,
-            da: core::array::from_fn(|i| p1.a[i] - p0.a[i]),
-            b0: p0.b,
-            db: core::array::from_fn(|i| p1.b[i] - p0.b[i]),
-            c0: p0.c,
-            dc: p1.c - p0.c,
+            a0: core::array::from_fn(|i| lanes(&|n| p0[n].a[i])),
+            da: core::array::from_fn(|i| lanes(&|n| p1[n].a[i] - p0[n].a[i])),
+            b0: core::array::from_fn(|i| lanes(&|n| p0[n].b[i])),
+            db: core::array::from_fn(|i| lanes(&|n| p1[n].b[i] - p0[n].b[i])),
+            c0: lanes(&|n| p0[n].c),
+            dc: lanes(&|n| p1[n].c - p0[n].c),
         }
     }
 }
 
-/// The homotopy `H(x, s) = F(x; q(s))` between two problems in a fixed chart.
+/// The homotopy `H(x, s) = F(x; q(s))` between two problems.
 #[derive(Debug, Clone, Copy)]
 pub struct Homotopy {
-    legs: [LegPath; 6],
+    legs: [LegPaths; 2],
     gamma: C,
 }
 
-/// `H`, `H_x` and `H_s` at one point.
-#[derive(Debug, Clone, Copy)]
+/// The equations `1..8` of `H` (the Study quadric and the six legs), their derivatives in the
+/// eight unknowns and in `s` at one point, one equation per lane: lane 0 is the Study quadric
+/// `e.g`, lane `n + 1` leg `n`, lane 7 zero. The chart equation (equation 0) is left out: the
+/// tracker's coordinate charts `x_j = 1` hold it exactly.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct HomotopyValue {
     /// `H(x, s)`.
-    pub h: Vec8,
-    /// `dH/dx`.
-    pub hx: Mat8,
+    pub h: Lanes,
+    /// `dH/dx_k`, column `k` (`k = 0..8`).
+    pub hx: [Lanes; DIM],
     /// `dH/ds`.
-    pub hs: Vec8,
+    pub hs: Lanes,
 }
 
 impl Homotopy {
-    /// The homotopy from `start` (at `s = 0`) to `target` (at `s = 1`). The affine chart is
-    /// chosen per evaluation (the tracker moves it along the path).
+    /// The homotopy from `start` (at `s = 0`) to `target` (at `s = 1`).
     pub fn new(start: &Params, target: &Params, gamma: C) -> Self {
         Self {
-            legs: core::array::from_fn(|n| LegPath::new(&start[n], &target[n])),
+            legs: [
+                LegPaths::half(start, target, 0),
+                LegPaths::half(start, target, 1),
+            ],
             gamma,
         }
     }
@@ -106,134 +126,137 @@ impl Homotopy {
         (inv * s, self.gamma * inv * inv)
     }
 
-    /// The value of leg `n` at `lambda` and, with `want_derivatives`, its gradients in `e`
-    /// and `g` and its `lambda`-derivative, by quaternion products with the interpolated pure
-    /// quaternions `a`, `b` (linear in `lambda`, derivatives `da`, `db`).
+    /// `H`, `H_x` and `H_s` at `(x, s)`: `H_s = (dF/dlambda) dlambda/ds`.
     ///
-    /// With the adjoint rules `u.(v w) = (conj(v) u).w = (u conj(w)).v` and the quantities
-    /// shared by all legs `P = conj(e) g`, `Q = g conj(e)`:
+    /// The six legs are evaluated at once, one per lane, by quaternion products with the
+    /// interpolated pure quaternions `a(lambda)`, `b(lambda)` (linear in `lambda`, derivatives
+    /// `da`, `db`). With the adjoint rules `u.(v w) = (conj(v) u).w = (u conj(w)).v` and the
+    /// quantities shared by all legs `P = conj(e) g`, `Q = g conj(e)`:
     /// `g^T K e = 4 (vec P.b - vec Q.a)`, `e^T S e = -2 (a e).(e b)`, `K e = 4 (e b - a e)`,
     /// `S e = 2 a (e b)`, `K^T g = 4 (a g - g b)`, and
     /// `d/dlambda (g^T K e + e^T S e) = 4 (vec P.db - vec Q.da) - 2 (B'.da + A'.db)` with
     /// `B' = e b conj(e)`, `A' = conj(e) a e`.
-    #[inline]
-    fn leg(&self, n: usize, l: C, sh: &Shared, want_derivatives: bool) -> LegValue {
-        let p = &self.legs[n];
-        let (e, g) = (&sh.e, &sh.g);
-        let a: [C; 3] = core::array::from_fn(|i| p.a0[i] + p.da[i] * l);
-        let b: [C; 3] = core::array::from_fn(|i| p.b0[i] + p.db[i] * l);
-        let c = p.c0 + p.dc * l;
-        let eb = mul_pure(e, &b);
-        let ae = pure_mul(&a, e);
-        let gke = (dot3(&sh.p, &b) - dot3(&sh.q, &a)) * 4.0;
-        let ese = dot4(&ae, &eb) * -2.0;
-        let value = c * sh.ee + sh.gg * 4.0 + gke + ese;
-        if !want_derivatives {
-            return LegValue {
-                value,
-                de: [ZERO; 4],
-                dg: [ZERO; 4],
-                dl: ZERO,
-            };
-        }
-        let aeb = pure_mul(&a, &eb);
-        let ag = pure_mul(&a, g);
-        let gb = mul_pure(g, &b);
-        let de = core::array::from_fn(|i| (c * e[i] + aeb[i] * 2.0) * 2.0 + (ag[i] - gb[i]) * 4.0);
-        let dg = core::array::from_fn(|i| g[i] * 8.0 + (eb[i] - ae[i]) * 4.0);
-        let bp = vec_mul(&eb, &sh.ec);
-        let ap = vec_mul(&sh.ec, &ae);
-        let dl = p.dc * sh.ee + (dot3(&sh.p, &p.db) - dot3(&sh.q, &p.da)) * 4.0
-            - (dot3(&bp, &p.da) + dot3(&ap, &p.db)) * 2.0;
-        LegValue { value, de, dg, dl }
+    #[inline(always)]
+    pub fn eval(&self, x: &Vec8, s: f64) -> HomotopyValue {
+        let mut out = HomotopyValue::default();
+        self.eval_into(x, s, &mut out);
+        out
     }
 
-    /// `H(x, s)` in the chart `h.e = 1`.
-    pub fn residual(&self, x: &Vec8, s: f64, chart: &[C; 4]) -> Vec8 {
-        let (l, _) = self.lambda(s);
-        let (e, g) = split(x);
-        let mut h = [ZERO; DIM];
-        h[0] = dot4(chart, &e) - 1.0;
-        h[1] = dot4(&e, &g);
-        let sh = Shared::new(e, g);
-        for n in 0..6 {
-            h[2 + n] = self.leg(n, l, &sh, false).value;
-        }
-        h
-    }
-
-    /// `H`, `H_x` and `H_s` at `(x, s)` in the chart `h.e = 1`: `H_s = (dF/dlambda) dlambda/ds`.
-    pub fn eval(&self, x: &Vec8, s: f64, chart: &[C; 4]) -> HomotopyValue {
+    /// [`Homotopy::eval`] written into `out` (every lane of every field).
+    #[inline(always)]
+    pub fn eval_into(&self, x: &Vec8, s: f64, out: &mut HomotopyValue) {
         let (l, dl) = self.lambda(s);
         let (e, g) = split(x);
-        let mut h = [ZERO; DIM];
-        let mut hx = [[ZERO; DIM]; DIM];
-        let mut hs = [ZERO; DIM];
-        h[0] = dot4(chart, &e) - 1.0;
-        h[1] = dot4(&e, &g);
-        hx[0][..4].copy_from_slice(chart);
-        hx[1][..4].copy_from_slice(&g);
-        hx[1][4..].copy_from_slice(&e);
         let sh = Shared::new(e, g);
-        for n in 0..6 {
-            let v = self.leg(n, l, &sh, true);
-            h[2 + n] = v.value;
-            hx[2 + n][..4].copy_from_slice(&v.de);
-            hx[2 + n][4..].copy_from_slice(&v.dg);
-            hs[2 + n] = v.dl * dl;
+        // One half at a time (a loop, not two copies: each half's intermediates fit in the
+        // registers).
+        for half in 0..2 {
+            sh.legs(&self.legs[half], Half::splat(l), Half::splat(dl), half, out);
         }
-        HomotopyValue { h, hx, hs }
+        // Lane 0: the Study quadric e.g, with gradient (g, e); lane 7: nothing.
+        out.h.set(0, dot4(&e, &g));
+        out.hs.set(0, ZERO);
+        for i in 0..4 {
+            out.hx[i].set(0, g[i]);
+            out.hx[4 + i].set(0, e[i]);
+        }
+        out.h.set(7, ZERO);
+        out.hs.set(7, ZERO);
+        for col in &mut out.hx {
+            col.set(7, ZERO);
+        }
     }
 }
 
-/// The quantities all legs share at one point: `e`, `g`, `conj(e)`, `e.e`, `g.g` and the vector
-/// parts of `P = conj(e) g` and `Q = g conj(e)`.
+/// The quantities all legs share at one point, in every lane: `e`, `g`, `conj(e)`, `e.e`,
+/// `g.g` and the vector parts of `P = conj(e) g` and `Q = g conj(e)`.
 struct Shared {
-    e: [C; 4],
-    g: [C; 4],
-    ec: [C; 4],
-    ee: C,
-    gg: C,
-    p: [C; 3],
-    q: [C; 3],
+    e: [Half; 4],
+    g: [Half; 4],
+    ec: [Half; 4],
+    ee: Half,
+    gg: Half,
+    p: [Half; 3],
+    q: [Half; 3],
 }
 
 impl Shared {
-    #[inline]
+    #[inline(always)]
     fn new(e: [C; 4], g: [C; 4]) -> Self {
         let ec = conj(&e);
+        let v4 = |v: [C; 4]| {
+            [
+                Half::splat(v[0]),
+                Half::splat(v[1]),
+                Half::splat(v[2]),
+                Half::splat(v[3]),
+            ]
+        };
+        let v3 = |v: [C; 3]| [Half::splat(v[0]), Half::splat(v[1]), Half::splat(v[2])];
         Self {
-            ee: dot4(&e, &e),
-            gg: dot4(&g, &g),
-            p: vec_mul(&ec, &g),
-            q: vec_mul(&g, &ec),
-            e,
-            g,
-            ec,
+            ee: Half::splat(dot4(&e, &e)),
+            gg: Half::splat(dot4(&g, &g)),
+            p: v3(vec_mul(&ec, &g)),
+            q: v3(vec_mul(&g, &ec)),
+            e: v4(e),
+            g: v4(g),
+            ec: v4(ec),
+        }
+    }
+
+    /// Four lanes of legs `p` at `lambda = l`, with `dlambda/ds = dl` (see [`Homotopy::eval`]),
+    /// written into the half `half` of `out`.
+    #[inline(always)]
+    fn legs(&self, p: &LegPaths, l: Half, dl: Half, half: usize, out: &mut HomotopyValue) {
+        let a = [
+            p.a0[0] + p.da[0] * l,
+            p.a0[1] + p.da[1] * l,
+            p.a0[2] + p.da[2] * l,
+        ];
+        let b = [
+            p.b0[0] + p.db[0] * l,
+            p.b0[1] + p.db[1] * l,
+            p.b0[2] + p.db[2] * l,
+        ];
+        let c = p.c0 + p.dc * l;
+        let (e, g) = (&self.e, &self.g);
+        let eb = mul_pure(e, &b);
+        let ae = pure_mul(&a, e);
+        let gke = (dot3(&self.p, &b) - dot3(&self.q, &a)) * 4.0;
+        let ese = dot4(&ae, &eb) * -2.0;
+        out.h
+            .set_half(half, &(c * self.ee + self.gg * 4.0 + gke + ese));
+        let aeb = pure_mul(&a, &eb);
+        let ag = pure_mul(&a, g);
+        let gb = mul_pure(g, &b);
+        let bp = vec_mul(&eb, &self.ec);
+        let ap = vec_mul(&self.ec, &ae);
+        let hs = (p.dc * self.ee + (dot3(&self.p, &p.db) - dot3(&self.q, &p.da)) * 4.0
+            - (dot3(&bp, &p.da) + dot3(&ap, &p.db)) * 2.0)
+            * dl;
+        out.hs.set_half(half, &hs);
+        for i in 0..4 {
+            let de = (c * e[i] + aeb[i] * 2.0) * 2.0 + (ag[i] - gb[i]) * 4.0;
+            out.hx[i].set_half(half, &de);
+            out.hx[4 + i].set_half(half, &(g[i] * 8.0 + (eb[i] - ae[i]) * 4.0));
         }
     }
 }
 
-fn dot3(x: &[C; 3], y: &[C; 3]) -> C {
+#[inline(always)]
+fn dot3<T: Ring>(x: &[T; 3], y: &[T; 3]) -> T {
     x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
 }
 
 /// The vector part of the quaternion product `x y`.
 #[inline(always)]
-fn vec_mul(x: &[C; 4], y: &[C; 4]) -> [C; 3] {
+fn vec_mul<T: Ring>(x: &[T; 4], y: &[T; 4]) -> [T; 3] {
     [
         x[0] * y[1] + x[1] * y[0] + x[2] * y[3] - x[3] * y[2],
         x[0] * y[2] - x[1] * y[3] + x[2] * y[0] + x[3] * y[1],
         x[0] * y[3] + x[1] * y[2] - x[2] * y[1] + x[3] * y[0],
     ]
-}
-
-/// One leg's value, gradients and `lambda`-derivative.
-struct LegValue {
-    value: C,
-    de: [C; 4],
-    dg: [C; 4],
-    dl: C,
 }
 
 #[cfg(test)]
@@ -253,7 +276,7 @@ mod tests {
     }
 
     #[test]
-    fn ends_are_the_two_problems_and_hs_matches_differences() {
+    fn ends_are_the_two_problems_and_derivatives_match_differences() {
         let p0 = params(0.3);
         let p1 = params(1.7);
         let chart = [
@@ -264,36 +287,36 @@ mod tests {
         ];
         let hom = Homotopy::new(&p0, &p1, C::new(0.6, 0.8));
         let x: Vec8 = core::array::from_fn(|k| C::new(0.2 * k as f64 - 0.5, 0.1 - 0.03 * k as f64));
+        // Equations 1..8 of the two problems (the matrix form of `study`) in lanes 0..7.
         let f0 = system_of(&p0, &chart).eval(&x);
         let f1 = system_of(&p1, &chart).eval(&x);
-        let h0 = hom.eval(&x, 0.0, &chart).h;
-        let h1 = hom.eval(&x, 1.0, &chart).h;
-        for i in 0..8 {
-            assert!((f0[i] - h0[i]).norm() < 1e-14);
-            assert!((f1[i] - h1[i]).norm() < 1e-14);
+        let h0 = hom.eval(&x, 0.0).h;
+        let h1 = hom.eval(&x, 1.0).h;
+        for i in 0..7 {
+            assert!((f0[i + 1] - h0.get(i)).norm() < 1e-14);
+            assert!((f1[i + 1] - h1.get(i)).norm() < 1e-14);
         }
+        assert_eq!(h0.get(7), ZERO);
         let s = 0.37;
         let d = 1e-7;
-        let v = hom.eval(&x, s, &chart);
-        let vp = hom.eval(&x, s + d, &chart);
+        let v = hom.eval(&x, s);
+        let vp = hom.eval(&x, s + d);
         for i in 0..8 {
-            let fd = (vp.h[i] - v.h[i]) / d;
+            let fd = (vp.h.get(i) - v.h.get(i)) / d;
             assert!(
-                (fd - v.hs[i]).norm() < 1e-5 * (1.0 + v.hs[i].norm()),
+                (fd - v.hs.get(i)).norm() < 1e-5 * (1.0 + v.hs.get(i).norm()),
                 "H_s[{i}]"
             );
         }
-        // The Jacobian matches finite differences; the residual is H.
-        let r = hom.residual(&x, s, &chart);
+        // The Jacobian's columns match finite differences.
         for k in 0..8 {
             let mut xp = x;
             xp[k] += C::new(d, 0.0);
-            let hp = hom.residual(&xp, s, &chart);
+            let hp = hom.eval(&xp, s).h;
             for i in 0..8 {
-                assert!((r[i] - v.h[i]).norm() < 1e-15);
-                let fd = (hp[i] - v.h[i]) / d;
+                let fd = (hp.get(i) - v.h.get(i)) / d;
                 assert!(
-                    (fd - v.hx[i][k]).norm() < 1e-5 * (1.0 + fd.norm()),
+                    (fd - v.hx[k].get(i)).norm() < 1e-5 * (1.0 + fd.norm()),
                     "H_x[{i}][{k}]"
                 );
             }

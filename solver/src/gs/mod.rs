@@ -72,6 +72,7 @@ pub mod compare;
 pub mod document;
 pub mod error;
 pub mod homotopy;
+pub mod lanes;
 pub mod lu;
 pub mod monodromy;
 pub mod platform;

@@ -66,11 +66,13 @@ pub fn mul_pure<T: Ring>(q: &[T; 4], b: &[T; 3]) -> [T; 4] {
 }
 
 /// The conjugate `(x0, -x)`.
+#[inline(always)]
 pub fn conj<T: Ring>(x: &[T; 4]) -> [T; 4] {
     [x[0], -x[1], -x[2], -x[3]]
 }
 
 /// The bilinear dot product `x.y = x0 y0 + x1 y1 + x2 y2 + x3 y3` (no complex conjugation).
+#[inline(always)]
 pub fn dot4<T: Ring>(x: &[T; 4], y: &[T; 4]) -> T {
     x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3]
 }

@@ -77,6 +77,7 @@ fn mat_t_vec4(m: &Mat4<C>, v: &[C; 4]) -> [C; 4] {
 }
 
 /// Splits `x` into `(e, g)`.
+#[inline(always)]
 pub fn split(x: &Vec8) -> ([C; 4], [C; 4]) {
     ([x[0], x[1], x[2], x[3]], [x[4], x[5], x[6], x[7]])
 }

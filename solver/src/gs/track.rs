@@ -15,8 +15,9 @@
 //! takes more than [`TrackOptions::max_steps`] steps, or when `|x|` exceeds
 //! [`TrackOptions::max_norm`] (the path heads for infinity in the chart).
 
-use super::homotopy::Homotopy;
-use super::lu::{Lu, norm_inf};
+use super::homotopy::{Homotopy, HomotopyValue};
+use super::lanes::Lanes;
+use super::lu::{LaneLu, Lu, norm_inf};
 use super::study::{C, DIM, StudySystem, Vec8};
 
 /// Tuning of [`track`].
@@ -104,72 +105,48 @@ pub struct PathEnd {
 
 /// The tracker's charts are coordinate charts `e_j = 1`: the chart row of `H_x` is the unit
 /// row `j` and every correction has `dx_j = 0`, so the 8 x 8 systems reduce to 7 x 7 ones
-/// (rows 1..8, the columns other than `j`).
-#[derive(Debug, Clone, Copy)]
+/// (equations 1..8, the columns other than `j`).
+#[derive(Debug, Clone, Copy, Default)]
 struct Factor {
-    lu: Lu<{ DIM - 1 }>,
+    lu: LaneLu,
     j: usize,
 }
 
 impl Factor {
-    /// Factors the reduced Jacobian; `None` if it is singular.
-    fn new(hx: &[[C; DIM]; DIM], j: usize) -> Option<Self> {
-        let col = |k: usize| if k < j { k } else { k + 1 };
-        let m: [[C; DIM - 1]; DIM - 1] =
-            core::array::from_fn(|r| core::array::from_fn(|k| hx[r + 1][col(k)]));
-        Some(Self {
-            lu: Lu::factor(&m)?,
-            j,
-        })
+    /// Factors the reduced Jacobian of the columns `hx` (overwritten) in the chart `e_j = 1`;
+    /// `false` if it is singular.
+    #[inline(always)]
+    fn factor(&mut self, hx: &mut [Lanes; DIM], j: usize) -> bool {
+        self.j = j;
+        self.lu.factor(hx, j)
     }
 
-    /// Solves `H_x dx = b` for `b` with `b_0 = 0` (the chart equation is satisfied).
-    fn solve(&self, b: &Vec8) -> Vec8 {
-        let r: [C; DIM - 1] = core::array::from_fn(|i| b[i + 1]);
-        let y = self.lu.solve(&r);
-        core::array::from_fn(|k| match k.cmp(&self.j) {
-            std::cmp::Ordering::Less => y[k],
-            std::cmp::Ordering::Equal => C::new(0.0, 0.0),
-            std::cmp::Ordering::Greater => y[k - 1],
-        })
+    /// Solves `H_x dx = b` for the right-hand side `b` of equations 1..8 (the chart equation
+    /// is satisfied: `dx_j = 0`), times `sign`.
+    #[inline(always)]
+    fn solve(&self, b: &Lanes, sign: f64) -> Vec8 {
+        let y = self.lu.solve(b);
+        let mut out = [C::new(0.0, 0.0); DIM];
+        for k in 0..DIM - 1 {
+            out[if k < self.j { k } else { k + 1 }] = y.get(k) * sign;
+        }
+        out
     }
-}
-
-/// `dx/ds = -H_x^{-1} H_s` at `(x, s)`; `None` if `H_x` is singular.
-fn velocity(hom: &Homotopy, x: &Vec8, s: f64, chart: &Chart, evals: &mut usize) -> Option<Vec8> {
-    *evals += 1;
-    let v = hom.eval(x, s, &chart.h);
-    let f = Factor::new(&v.hx, chart.j)?;
-    Some(f.solve(&v.hs).map(|z| -z))
 }
 
 /// A coordinate chart `e_j = 1`.
 #[derive(Debug, Clone, Copy)]
 struct Chart {
     j: usize,
-    h: [C; 4],
 }
 
+#[inline(always)]
 fn axpy(x: &Vec8, h: f64, k: &Vec8) -> Vec8 {
-    core::array::from_fn(|i| x[i] + k[i] * h)
-}
-
-/// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`.
-fn predict(
-    hom: &Homotopy,
-    x: &Vec8,
-    s: f64,
-    h: f64,
-    k1: &Vec8,
-    chart: &Chart,
-    evals: &mut usize,
-) -> Option<Vec8> {
-    let k2 = velocity(hom, &axpy(x, 0.5 * h, k1), s + 0.5 * h, chart, evals)?;
-    let k3 = velocity(hom, &axpy(x, 0.5 * h, &k2), s + 0.5 * h, chart, evals)?;
-    let k4 = velocity(hom, &axpy(x, h, &k3), s + h, chart, evals)?;
-    Some(core::array::from_fn(|i| {
-        x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0)
-    }))
+    let mut out = *x;
+    for i in 0..DIM {
+        out[i] += k[i] * h;
+    }
+    out
 }
 
 /// A converged corrector run.
@@ -183,77 +160,124 @@ struct Corrected {
     velocity: Vec8,
 }
 
-/// Newton corrector at `s` from the prediction `x`. A first correction of relative size at
-/// most [`TrackOptions::single_step`] is accepted at once (the prediction was already that close
-/// to a solution, far inside its quadratic basin, and one Newton step squares the error);
-/// otherwise, with `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon
-/// as `theta > 1/2` (not in the quadratic basin of a solution) and converges when the
-/// estimated remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. The velocity
-/// for the next step comes from the last factorisation.
-fn correct(
-    hom: &Homotopy,
-    x: &Vec8,
-    s: f64,
-    chart: &Chart,
-    opts: &TrackOptions,
-    evals: &mut usize,
-) -> Option<Corrected> {
-    let mut y = *x;
-    let mut first = 0.0;
-    let mut last = 0.0;
-    for it in 0..opts.corrector_iterations {
-        *evals += 1;
-        let v = hom.eval(&y, s, &chart.h);
-        let lu = Factor::new(&v.hx, chart.j)?;
-        let d = lu.solve(&v.h);
-        for i in 0..DIM {
-            y[i] -= d[i];
-        }
-        let rel = norm_inf(&d) / (1.0 + norm_inf(&y));
-        if !rel.is_finite() {
+/// The evaluations of one path: the homotopy, the options, the factorisation workspace and
+/// the count of evaluations.
+struct Stepper<'a> {
+    hom: &'a Homotopy,
+    opts: &'a TrackOptions,
+    value: HomotopyValue,
+    factor: Factor,
+    evals: usize,
+}
+
+impl Stepper<'_> {
+    /// `dx/ds = -H_x^{-1} H_s` at `(x, s)`; `None` if `H_x` is singular.
+    #[inline(always)]
+    fn velocity(&mut self, x: &Vec8, s: f64, chart: &Chart) -> Option<Vec8> {
+        self.evals += 1;
+        let v = &mut self.value;
+        self.hom.eval_into(x, s, v);
+        if !self.factor.factor(&mut v.hx, chart.j) {
             return None;
         }
-        let done = if it == 0 {
-            first = rel;
-            rel <= opts.single_step
-        } else {
-            let theta = rel / last;
-            if theta > 0.5 {
+        Some(self.factor.solve(&v.hs, -1.0))
+    }
+
+    /// One RK4 prediction from `(x, s)` with step `h`, given `k1 = dx/ds(x, s)`.
+    #[inline(always)]
+    fn predict(&mut self, x: &Vec8, s: f64, h: f64, k1: &Vec8, chart: &Chart) -> Option<Vec8> {
+        let k2 = self.velocity(&axpy(x, 0.5 * h, k1), s + 0.5 * h, chart)?;
+        let k3 = self.velocity(&axpy(x, 0.5 * h, &k2), s + 0.5 * h, chart)?;
+        let k4 = self.velocity(&axpy(x, h, &k3), s + h, chart)?;
+        let mut out = *x;
+        for i in 0..DIM {
+            out[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
+        }
+        Some(out)
+    }
+
+    /// Newton corrector at `s` from the prediction `x`. A first correction of relative size at
+    /// most [`TrackOptions::single_step`] is accepted at once (the prediction was already that close
+    /// to a solution, far inside its quadratic basin, and one Newton step squares the error);
+    /// otherwise, with `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon
+    /// as `theta > 1/2` (not in the quadratic basin of a solution) and converges when the
+    /// estimated remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. The velocity
+    /// for the next step comes from the last factorisation.
+    #[inline(always)]
+    fn correct(&mut self, x: &Vec8, s: f64, chart: &Chart) -> Option<Corrected> {
+        let opts = self.opts;
+        let mut y = *x;
+        let mut first = 0.0;
+        let mut last = 0.0;
+        for it in 0..opts.corrector_iterations {
+            self.evals += 1;
+            let v = &mut self.value;
+            self.hom.eval_into(&y, s, v);
+            if !self.factor.factor(&mut v.hx, chart.j) {
                 return None;
             }
-            rel <= opts.corrector_tolerance
-                || rel * theta / (1.0 - theta) <= opts.corrector_tolerance
-        };
-        last = rel;
-        if done {
-            let velocity = lu.solve(&v.hs).map(|z| -z);
-            return Some(Corrected { y, first, velocity });
+            let d = self.factor.solve(&v.h, 1.0);
+            for i in 0..DIM {
+                y[i] -= d[i];
+            }
+            let rel = norm_inf(&d) / (1.0 + norm_inf(&y));
+            if !rel.is_finite() {
+                return None;
+            }
+            let done = if it == 0 {
+                first = rel;
+                rel <= opts.single_step
+            } else {
+                let theta = rel / last;
+                if theta > 0.5 {
+                    return None;
+                }
+                rel <= opts.corrector_tolerance
+                    || rel * theta / (1.0 - theta) <= opts.corrector_tolerance
+            };
+            last = rel;
+            if done {
+                let velocity = self.factor.solve(&v.hs, -1.0);
+                return Some(Corrected { y, first, velocity });
+            }
         }
+        None
     }
-    None
 }
 
 /// The representative of `x` in the coordinate chart `e_j = 1` of its largest `e` component,
 /// with the factor applied.
+#[inline(always)]
 fn renormalise(x: &Vec8) -> Option<(Vec8, Chart, C)> {
-    let j = (0..4).max_by(|&a, &b| x[a].norm_sqr().total_cmp(&x[b].norm_sqr()))?;
+    let mut j = 0;
+    for k in 1..4 {
+        if x[k].norm_sqr().total_cmp(&x[j].norm_sqr()).is_ge() {
+            j = k;
+        }
+    }
     let d = x[j];
     if d.norm() == 0.0 || !d.is_finite() {
         return None;
     }
     let inv = d.inv();
-    let mut y = x.map(|v| v * inv);
+    let mut y = *x;
+    for v in &mut y {
+        *v *= inv;
+    }
     y[j] = C::new(1.0, 0.0);
-    let mut h = [C::new(0.0, 0.0); 4];
-    h[j] = C::new(1.0, 0.0);
-    Some((y, Chart { j, h }, inv))
+    Some((y, Chart { j }, inv))
 }
 
 /// The velocity `v` of a path at `x` (with `x_j = 1`) expressed in the chart `e_j = 1`: the
 /// component along `x` (a change of representative) is removed, `v - v_j x`.
+#[inline(always)]
 fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &Chart) -> Vec8 {
     let t = v[chart.j];
-    core::array::from_fn(|i| v[i] - x[i] * t)
+    let mut out = *v;
+    for i in 0..DIM {
+        out[i] -= x[i] * t;
+    }
+    out
 }
 
 /// Tracks the path of `H(x, s) = 0` from `x0` at `s = 0` to `s = 1` (see the
@@ -263,48 +287,81 @@ fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &Chart) -> Vec8 {
 /// linear systems are 7 x 7; the corrector's velocity, re-expressed in the new chart, is the
 /// next step's first Runge-Kutta stage. The end point is returned in its last chart (any
 /// representative of the projective solution).
+///
+/// On x86-64 processors with AVX2 and FMA the whole loop runs in a copy compiled for them
+/// (chosen at run time); the arithmetic is the same, so are the results.
 pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
-    let mut evals = 0usize;
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor supports AVX2 and FMA, the features `track_avx` is compiled for.
+        return unsafe { track_avx(hom, x0, opts) };
+    }
+    track_loop(hom, x0, opts)
+}
+
+/// [`track_loop`] compiled with AVX2 and FMA enabled (256-bit lanes for [`Lanes`]; Rust does
+/// not contract `a * b + c` into fused operations, so the rounding is unchanged).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn track_avx(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
+    track_loop(hom, x0, opts)
+}
+
+/// The tracking loop of [`track`].
+#[inline(always)]
+fn track_loop(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
+    let mut st = Stepper {
+        hom,
+        opts,
+        value: HomotopyValue::default(),
+        factor: Factor::default(),
+        evals: 0,
+    };
     let mut rejected = 0usize;
-    let fail = |x: Vec8, s: f64, steps: usize, evals: usize, why: PathFailure| PathEnd {
+    let fail = |x: Vec8, s: f64, steps: usize, evals: usize, rejected: usize, why| PathEnd {
         x,
         s,
         steps,
         evals,
-        rejected: 0,
+        rejected,
         failure: Some(why),
     };
     let Some((mut x, mut chart, _)) = renormalise(x0) else {
-        return fail(*x0, 0.0, 0, 0, PathFailure::Diverged);
+        return fail(*x0, 0.0, 0, 0, 0, PathFailure::Diverged);
     };
-    let Some(mut k1) = velocity(hom, &x, 0.0, &chart, &mut evals) else {
-        return fail(x, 0.0, 0, evals, PathFailure::StepTooSmall);
+    let Some(mut k1) = st.velocity(&x, 0.0, &chart) else {
+        return fail(x, 0.0, 0, st.evals, 0, PathFailure::StepTooSmall);
     };
     let mut s = 0.0f64;
     let mut h = opts.initial_step;
     let mut steps = 0usize;
     while s < 1.0 {
         if steps >= opts.max_steps {
-            return fail(x, s, steps, evals, PathFailure::TooManySteps);
+            return fail(x, s, steps, st.evals, rejected, PathFailure::TooManySteps);
         }
         steps += 1;
         let step = h.min(1.0 - s);
         let s1 = if step >= 1.0 - s { 1.0 } else { s + step };
-        let accepted = predict(hom, &x, s, s1 - s, &k1, &chart, &mut evals)
-            .and_then(|p| correct(hom, &p, s1, &chart, opts, &mut evals));
+        let accepted = st
+            .predict(&x, s, s1 - s, &k1, &chart)
+            .and_then(|p| st.correct(&p, s1, &chart));
         match accepted {
             Some(c) => {
                 let Some((yn, ch, scale)) = renormalise(&c.y) else {
-                    return fail(c.y, s1, steps, evals, PathFailure::Diverged);
+                    return fail(c.y, s1, steps, st.evals, rejected, PathFailure::Diverged);
                 };
                 // With max |e_k| = 1, a large |g| means a pose heading for infinity.
                 if norm_inf(&yn) > opts.max_norm {
-                    return fail(c.y, s1, steps, evals, PathFailure::Diverged);
+                    return fail(c.y, s1, steps, st.evals, rejected, PathFailure::Diverged);
                 }
                 x = yn;
                 chart = ch;
                 s = s1;
-                k1 = tangent_in_chart(&c.velocity.map(|v| v * scale), &x, &chart);
+                let mut v = c.velocity;
+                for z in &mut v {
+                    *z *= scale;
+                }
+                k1 = tangent_in_chart(&v, &x, &chart);
                 let ratio = (opts.predictor_target / c.first.max(1e-300)).powf(0.2);
                 h = (step * (0.9 * ratio).clamp(0.5, opts.max_growth)).min(opts.max_step);
             }
@@ -312,7 +369,7 @@ pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
                 rejected += 1;
                 h = opts.shrink * step;
                 if h < opts.min_step {
-                    return fail(x, s, steps, evals, PathFailure::StepTooSmall);
+                    return fail(x, s, steps, st.evals, rejected, PathFailure::StepTooSmall);
                 }
             }
         }
@@ -321,7 +378,7 @@ pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
         x,
         s: 1.0,
         steps,
-        evals,
+        evals: st.evals,
         rejected,
         failure: None,
     }
