@@ -5,12 +5,11 @@ use crate::files::{check_output, write_csv};
 use crate::inputs;
 use crate::out::{arr1, array, dict, json_f64};
 use crate::trajectory;
-use legsight_solver::camera::{Camera, EdgeNoise};
+use legsight_solver::Robot;
+use legsight_solver::camera::EdgeNoise;
 use legsight_solver::servo::{
-    self, JointMap, Measurement, Sensor, SimOptions, Simulation, Switching, Verdict,
+    JointMap, PlanConflict, Sensor, SimOptions, Simulation, SimulationMode, Verdict,
 };
-use legsight_solver::trajectory::Trajectory;
-use legsight_solver::{LegSet, Pose, Robot};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -73,6 +72,8 @@ use pyo3::types::{PyDict, PyList};
                     sigma_px=None, points=None, weighted=false), text_signature = "(legs=None, from_=None, to=None, lam=5.0, dt=0.001, t_end=10.0, noise_deg=0.0, seed=0, joint_map='base', ignore_leg_range=False, record_every=1, csv=None, robot='deltalab', trajectory=False, duration=None, via=None, plan=None, camera=None, sigma_px=None, points=None, weighted=False)")]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     legs: Option<&Bound<'py, PyAny>>,
     from_: Option<&Bound<'py, PyAny>>,
@@ -141,47 +142,21 @@ pub fn simulate<'py>(
         ..Default::default()
     };
     let sim = py
-        .detach(|| run_motion(&robot, &mode, &options, camera.as_ref()))
+        .detach(|| {
+            // Measured with the camera's noisy limbs, the noise cone or exactly.
+            let mut sensor = Sensor::new(&robot, &options, camera.as_ref().map(|(c, n)| (c, *n)));
+            mode.run(&robot, &options, &mut sensor)
+        })
         .or_value_error()?;
     if let Some(path) = &csv {
         write_csv(path, |w| sim.write_csv(w))?;
     }
-    let is_plan = matches!(mode, Mode::Schedule { plan: true, .. });
-    let d = document(py, &sim, joint_map, is_plan, weighted)?;
+    let d = document(py, &sim, joint_map, mode.is_plan(), weighted)?;
     if let Some((_, noise)) = &camera {
         camera_keys(py, &d, &sim, noise)?;
     }
     d.set_item("series", series(py, &sim)?)?;
     Ok(d)
-}
-
-/// Runs the motion, measuring the directions from the camera's noisy limbs, within the noise
-/// cone, or exactly.
-fn run_motion(
-    robot: &Robot,
-    mode: &Mode,
-    options: &SimOptions,
-    camera: Option<&(Camera, EdgeNoise)>,
-) -> legsight_solver::Result<Simulation> {
-    let mut measured = Sensor::new(robot, options, camera.map(|(c, noise)| (c, *noise)));
-    let sensor: &mut dyn Measurement = &mut measured;
-    match mode {
-        Mode::SetPoint { legs, from, to } => {
-            servo::simulate_with(robot, legs, from, to, options, sensor)
-        }
-        Mode::Schedule {
-            trajectory,
-            schedule,
-            ..
-        } => servo::execute_schedule_with(
-            robot,
-            trajectory,
-            schedule,
-            options,
-            Switching::Blend,
-            sensor,
-        ),
-    }
 }
 
 /// The keys `simulate --camera` adds: `sigma_px`, `points` and `unobservable` (dict `t`,
@@ -218,20 +193,6 @@ struct Motion<'a, 'py> {
     plan: Option<&'a Bound<'py, PyAny>>,
 }
 
-/// What to simulate: a set-point, or a trajectory with a schedule of observed legs.
-enum Mode {
-    SetPoint {
-        legs: LegSet,
-        from: Pose,
-        to: Pose,
-    },
-    Schedule {
-        trajectory: Trajectory,
-        schedule: Vec<(f64, LegSet)>,
-        plan: bool,
-    },
-}
-
 /// `obj`, or the command line's refusal of a missing `flag`.
 fn required<'a, 'py>(
     obj: Option<&'a Bound<'py, PyAny>>,
@@ -240,14 +201,9 @@ fn required<'a, 'py>(
     obj.ok_or_else(|| value_error(format!("{flag} is required (or --plan FILE)")))
 }
 
-/// Two poses equal to 1e-9 (m and rad).
-fn same_pose(a: &Pose, b: &Pose) -> bool {
-    a.distance_to(b) <= 1e-9 && a.angle_to(b) <= 1e-9
-}
-
 impl Motion<'_, '_> {
     /// The motion asked for, checked as the command line checks its flags.
-    fn mode(&self, robot: &Robot) -> PyResult<Mode> {
+    fn mode(&self, robot: &Robot) -> PyResult<SimulationMode> {
         if let Some(plan) = self.plan {
             return self.plan_mode(robot, plan);
         }
@@ -257,7 +213,7 @@ impl Motion<'_, '_> {
             if self.via.is_some() || self.duration.is_some() {
                 return Err(value_error("--via and --duration need --trajectory"));
             }
-            return Ok(Mode::SetPoint {
+            return Ok(SimulationMode::SetPoint {
                 legs,
                 from: inputs::pose(from, Some("--from"))?,
                 to: inputs::pose(to, Some("--to"))?,
@@ -265,7 +221,7 @@ impl Motion<'_, '_> {
         }
         let duration = self.duration.unwrap_or(2.0);
         let trajectory = trajectory::trajectory(robot, from, self.via, to, duration)?;
-        Ok(Mode::Schedule {
+        Ok(SimulationMode::Schedule {
             trajectory,
             schedule: vec![(0.0, legs)],
             plan: false,
@@ -273,44 +229,21 @@ impl Motion<'_, '_> {
     }
 
     /// The plan's motion, with the arguments given beside it checked against it.
-    fn plan_mode(&self, robot: &Robot, plan: &Bound<'_, PyAny>) -> PyResult<Mode> {
-        if self.legs.is_some() {
-            return Err(value_error(
-                "--legs cannot be used with --plan (the plan chooses the observed legs)",
-            ));
-        }
-        if self.via.is_some() {
-            return Err(value_error(
-                "--via cannot be used with --plan (the plan holds its via points)",
-            ));
-        }
+    fn plan_mode(&self, robot: &Robot, plan: &Bound<'_, PyAny>) -> PyResult<SimulationMode> {
+        PlanConflict::refuse_choices(self.legs.is_some(), self.via.is_some()).or_value_error()?;
         let (trajectory, schedule) = trajectory::plan_schedule(robot, plan)?;
-        for (flag, given, planned) in [
-            ("--from", self.from, trajectory.from()),
-            ("--to", self.to, trajectory.to()),
-        ] {
-            if let Some(obj) = given {
-                let p = inputs::pose(obj, Some(flag))?;
-                if !same_pose(&p, &planned) {
-                    return Err(value_error(format!(
-                        "{flag} {p} does not match the plan's {planned}"
-                    )));
-                }
-            }
-        }
-        if let Some(d) = self.duration
-            && (d - trajectory.duration()).abs() > 1e-9 * trajectory.duration()
-        {
-            return Err(value_error(format!(
-                "--duration {d} does not match the plan's {} s",
-                trajectory.duration()
-            )));
-        }
-        Ok(Mode::Schedule {
+        let pose = |given: Option<&Bound<'_, PyAny>>, flag| {
+            given.map(|obj| inputs::pose(obj, Some(flag))).transpose()
+        };
+        let (from, to) = (pose(self.from, "--from")?, pose(self.to, "--to")?);
+        SimulationMode::from_plan(
             trajectory,
             schedule,
-            plan: true,
-        })
+            from.as_ref(),
+            to.as_ref(),
+            self.duration,
+        )
+        .or_value_error()
     }
 }
 

@@ -10,9 +10,7 @@ use legsight_solver::trajectory::Trajectory;
 use legsight_solver::{LegSet, Pose, Robot};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-/// Largest plan file read (bytes), as the command line.
-const MAX_PLAN_BYTES: u64 = 1 << 24;
+use std::path::Path;
 
 /// A pose as the command line would have been given it: the text, or the numbers joined by
 /// commas.
@@ -105,19 +103,8 @@ pub fn plan_schedule(
             }
         };
         let context = format!("--plan {path}");
-        (read_plan(&path, &context)?, context)
+        let doc = PlanDocument::read(Path::new(&path)).context(&context)?;
+        (doc, context)
     };
     doc.schedule(robot).context(&context)
-}
-
-/// Reads a plan file (bounded), as `simulate --plan FILE` does.
-fn read_plan(path: &str, context: &str) -> PyResult<PlanDocument> {
-    let len = std::fs::metadata(path).context(context)?.len();
-    if len > MAX_PLAN_BYTES {
-        return Err(value_error(format!(
-            "{context}: the file is too large ({len} bytes)"
-        )));
-    }
-    let text = std::fs::read_to_string(path).context(context)?;
-    PlanDocument::parse(&text).context(context)
 }

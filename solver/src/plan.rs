@@ -52,7 +52,7 @@ mod observability;
 mod safety;
 mod schedule;
 
-pub use document::{PlanDocument, SegmentDocument};
+pub use document::{MAX_PLAN_BYTES, PlanDocument, SegmentDocument};
 pub use observability::{AllLegs, CameraView, Observability};
 
 use crate::error::{Result, SolverError};

@@ -44,11 +44,13 @@
 
 pub mod controller;
 pub mod measure;
+pub mod mode;
 pub mod motion;
 mod plant;
 
 pub use controller::{Control, ControlOutcome, Controller, Reference};
 pub use measure::{CameraNoise, ConeNoise, Exact, Measurement, Sensor};
+pub use mode::{PlanConflict, SimulationMode};
 pub use motion::{Motion, SwitchEvent, Switching, Target, simulate_motion};
 
 use crate::error::{Result, SolverError};

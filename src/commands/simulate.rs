@@ -12,10 +12,9 @@ use anyhow::{Context, Result};
 use legsight_solver::camera::{Camera, EdgeNoise};
 use legsight_solver::plan::PlanDocument;
 use legsight_solver::servo::{
-    self, JointMap, Measurement, Sensor, SimOptions, Simulation, Switching, Verdict,
+    JointMap, PlanConflict, Sensor, SimOptions, Simulation, SimulationMode, Verdict,
 };
-use legsight_solver::trajectory::Trajectory;
-use legsight_solver::{LegSet, Pose, Robot};
+use legsight_solver::{Pose, Robot};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -141,74 +140,30 @@ struct SwitchJson {
     law_difference_m_s: f64,
 }
 
-/// What to simulate, from the flags.
-enum Mode {
-    SetPoint {
-        legs: LegSet,
-        from: Pose,
-        to: Pose,
-    },
-    Schedule {
-        trajectory: Trajectory,
-        schedule: Vec<(f64, LegSet)>,
-        plan: bool,
-    },
-}
-
-/// Largest plan file read (bytes).
-const MAX_PLAN_BYTES: u64 = 1 << 24;
-
-fn same_pose(a: &Pose, b: &Pose) -> bool {
-    a.distance_to(b) <= 1e-9 && a.angle_to(b) <= 1e-9
-}
-
 /// Reads `--plan FILE` and checks the flags given beside it against it.
-fn plan_mode(a: &SimulateArgs, robot: &Robot, file: &str) -> Result<Mode> {
-    if a.legs.is_some() {
-        anyhow::bail!("--legs cannot be used with --plan (the plan chooses the observed legs)");
-    }
-    if !a.via.is_empty() {
-        anyhow::bail!("--via cannot be used with --plan (the plan holds its via points)");
-    }
-    let len = std::fs::metadata(file)
-        .with_context(|| format!("--plan {file}"))?
-        .len();
-    if len > MAX_PLAN_BYTES {
-        anyhow::bail!("--plan {file}: the file is too large ({len} bytes)");
-    }
-    let text = std::fs::read_to_string(file).with_context(|| format!("--plan {file}"))?;
-    let doc = PlanDocument::parse(&text).with_context(|| format!("--plan {file}"))?;
-    let (trajectory, schedule) = doc
-        .schedule(robot)
-        .with_context(|| format!("--plan {file}"))?;
-    for (flag, given, planned) in [
-        ("--from", &a.from, trajectory.from()),
-        ("--to", &a.to, trajectory.to()),
-    ] {
-        if let Some(text) = given {
-            let p = parse_pose(text).context(flag)?;
-            if !same_pose(&p, &planned) {
-                anyhow::bail!("{flag} {p} does not match the plan's {planned}");
-            }
-        }
-    }
-    if let Some(d) = a.duration
-        && (d - trajectory.duration()).abs() > 1e-9 * trajectory.duration()
-    {
-        anyhow::bail!(
-            "--duration {d} does not match the plan's {} s",
-            trajectory.duration()
-        );
-    }
-    Ok(Mode::Schedule {
+fn plan_mode(a: &SimulateArgs, robot: &Robot, file: &str) -> Result<SimulationMode> {
+    PlanConflict::refuse_choices(a.legs.is_some(), !a.via.is_empty())?;
+    let context = || format!("--plan {file}");
+    let doc = PlanDocument::read(Path::new(file)).with_context(context)?;
+    let (trajectory, schedule) = doc.schedule(robot).with_context(context)?;
+    let pose = |given: &Option<String>, flag: &str| -> Result<Option<Pose>> {
+        given
+            .as_deref()
+            .map(|text| parse_pose(text).context(flag.to_string()))
+            .transpose()
+    };
+    let (from, to) = (pose(&a.from, "--from")?, pose(&a.to, "--to")?);
+    Ok(SimulationMode::from_plan(
         trajectory,
         schedule,
-        plan: true,
-    })
+        from.as_ref(),
+        to.as_ref(),
+        a.duration,
+    )?)
 }
 
 /// The motion the flags ask for.
-fn mode(a: &SimulateArgs, robot: &Robot) -> Result<Mode> {
+fn mode(a: &SimulateArgs, robot: &Robot) -> Result<SimulationMode> {
     if let Some(file) = &a.plan {
         return plan_mode(a, robot, file);
     }
@@ -222,14 +177,14 @@ fn mode(a: &SimulateArgs, robot: &Robot) -> Result<Mode> {
         if !a.via.is_empty() || a.duration.is_some() {
             anyhow::bail!("--via and --duration need --trajectory");
         }
-        return Ok(Mode::SetPoint {
+        return Ok(SimulationMode::SetPoint {
             legs,
             from: parse_pose(&from).context("--from")?,
             to: parse_pose(&to).context("--to")?,
         });
     }
     let trajectory = parse_trajectory(robot, &from, &a.via, &to, a.duration.unwrap_or(2.0))?;
-    Ok(Mode::Schedule {
+    Ok(SimulationMode::Schedule {
         trajectory,
         schedule: vec![(0.0, legs)],
         plan: false,
@@ -271,34 +226,6 @@ fn camera(a: &SimulateArgs) -> Result<Option<(Camera, EdgeNoise)>> {
         anyhow::bail!("--noise-deg and --camera are two noise models: give one of them");
     }
     Ok(camera)
-}
-
-/// Runs the motion, measuring with the camera's noisy limbs, the noise cone or exactly.
-fn run_motion(
-    robot: &Robot,
-    mode: &Mode,
-    options: &SimOptions,
-    camera: Option<&(Camera, EdgeNoise)>,
-) -> Result<Simulation> {
-    let mut measured = Sensor::new(robot, options, camera.map(|(c, noise)| (c, *noise)));
-    let sensor: &mut dyn Measurement = &mut measured;
-    Ok(match mode {
-        Mode::SetPoint { legs, from, to } => {
-            servo::simulate_with(robot, legs, from, to, options, sensor)?
-        }
-        Mode::Schedule {
-            trajectory,
-            schedule,
-            ..
-        } => servo::execute_schedule_with(
-            robot,
-            trajectory,
-            schedule,
-            options,
-            Switching::Blend,
-            sensor,
-        )?,
-    })
 }
 
 /// Writes the CSV and the figures the flags ask for; returns the figure paths.
@@ -345,7 +272,9 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         weighted: a.weighted,
         ..Default::default()
     };
-    let sim = run_motion(&robot, &mode, &options, camera.as_ref())?;
+    // Measured with the camera's noisy limbs, the noise cone or exactly.
+    let mut sensor = Sensor::new(&robot, &options, camera.as_ref().map(|(c, n)| (c, *n)));
+    let sim = mode.run(&robot, &options, &mut sensor)?;
     let figures = write_outputs(a, &sim)?;
     let detail = sim.verdict_detail();
     let end = sim.final_pose();
@@ -373,7 +302,7 @@ pub fn run(a: &SimulateArgs) -> Result<()> {
         weighted: a.weighted,
         figures,
         max_tracking_error_m: sim.max_tracking_error,
-        switches: matches!(mode, Mode::Schedule { plan: true, .. }).then(|| switches(&sim)),
+        switches: mode.is_plan().then(|| switches(&sim)),
         camera: camera.map(|(_, noise)| CameraJson {
             sigma_px: noise.sigma_px,
             points: noise.points,

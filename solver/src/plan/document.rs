@@ -14,6 +14,10 @@ use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Largest plan file [`PlanDocument::read`] reads (bytes).
+pub const MAX_PLAN_BYTES: u64 = 1 << 24;
 
 /// One stretch of a plan document.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,6 +118,20 @@ impl PlanDocument {
         serde_json::from_str(text).map_err(|e| {
             SolverError::InvalidInput(format!("plan file: {}", e.to_string().replace('\n', " ")))
         })
+    }
+
+    /// Reads a document from the file at `path`, refusing one larger than
+    /// [`MAX_PLAN_BYTES`]; an unreadable, too large or malformed file is a one-line
+    /// [`SolverError::InvalidInput`] (the caller names the file).
+    pub fn read(path: &Path) -> Result<Self> {
+        let io = |e: std::io::Error| SolverError::InvalidInput(e.to_string());
+        let len = std::fs::metadata(path).map_err(io)?.len();
+        if len > MAX_PLAN_BYTES {
+            return Err(SolverError::InvalidInput(format!(
+                "the file is too large ({len} bytes)"
+            )));
+        }
+        Self::parse(&std::fs::read_to_string(path).map_err(io)?)
     }
 
     /// The trajectory and the schedule `(s_start, legs)` of a feasible document, checked:

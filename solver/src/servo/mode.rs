@@ -1,0 +1,154 @@
+//! What a simulation runs, as a front end asks for it: a set-point, a trajectory observed
+//! through one leg set, or a plan (its trajectory and its schedule of leg sets), with the
+//! arguments given beside a plan checked against it.
+
+use super::{Measurement, SimOptions, Simulation, Switching, execute_schedule_with, simulate_with};
+use crate::error::Result;
+use crate::legs::LegSet;
+use crate::pose::Pose;
+use crate::robot::Robot;
+use crate::trajectory::Trajectory;
+use thiserror::Error;
+
+/// An argument this close to the plan's matches it: m and rad for the poses, relative for
+/// the duration.
+const MATCH_TOLERANCE: f64 = 1e-9;
+
+/// What to simulate.
+#[derive(Debug, Clone)]
+pub enum SimulationMode {
+    /// Servo from `from` to the set-point `to` observing `legs`.
+    SetPoint {
+        /// The observed legs.
+        legs: LegSet,
+        /// Start pose.
+        from: Pose,
+        /// Goal pose.
+        to: Pose,
+    },
+    /// Track `trajectory` observing the legs of `schedule`.
+    Schedule {
+        /// The tracked trajectory.
+        trajectory: Trajectory,
+        /// `(s_k, L_k)`: the legs observed from the trajectory parameter `s_k` on.
+        schedule: Vec<(f64, LegSet)>,
+        /// The trajectory and schedule are those of a plan.
+        plan: bool,
+    },
+}
+
+/// An argument given beside a plan that the plan already decides, or that disagrees with it.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PlanConflict {
+    /// Observed legs given beside a plan.
+    #[error("--legs cannot be used with --plan (the plan chooses the observed legs)")]
+    Legs,
+    /// Via points given beside a plan.
+    #[error("--via cannot be used with --plan (the plan holds its via points)")]
+    Via,
+    /// A start or goal pose other than the plan's.
+    #[error("{flag} {given} does not match the plan's {planned}")]
+    Pose {
+        /// `--from` or `--to`.
+        flag: &'static str,
+        /// The pose given.
+        given: Box<Pose>,
+        /// The plan's pose.
+        planned: Box<Pose>,
+    },
+    /// A duration other than the plan's.
+    #[error("--duration {given} does not match the plan's {planned} s")]
+    Duration {
+        /// The duration given (s).
+        given: f64,
+        /// The plan's duration (s).
+        planned: f64,
+    },
+}
+
+impl PlanConflict {
+    /// Refuses observed legs (`legs`) or via points (`via`) given beside a plan, which
+    /// chooses its legs and holds its via points.
+    pub fn refuse_choices(legs: bool, via: bool) -> std::result::Result<(), PlanConflict> {
+        if legs {
+            return Err(PlanConflict::Legs);
+        }
+        if via {
+            return Err(PlanConflict::Via);
+        }
+        Ok(())
+    }
+}
+
+impl SimulationMode {
+    /// The mode of a plan's `trajectory` and `schedule` (as
+    /// [`PlanDocument::schedule`](crate::plan::PlanDocument::schedule) gives them), with the
+    /// start pose, goal pose and duration given beside it, when given, checked against the
+    /// plan's: the same to 1e-9 (m and rad for the poses, relative for the duration).
+    pub fn from_plan(
+        trajectory: Trajectory,
+        schedule: Vec<(f64, LegSet)>,
+        from: Option<&Pose>,
+        to: Option<&Pose>,
+        duration: Option<f64>,
+    ) -> std::result::Result<Self, PlanConflict> {
+        for (flag, given, planned) in [
+            ("--from", from, trajectory.from()),
+            ("--to", to, trajectory.to()),
+        ] {
+            if let Some(&given) = given
+                && !(given.distance_to(&planned) <= MATCH_TOLERANCE
+                    && given.angle_to(&planned) <= MATCH_TOLERANCE)
+            {
+                return Err(PlanConflict::Pose {
+                    flag,
+                    given: Box::new(given),
+                    planned: Box::new(planned),
+                });
+            }
+        }
+        let planned = trajectory.duration();
+        if let Some(given) = duration
+            && (given - planned).abs() > MATCH_TOLERANCE * planned
+        {
+            return Err(PlanConflict::Duration { given, planned });
+        }
+        Ok(SimulationMode::Schedule {
+            trajectory,
+            schedule,
+            plan: true,
+        })
+    }
+
+    /// Whether the mode executes a plan.
+    pub fn is_plan(&self) -> bool {
+        matches!(self, SimulationMode::Schedule { plan: true, .. })
+    }
+
+    /// Simulates the mode measuring with `measurement`: [`simulate_with`] for a set-point,
+    /// [`execute_schedule_with`] with [`Switching::Blend`] for a schedule.
+    pub fn run(
+        &self,
+        robot: &Robot,
+        options: &SimOptions,
+        measurement: &mut dyn Measurement,
+    ) -> Result<Simulation> {
+        match self {
+            SimulationMode::SetPoint { legs, from, to } => {
+                simulate_with(robot, legs, from, to, options, measurement)
+            }
+            SimulationMode::Schedule {
+                trajectory,
+                schedule,
+                ..
+            } => execute_schedule_with(
+                robot,
+                trajectory,
+                schedule,
+                options,
+                Switching::Blend,
+                measurement,
+            ),
+        }
+    }
+}
