@@ -4,8 +4,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use legsight_solver::camera::Camera;
 use legsight_solver::camera::accuracy::{CameraErrorModel, camera_accuracy};
-use legsight_solver::camera::map::{CameraMapSpec, MapOver, camera_map};
-use legsight_solver::map::GridAxis;
+use legsight_solver::camera::map::{CameraMapSpec, camera_map};
 use legsight_solver::{LegSet, Pose, Robot};
 use std::hint::black_box;
 
@@ -24,17 +23,7 @@ fn bench(c: &mut Criterion) {
     }
     let mut group = c.benchmark_group("camera_map");
     group.sample_size(10);
-    let axis = GridAxis::new(-0.15, 0.15, 101).unwrap();
-    let spec = CameraMapSpec {
-        legs: LegSet::parse("1,2,5").unwrap(),
-        over: MapOver::Platform {
-            z: 0.4,
-            orientation: Default::default(),
-        },
-        x: axis,
-        y: axis,
-        model,
-    };
+    let spec = CameraMapSpec::fig4(LegSet::parse("1,2,5").unwrap());
     group.bench_function("camera_map_101x101_125", |b| {
         b.iter(|| camera_map(black_box(&robot), &camera, &spec, None).unwrap())
     });

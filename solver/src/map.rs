@@ -266,22 +266,19 @@ impl AccuracyMap {
     /// Writes the CSV: header `x,y,max_position_error_m,max_orientation_error_rad,
     /// singularity_distance`, then one row per grid point (`y` outer, `x` inner). Non-finite
     /// values are written `NaN` and `inf`.
-    pub fn write_csv<W: Write>(&self, mut w: W) -> Result<()> {
-        let io = |e: std::io::Error| SolverError::Output(format!("writing CSV: {e}"));
-        writeln!(
+    pub fn write_csv<W: Write>(&self, w: W) -> Result<()> {
+        write_grid_csv(
             w,
-            "x,y,max_position_error_m,max_orientation_error_rad,singularity_distance"
+            "x,y,max_position_error_m,max_orientation_error_rad,singularity_distance",
+            &self.points,
+            |w, p| {
+                writeln!(
+                    w,
+                    "{},{},{:e},{:e},{:e}",
+                    p.x, p.y, p.max_position_error, p.max_orientation_error, p.singularity_distance
+                )
+            },
         )
-        .map_err(io)?;
-        for p in &self.points {
-            writeln!(
-                w,
-                "{},{},{:e},{:e},{:e}",
-                p.x, p.y, p.max_position_error, p.max_orientation_error, p.singularity_distance
-            )
-            .map_err(io)?;
-        }
-        w.flush().map_err(io)
     }
 
     /// Grid cells on the singularity locus: for three legs, points where `det H` changes sign
@@ -297,6 +294,22 @@ impl AccuracyMap {
             threshold,
         )
     }
+}
+
+/// Writes a grid's CSV: the `header` line, then one line per point as `row` writes it, in
+/// the order of `points`; an I/O error is a [`SolverError::Output`].
+pub(crate) fn write_grid_csv<W: Write, P>(
+    mut w: W,
+    header: &str,
+    points: &[P],
+    mut row: impl FnMut(&mut W, &P) -> std::io::Result<()>,
+) -> Result<()> {
+    let io = |e: std::io::Error| SolverError::Output(format!("writing CSV: {e}"));
+    writeln!(w, "{header}").map_err(io)?;
+    for p in points {
+        row(&mut w, p).map_err(io)?;
+    }
+    w.flush().map_err(io)
 }
 
 /// The cells of an `nx x ny` grid on the singularity locus, from each cell's

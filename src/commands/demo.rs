@@ -533,14 +533,9 @@ fn camera_accuracy_section(
     for legs in ["1,2,5", "1,3,5"] {
         let set = LegSet::parse(legs)?;
         let spec = CameraMapSpec {
-            legs: set.clone(),
-            over: MapOver::Platform {
-                z: 0.4,
-                orientation: Default::default(),
-            },
             x: axis,
             y: axis,
-            model,
+            ..CameraMapSpec::fig4(set.clone())
         };
         let map = camera_map(robot, camera, &spec, None)?;
         let stem = format!("fig4-camera-{}", legs.replace(',', ""));

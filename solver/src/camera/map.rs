@@ -21,7 +21,7 @@ use super::accuracy::{CameraErrorModel, LARGE_KAPPA, accuracy_in_scene};
 use super::{Camera, CameraPose};
 use crate::error::{Result, SolverError};
 use crate::legs::{LEG_COUNT, LegSet};
-use crate::map::{GridAxis, LOCUS_THRESHOLD, locus_cells};
+use crate::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, locus_cells, write_grid_csv};
 use crate::pose::Pose;
 use crate::robot::Robot;
 use crate::singularity::analyse;
@@ -66,6 +66,25 @@ pub struct CameraMapSpec {
     pub y: GridAxis,
     /// Edge noise and `k`.
     pub model: CameraErrorModel,
+}
+
+impl CameraMapSpec {
+    /// The Fig. 4 setting of [`MapSpec::fig4`] seen through the camera, for `legs`: the
+    /// platform at `z = 0.4` with the identity orientation, `x, y` in `-0.15:0.15:101`, the
+    /// default [`CameraErrorModel`] (0.1 px on 50 points per limb, 3 sigma).
+    pub fn fig4(legs: LegSet) -> Self {
+        let cone = MapSpec::fig4(legs);
+        Self {
+            legs: cone.legs,
+            over: MapOver::Platform {
+                z: cone.z,
+                orientation: cone.orientation,
+            },
+            x: cone.x,
+            y: cone.y,
+            model: CameraErrorModel::default(),
+        }
+    }
 }
 
 /// One grid point.
@@ -273,29 +292,26 @@ impl CameraMap {
     /// Writes the CSV: header `x,y,max_position_error_m,max_orientation_error_rad,
     /// singularity_distance,position_std_m,kappa_max,observable` (`observable` 1 or 0; `x, y`
     /// of the eye for an eye grid), then one row per grid point (`y` outer, `x` inner).
-    pub fn write_csv<W: Write>(&self, mut w: W) -> Result<()> {
-        let io = |e: std::io::Error| SolverError::Output(format!("writing CSV: {e}"));
-        writeln!(
+    pub fn write_csv<W: Write>(&self, w: W) -> Result<()> {
+        write_grid_csv(
             w,
-            "x,y,max_position_error_m,max_orientation_error_rad,singularity_distance,position_std_m,kappa_max,observable"
+            "x,y,max_position_error_m,max_orientation_error_rad,singularity_distance,position_std_m,kappa_max,observable",
+            &self.points,
+            |w, p| {
+                writeln!(
+                    w,
+                    "{},{},{:e},{:e},{:e},{:e},{:e},{}",
+                    p.x,
+                    p.y,
+                    p.max_position_error,
+                    p.max_orientation_error,
+                    p.singularity_distance,
+                    p.position_std,
+                    p.kappa_max,
+                    u8::from(p.observable)
+                )
+            },
         )
-        .map_err(io)?;
-        for p in &self.points {
-            writeln!(
-                w,
-                "{},{},{:e},{:e},{:e},{:e},{:e},{}",
-                p.x,
-                p.y,
-                p.max_position_error,
-                p.max_orientation_error,
-                p.singularity_distance,
-                p.position_std,
-                p.kappa_max,
-                u8::from(p.observable)
-            )
-            .map_err(io)?;
-        }
-        w.flush().map_err(io)
     }
 
     /// Grid cells on the singularity locus of the hidden robot ([`locus_cells`]; an eye grid
