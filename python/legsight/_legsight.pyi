@@ -1,5 +1,8 @@
 """Type stubs of the legsight extension module (the functions re-exported by ``legsight``)."""
 
+# A stub states each function's signature in full, so the functions that take the same
+# keywords (robot, camera, sigma_px, points, k_sigma) repeat those lines.
+
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 

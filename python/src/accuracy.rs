@@ -4,7 +4,7 @@
 use crate::error::{OrValueError, value_error};
 use crate::files::{check_output, write_csv};
 use crate::inputs;
-use crate::out::{arr1, array, dict, json_f64};
+use crate::out::{dict, grid_dict, json_f64, set_locus};
 use legsight_solver::camera::accuracy::{CameraAccuracy, camera_accuracy};
 use legsight_solver::map::{GridAxis, LOCUS_THRESHOLD, MapSpec, accuracy_map as solve_map};
 use legsight_solver::{accuracy as acc, singularity};
@@ -51,6 +51,8 @@ const MAX_POINTS: usize = 10_000_000;
 #[pyo3(signature = (legs, pose, phi_deg=0.01, robot=None, camera=None, sigma_px=None, points=None, k_sigma=None), text_signature = "(legs, pose, phi_deg=0.01, robot='deltalab', camera=None, sigma_px=None, points=None, k_sigma=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn accuracy<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
     pose: &Bound<'py, PyAny>,
@@ -292,28 +294,19 @@ pub fn accuracy_map<'py>(
     d.set_item("locus_cells", locus.len())?;
     d.set_item("csv", csv.as_ref().map(|p| p.display().to_string()))?;
     d.set_item("png", py.None())?;
-    let shape = (ya.n, xa.n);
-    let column = |f: fn(&legsight_solver::map::MapPoint) -> f64| -> Vec<f64> {
-        map.points.iter().map(f).collect()
-    };
-    let mut on_locus = vec![false; xa.n * ya.n];
-    for (ix, iy) in locus {
-        on_locus[iy * xa.n + ix] = true;
-    }
-    let grid = dict(py);
-    grid.set_item("x", arr1(py, &xa.values()))?;
-    grid.set_item("y", arr1(py, &ya.values()))?;
-    grid.set_item("max_position_error_m", array(py, shape, pe)?)?;
-    grid.set_item(
-        "max_orientation_error_rad",
-        array(py, shape, column(|p| p.max_orientation_error))?,
+    let grid = grid_dict(
+        py,
+        &xa.values(),
+        &ya.values(),
+        &map.points,
+        &[
+            ("max_position_error_m", |p| p.max_position_error),
+            ("max_orientation_error_rad", |p| p.max_orientation_error),
+            ("singularity_distance", |p| p.singularity_distance),
+            ("det_sign", |p| p.det_sign),
+        ],
     )?;
-    grid.set_item(
-        "singularity_distance",
-        array(py, shape, column(|p| p.singularity_distance))?,
-    )?;
-    grid.set_item("det_sign", array(py, shape, column(|p| p.det_sign))?)?;
-    grid.set_item("locus", array(py, shape, on_locus)?)?;
+    set_locus(&grid, (xa.n, ya.n), &locus)?;
     d.set_item("grid", grid)?;
     Ok(d)
 }

@@ -349,6 +349,8 @@ fn read_directions(obj: &Bound<'_, PyAny>) -> PyResult<Vec<[Vector3<f64>; 3]>> {
 #[pyfunction]
 #[pyo3(signature = (legs, directions, robot=None, certify=false, errors="raise"), text_signature = "(legs, directions, robot='deltalab', certify=False, errors='raise')")]
 pub fn fk_batch<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     legs: &Bound<'py, PyAny>,
     directions: &Bound<'py, PyAny>,

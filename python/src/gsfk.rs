@@ -40,6 +40,8 @@ use pyo3::types::{PyDict, PyList};
 #[pyfunction]
 #[pyo3(signature = (lengths=None, pose=None, robot=None, certify=false), text_signature = "(lengths=None, pose=None, robot='deltalab', certify=False)")]
 pub fn gsfk<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     lengths: Option<&Bound<'py, PyAny>>,
     pose: Option<&Bound<'py, PyAny>>,

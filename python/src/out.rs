@@ -70,3 +70,41 @@ pub fn pose7(p: &legsight_solver::Pose) -> [f64; 7] {
     let q = p.canonical_quaternion();
     [x[0], x[1], x[2], q[0], q[1], q[2], q[3]]
 }
+
+/// A named column of a map's points, as one float per point.
+pub type Column<'a, P> = (&'a str, fn(&P) -> f64);
+
+/// The `grid` dict of a map document: the axes `x` (nx,) and `y` (ny,), then each of
+/// `columns` over `points` (row-major, `y` outer) as an (ny, nx) array, in order.
+pub fn grid_dict<'py, P>(
+    py: Python<'py>,
+    x: &[f64],
+    y: &[f64],
+    points: &[P],
+    columns: &[Column<'_, P>],
+) -> PyResult<Bound<'py, PyDict>> {
+    let g = dict(py);
+    g.set_item("x", arr1(py, x))?;
+    g.set_item("y", arr1(py, y))?;
+    for (name, f) in columns {
+        g.set_item(
+            *name,
+            array(py, (y.len(), x.len()), points.iter().map(f).collect())?,
+        )?;
+    }
+    Ok(g)
+}
+
+/// Sets `locus` in a `grid` dict of `nx` by `ny` cells: an (ny, nx) bool array, true on the
+/// `cells` `(ix, iy)`.
+pub fn set_locus(
+    grid: &Bound<'_, PyDict>,
+    (nx, ny): (usize, usize),
+    cells: &[(usize, usize)],
+) -> PyResult<()> {
+    let mut on_locus = vec![false; nx * ny];
+    for (ix, iy) in cells {
+        on_locus[iy * nx + ix] = true;
+    }
+    grid.set_item("locus", array(grid.py(), (ny, nx), on_locus)?)
+}

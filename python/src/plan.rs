@@ -48,6 +48,8 @@ use pyo3::types::{PyDict, PyList};
                     min_separation=0.02, samples=200, phi_deg=0.01, robot=None, camera=None), text_signature = "(from_, to, via=None, duration=2.0, sizes=3, min_singularity=0.01, min_separation=0.02, samples=200, phi_deg=0.01, robot='deltalab', camera=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     from_: &Bound<'py, PyAny>,
     to: &Bound<'py, PyAny>,

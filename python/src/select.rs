@@ -47,6 +47,8 @@ use pyo3::types::{PyDict, PyList};
                     robot=None, camera=None, sigma_px=None, points=None, k_sigma=None), text_signature = "(from_, to, sizes=3, path='servo', lam=5.0, phi_deg=0.01, simulate=False, robot='deltalab', camera=None, sigma_px=None, points=None, k_sigma=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn select<'py>(
+    // One parameter per keyword, as PyO3 takes them: functions sharing keywords (robot,
+    // camera, ...) have headers of the same shape.
     py: Python<'py>,
     from_: &Bound<'py, PyAny>,
     to: &Bound<'py, PyAny>,

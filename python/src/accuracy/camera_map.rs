@@ -5,13 +5,11 @@ use super::{grid, height};
 use crate::error::{OrValueError, type_error, value_error};
 use crate::files::write_csv;
 use crate::inputs;
-use crate::out::{arr1, array, dict, json_f64, pose7};
+use crate::out::{arr1, array, dict, grid_dict, json_f64, pose7, set_locus};
 use legsight_solver::Robot;
 use legsight_solver::camera::Camera;
 use legsight_solver::camera::accuracy::{CameraErrorModel, LARGE_KAPPA};
-use legsight_solver::camera::map::{
-    CameraMapPoint, CameraMapSpec, MapOver, camera_map, legs_centre,
-};
+use legsight_solver::camera::map::{CameraMapSpec, MapOver, camera_map, legs_centre};
 use legsight_solver::map::LOCUS_THRESHOLD;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -230,39 +228,31 @@ pub fn map<'py>(
     d.set_item("locus_cells", sum.locus_cells)?;
     d.set_item("csv", a.csv.as_ref().map(|p| p.display().to_string()))?;
     d.set_item("png", py.None())?;
-    let shape = (s.y.n, s.x.n);
-    let column = |f: fn(&CameraMapPoint) -> f64| -> Vec<f64> { map.points.iter().map(f).collect() };
-    let grid = dict(py);
-    grid.set_item("x", arr1(py, &s.x.values()))?;
-    grid.set_item("y", arr1(py, &s.y.values()))?;
-    grid.set_item(
-        "max_position_error_m",
-        array(py, shape, column(|p| p.max_position_error))?,
+    let grid = grid_dict(
+        py,
+        &s.x.values(),
+        &s.y.values(),
+        &map.points,
+        &[
+            ("max_position_error_m", |p| p.max_position_error),
+            ("max_orientation_error_rad", |p| p.max_orientation_error),
+            ("singularity_distance", |p| p.singularity_distance),
+            ("position_std_m", |p| p.position_std),
+            ("kappa_max", |p| p.kappa_max),
+        ],
     )?;
+    let observable = map.points.iter().map(|p| p.observable).collect();
+    grid.set_item("observable", array(py, (s.y.n, s.x.n), observable)?)?;
     grid.set_item(
-        "max_orientation_error_rad",
-        array(py, shape, column(|p| p.max_orientation_error))?,
+        "det_sign",
+        array(
+            py,
+            (s.y.n, s.x.n),
+            map.points.iter().map(|p| p.det_sign).collect(),
+        )?,
     )?;
-    grid.set_item(
-        "singularity_distance",
-        array(py, shape, column(|p| p.singularity_distance))?,
-    )?;
-    grid.set_item(
-        "position_std_m",
-        array(py, shape, column(|p| p.position_std))?,
-    )?;
-    grid.set_item("kappa_max", array(py, shape, column(|p| p.kappa_max))?)?;
-    grid.set_item(
-        "observable",
-        array(py, shape, map.points.iter().map(|p| p.observable).collect())?,
-    )?;
-    grid.set_item("det_sign", array(py, shape, column(|p| p.det_sign))?)?;
     if let Some(cells) = locus {
-        let mut on_locus = vec![false; s.x.n * s.y.n];
-        for (ix, iy) in cells {
-            on_locus[iy * s.x.n + ix] = true;
-        }
-        grid.set_item("locus", array(py, shape, on_locus)?)?;
+        set_locus(&grid, (s.x.n, s.y.n), &cells)?;
     }
     d.set_item("grid", grid)?;
     Ok(d)
