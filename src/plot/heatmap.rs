@@ -4,6 +4,7 @@ use super::{FONT_FAMILY, draw_err, is_svg, register_font};
 use crate::atomic_file::with_temp_path;
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
@@ -281,19 +282,11 @@ fn draw_linear_bar<DB: DrawingBackend>(
     (lo, hi): (f64, f64),
     base: u32,
 ) -> Result<()> {
-    let steps = BAR_STEPS;
     let mut bar = bar_builder(map, bar_area, base)
         .set_label_area_size(LabelAreaPosition::Right, base * 7)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(draw_err)?;
-    bar.draw_series((0..steps).map(|i| {
-        let (a, b) = (
-            lo + (hi - lo) * i as f64 / steps as f64,
-            lo + (hi - lo) * (i + 1) as f64 / steps as f64,
-        );
-        Rectangle::new([(0.0, a), (1.0, b)], colour(map.unit(a, lo, hi)).filled())
-    }))
-    .map_err(draw_err)?;
+    fill_bar(&mut bar, (lo, hi), |a| colour(map.unit(a, lo, hi)))?;
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
@@ -305,6 +298,22 @@ fn draw_linear_bar<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Fills x in 0..1 of the colour bar `bar` from `a0` to `a1` on its y axis with
+/// [`BAR_STEPS`] rectangles, each coloured by `colour_at` at its lower end.
+fn fill_bar<DB: DrawingBackend>(
+    bar: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    (a0, a1): (f64, f64),
+    colour_at: impl Fn(f64) -> RGBColor,
+) -> Result<()> {
+    let at = |i: usize| a0 + (a1 - a0) * i as f64 / BAR_STEPS as f64;
+    bar.draw_series(
+        (0..BAR_STEPS)
+            .map(|i| Rectangle::new([(0.0, at(i)), (1.0, at(i + 1))], colour_at(at(i)).filled())),
+    )
+    .map_err(draw_err)?;
+    Ok(())
+}
+
 /// The colour bar of a log scale: linear in log10 with 1-2-5 key points.
 fn draw_log_bar<DB: DrawingBackend>(
     map: &Heatmap,
@@ -312,7 +321,6 @@ fn draw_log_bar<DB: DrawingBackend>(
     (lo, hi): (f64, f64),
     base: u32,
 ) -> Result<()> {
-    let steps = BAR_STEPS;
     // Linear coordinate in log10 space with 1-2-5 key points.
     let (l0, l1) = (lo.log10(), hi.log10());
     let mut ticks = Vec::new();
@@ -328,15 +336,9 @@ fn draw_log_bar<DB: DrawingBackend>(
     let mut bar = bar_builder(map, bar_area, base)
         .build_cartesian_2d(0.0..3.0, l0..l1)
         .map_err(draw_err)?;
-    bar.draw_series((0..steps).map(|i| {
-        let a = l0 + (l1 - l0) * i as f64 / steps as f64;
-        let b = l0 + (l1 - l0) * (i + 1) as f64 / steps as f64;
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            colour(map.unit(10f64.powf(a), lo, hi)).filled(),
-        )
-    }))
-    .map_err(draw_err)?;
+    fill_bar(&mut bar, (l0, l1), |a| {
+        colour(map.unit(10f64.powf(a), lo, hi))
+    })?;
     bar.draw_series(std::iter::once(Rectangle::new(
         [(0.0, l0), (1.0, l1)],
         BLACK.stroke_width(1),

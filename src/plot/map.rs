@@ -17,6 +17,26 @@ fn locus_label() -> String {
     format!("Type 2 singularity locus (det H changes sign or distance < {LOCUS_THRESHOLD:.0e})")
 }
 
+/// An untitled heatmap of maximal position errors, given in m and shown in mm on a log
+/// colour scale over the grid `xs` by `ys` (`errors_m` row-major, `y` outer; NaN grey), with
+/// axes `x (m)` and `y (m)`, no overlays and 760 x 640 pixels.
+fn error_heatmap((xs, ys): (Vec<f64>, Vec<f64>), errors_m: impl Iterator<Item = f64>) -> Heatmap {
+    Heatmap {
+        title: String::new(),
+        x_label: "x (m)".into(),
+        y_label: "y (m)".into(),
+        value_label: String::new(),
+        bar_caption: "mm".into(),
+        xs,
+        ys,
+        values: errors_m.map(|e| e * 1e3).collect(),
+        scale: ColourScale::Log,
+        range: None,
+        overlays: Vec::new(),
+        size: (760, 640),
+    }
+}
+
 /// The heatmap of the maximal position error in mm (log colour scale, saturated above 50
 /// times the median error, grey where IK fails) with the singularity locus
 /// ([`AccuracyMap::locus`] with [`LOCUS_THRESHOLD`]) drawn over it in red.
@@ -36,19 +56,7 @@ pub fn position_heatmap(map: &AccuracyMap) -> Heatmap {
             s.z,
             fmt_deg(s.phi.to_degrees())
         ),
-        x_label: "x (m)".into(),
-        y_label: "y (m)".into(),
         value_label: "max position error in mm, log scale".into(),
-        bar_caption: "mm".into(),
-        xs: s.x.values(),
-        ys: s.y.values(),
-        values: map
-            .points
-            .iter()
-            .map(|p| p.max_position_error * 1e3)
-            .collect(),
-        scale: ColourScale::Log,
-        range: None,
         overlays: vec![Overlay::red(
             locus
                 .iter()
@@ -59,7 +67,10 @@ pub fn position_heatmap(map: &AccuracyMap) -> Heatmap {
                 .collect(),
             locus_label(),
         )],
-        size: (760, 640),
+        ..error_heatmap(
+            (s.x.values(), s.y.values()),
+            map.points.iter().map(|p| p.max_position_error),
+        )
     }
 }
 
@@ -111,22 +122,6 @@ pub fn camera_heatmap(map: &CameraMap, large_kappa: f64) -> Heatmap {
         x_label: x_label.into(),
         y_label: y_label.into(),
         value_label: format!("{k}-sigma max position error in mm, log scale"),
-        bar_caption: "mm".into(),
-        xs: s.x.values(),
-        ys: s.y.values(),
-        values: map
-            .points
-            .iter()
-            .map(|p| {
-                if p.observable {
-                    p.max_position_error * 1e3
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect(),
-        scale: ColourScale::Log,
-        range: None,
         overlays: vec![
             Overlay {
                 points: map.unobservable().map(xy).collect(),
@@ -145,6 +140,16 @@ pub fn camera_heatmap(map: &CameraMap, large_kappa: f64) -> Heatmap {
             ),
         ],
         size: (860, 700),
+        ..error_heatmap(
+            (s.x.values(), s.y.values()),
+            map.points.iter().map(|p| {
+                if p.observable {
+                    p.max_position_error
+                } else {
+                    f64::NAN
+                }
+            }),
+        )
     }
 }
 
