@@ -96,10 +96,10 @@ pub fn generate_from(
     max_loops: usize,
     extra_loops: usize,
 ) -> Result<StartData, String> {
-    let mut rng = SplitMix(seed);
-    let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
-    let x0 = to_chart(&x0, &chart).ok_or("start solution at infinity of the chart")?;
-    loops(&mut rng, q0, chart, x0, max_loops, extra_loops)
+    seeded_loops(seed, max_loops, extra_loops, |_, chart| {
+        let x0 = to_chart(&x0, chart).ok_or("start solution at infinity of the chart")?;
+        Ok((q0, x0))
+    })
 }
 
 /// Runs the monodromy of the module docs from `seed`: `extra_loops` loops after the 40th
@@ -111,9 +111,22 @@ pub fn generate(
     max_loops: usize,
     extra_loops: usize,
 ) -> Result<StartData, String> {
+    seeded_loops(seed, max_loops, extra_loops, |rng, chart| {
+        Ok(random_problem_with_solution(rng, chart, imag))
+    })
+}
+
+/// [`loops`] in a random chart drawn from `seed`'s generator, from the start problem and
+/// solution (in that chart) that `start` makes with the same generator.
+fn seeded_loops(
+    seed: u64,
+    max_loops: usize,
+    extra_loops: usize,
+    start: impl FnOnce(&mut SplitMix, &[C; 4]) -> Result<(Params, Vec8), String>,
+) -> Result<StartData, String> {
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
-    let (q0, x0) = random_problem_with_solution(&mut rng, &chart, imag);
+    let (q0, x0) = start(&mut rng, &chart)?;
     loops(&mut rng, q0, chart, x0, max_loops, extra_loops)
 }
 
