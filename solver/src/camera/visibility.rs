@@ -189,6 +189,8 @@ pub fn clip_to_image(
     let (w, h) = (f64::from(k.width), f64::from(k.height));
     let m = margin_px;
     bound(p0.z - NEAR_PLANE_M, du.z);
+    // The four borders (left, right in x; top, bottom in y) are the same half-plane with the
+    // other axis's focal length, centre and size: four plain calls, kept on this hot path.
     bound(
         k.fx * p0.x + (k.cx + 0.5 + m) * p0.z,
         k.fx * du.x + (k.cx + 0.5 + m) * du.z,

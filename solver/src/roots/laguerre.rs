@@ -577,7 +577,9 @@ impl Derivatives {
 }
 
 /// `sum_k c_k z^k` as `E(w) + z O(w)`, `w = z^2`, with `E` and `O` the even and odd parts:
-/// two independent Horner chains of half the length.
+/// two independent Horner chains of half the length. [`split_bounded`] runs the same chains
+/// with an error bound beside them; the two are kept apart so that the derivative evaluations
+/// do not pay for the bound (the test `split_and_split_bounded_agree` pins them together).
 #[inline(always)]
 fn split<T>(c: &[f64], z: T, w: T) -> T
 where
@@ -841,6 +843,21 @@ fn complex_ratio_step(p: Complex64, dp: Complex64, half_ddp: Complex64, nf: f64)
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn split_and_split_bounded_agree() {
+        for n in 1..=MAX_DEGREE {
+            let c: Vec<f64> = (0..=n).map(|k| (k as f64 * 0.7).sin() + 0.1).collect();
+            for z in [0.3, -1.7, 2.5] {
+                let (p, mu) = split_bounded(&c, z, z * z, f64::abs);
+                assert_eq!(p.to_bits(), split(&c, z, z * z).to_bits(), "degree {n}");
+                assert!(mu.is_finite() && mu >= 0.0);
+                let zc = Complex64::new(z, 0.4);
+                let (pc, _) = split_bounded(&c, zc, zc * zc, |v: Complex64| v.norm());
+                assert_eq!(pc, split(&c, zc, zc * zc), "degree {n}");
+            }
+        }
+    }
 
     fn sorted(mut v: Vec<Complex64>) -> Vec<Complex64> {
         v.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
