@@ -44,6 +44,8 @@ pub struct BatchProblem {
     pub observation: Observation,
 }
 
+// The `id` and `robot` fields are also in the line of `gs::batch`: serde cannot flatten a
+// shared part into a struct that denies unknown fields, so each line lists them.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Line {

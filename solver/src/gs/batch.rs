@@ -32,6 +32,8 @@ pub struct GsBatchProblem {
     pub input: GsInput,
 }
 
+// The `id` and `robot` fields are also in the line of `crate::batch`: serde cannot flatten a
+// shared part into a struct that denies unknown fields, so each line lists them.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Line {

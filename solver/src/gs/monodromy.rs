@@ -96,6 +96,8 @@ pub fn generate_from(
     max_loops: usize,
     extra_loops: usize,
 ) -> Result<StartData, String> {
+    // The same head as `generate`: the two differ only in the start problem they hand to
+    // `seeded_loops`, which holds the rest.
     seeded_loops(seed, max_loops, extra_loops, |_, chart| {
         let x0 = to_chart(&x0, chart).ok_or("start solution at infinity of the chart")?;
         Ok((q0, x0))
@@ -111,6 +113,7 @@ pub fn generate(
     max_loops: usize,
     extra_loops: usize,
 ) -> Result<StartData, String> {
+    // The same head as `generate_from`; the start problem is drawn here.
     seeded_loops(seed, max_loops, extra_loops, |rng, chart| {
         Ok(random_problem_with_solution(rng, chart, imag))
     })
