@@ -448,3 +448,21 @@ fn no_plan_through_a_camera_names_the_hidden_leg_the_instant_and_why() {
     }
     assert!(r.contains("limb"), "{r}");
 }
+
+#[test]
+fn read_names_a_missing_or_too_large_file_and_reads_a_written_one() {
+    let dir = std::env::temp_dir().join(format!("legsight-plan-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = PlanDocument::read(&dir.join("missing.json")).unwrap_err();
+    assert!(matches!(missing, SolverError::InvalidInput(_)), "{missing}");
+    let large = dir.join("large.json");
+    let file = std::fs::File::create(&large).unwrap();
+    file.set_len(MAX_PLAN_BYTES + 1).unwrap();
+    let e = PlanDocument::read(&large).unwrap_err();
+    assert!(e.to_string().contains("the file is too large"), "{e}");
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{}").unwrap();
+    let e = PlanDocument::read(&bad).unwrap_err();
+    assert!(e.to_string().starts_with("plan file: "), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -152,3 +152,74 @@ impl SimulationMode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::servo::{Exact, Verdict};
+
+    fn planned() -> (Trajectory, Vec<(f64, LegSet)>, Pose, Pose) {
+        let robot = Robot::deltalab();
+        let (from, to) = (
+            Pose::from_position(0.0, 0.0, 0.3),
+            Pose::from_position(-0.1, 0.1, 0.3),
+        );
+        let tr = Trajectory::new(&robot, &from, &[], &to, 2.0).unwrap();
+        (tr, vec![(0.0, LegSet::parse("1,2,4").unwrap())], from, to)
+    }
+
+    #[test]
+    fn a_plan_refuses_legs_via_and_other_poses_or_durations() {
+        assert_eq!(PlanConflict::refuse_choices(false, false), Ok(()));
+        assert_eq!(
+            PlanConflict::refuse_choices(true, true),
+            Err(PlanConflict::Legs)
+        );
+        assert_eq!(
+            PlanConflict::refuse_choices(false, true),
+            Err(PlanConflict::Via)
+        );
+        let (tr, schedule, from, to) = planned();
+        let mode = SimulationMode::from_plan(
+            tr.clone(),
+            schedule.clone(),
+            Some(&from),
+            Some(&to),
+            Some(2.0),
+        )
+        .unwrap();
+        assert!(mode.is_plan());
+        let other = Pose::from_position(0.0, 0.0, 0.31);
+        let e = SimulationMode::from_plan(tr.clone(), schedule.clone(), None, Some(&other), None)
+            .unwrap_err();
+        assert!(matches!(e, PlanConflict::Pose { flag: "--to", .. }), "{e}");
+        assert!(e.to_string().contains("does not match the plan's"), "{e}");
+        let e = SimulationMode::from_plan(tr, schedule, None, None, Some(2.5)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--duration 2.5 does not match the plan's 2 s"
+        );
+    }
+
+    #[test]
+    fn run_simulates_a_set_point_and_a_schedule() {
+        let robot = Robot::deltalab();
+        let (tr, schedule, from, to) = planned();
+        let options = SimOptions {
+            t_end: 4.0,
+            ignore_leg_range: true,
+            ..Default::default()
+        };
+        let set_point = SimulationMode::SetPoint {
+            legs: schedule[0].1.clone(),
+            from,
+            to,
+        };
+        assert!(!set_point.is_plan());
+        let plan = SimulationMode::from_plan(tr, schedule, None, None, None).unwrap();
+        for mode in [set_point, plan] {
+            let sim = mode.run(&robot, &options, &mut Exact).unwrap();
+            assert_eq!(sim.verdict, Verdict::ConvergedToGoal);
+        }
+    }
+}
