@@ -450,7 +450,7 @@ fn no_plan_through_a_camera_names_the_hidden_leg_the_instant_and_why() {
 }
 
 #[test]
-fn read_names_a_missing_or_too_large_file_and_reads_a_written_one() {
+fn read_refuses_a_missing_too_large_or_malformed_file() {
     let dir = std::env::temp_dir().join(format!("legsight-plan-read-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let missing = PlanDocument::read(&dir.join("missing.json")).unwrap_err();
