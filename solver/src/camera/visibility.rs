@@ -589,8 +589,8 @@ impl Vec16 {
     }
 }
 
-/// The pieces of `range` of limb `j` of leg `leg` hidden by the other legs, and the bit set of
-/// the legs hiding some. Each other leg goes through [`may_occlude`], then (with `cull`) the
+/// The pieces of `range` of limb `j` of leg `leg` hidden by the other legs (appended to
+/// `hidden`), and the bit set of the legs hiding some. Each other leg goes through [`may_occlude`], then (with `cull`) the
 /// conservative pre-tests of [`LimbWedge`], then [`hidden_by`]: `cull` changes the work done,
 /// never the result.
 fn hidden_pieces(
@@ -600,10 +600,10 @@ fn hidden_pieces(
     j: usize,
     range: (f64, f64),
     cull: bool,
-) -> (Vec16, u8) {
+    hidden: &mut Vec16,
+) -> u8 {
     let p = &legs[leg];
     let wedge = cull.then(|| LimbWedge::new(p, j, range));
-    let mut hidden = Vec16::new();
     let mut occluded_by = 0;
     for (o, occ) in legs.iter().enumerate() {
         if o == leg || !may_occlude(p, j, occ) {
@@ -616,12 +616,12 @@ fn hidden_pieces(
             continue;
         }
         let before = hidden.len;
-        hidden_by(k, p, j, occ, range, near, &mut hidden);
+        hidden_by(k, p, j, occ, range, near, hidden);
         if hidden.len > before {
             occluded_by |= 1 << o;
         }
     }
-    (hidden, occluded_by)
+    occluded_by
 }
 
 /// The visibility of limb `j` of leg `leg` among the six projected legs.
@@ -659,8 +659,8 @@ fn limb_visibility_with(
     };
     vis.in_image = Some(range);
     vis.in_image_px = piece_length_px(k, p, j, range);
-    let (mut hidden, occluded_by) = hidden_pieces(k, legs, leg, j, range, cull);
-    vis.occluded_by = occluded_by;
+    let mut hidden = Vec16::new();
+    vis.occluded_by = hidden_pieces(k, legs, leg, j, range, cull, &mut hidden);
     let hs = &mut hidden.items[..hidden.len];
     hs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut cursor = range.0;
