@@ -82,6 +82,14 @@ impl Problem {
         }
     }
 
+    /// Whether every coefficient is real (a real platform with real lengths): the solution
+    /// set is then closed under complex conjugation.
+    pub fn is_real(&self) -> bool {
+        self.params
+            .iter()
+            .all(|l| l.c.im == 0.0 && l.a.iter().chain(&l.b).all(|v| v.im == 0.0))
+    }
+
     /// The robot pose of a real normalised Study point (`e` need not be unit).
     pub fn pose_of(&self, x: &Vec8) -> Option<Pose> {
         let e = [x[0].re, x[1].re, x[2].re, x[3].re];

@@ -7,12 +7,25 @@ use super::problem::{Problem, chart_quality};
 use super::rng::SplitMix;
 use super::start;
 use super::study::{C, StudySystem, Vec8, to_chart};
-use super::track::{distance, polish, track};
+use super::track::{Polished, distance, polish, track};
 use super::{GsOptions, GsSolution};
 use legsight_certify::{
     CertifyOptions, ComplexCertificate, Realness, certify_complex, check_solution_set,
     complex_boxes_disjoint,
 };
+
+/// Paths of a real problem tracked before the pool is first checked for completeness (the
+/// certification chart is chosen from their end points); at least 20 are needed in any case
+/// (40 solutions, at most two from each path).
+pub const FIRST_PATHS: usize = 24;
+
+/// What [`Pool::add`] did with a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Added {
+    New,
+    Known,
+    AtInfinity,
+}
 
 /// Relative distance under which two polished end points are one solution.
 pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
@@ -103,6 +116,30 @@ fn real_charts() -> Vec<[f64; 4]> {
     v
 }
 
+/// Newton's method on the target from a tracked end point `y`: [`POLISH_ITERATIONS`] steps,
+/// [`SLOW_POLISH_ITERATIONS`] more when they did not converge, and a real polish of a nearly
+/// real point.
+fn polish_end(sys: &StudySystem, y: &Vec8) -> Polished {
+    let mut p = polish(sys, y, POLISH_ITERATIONS);
+    if !p.converged {
+        // Near a singular configuration (two solutions close together) Newton's method
+        // converges linearly until it is closer to one of them than to the other: give it more
+        // iterations.
+        let q = polish(sys, &p.x, SLOW_POLISH_ITERATIONS);
+        if q.converged || sys.relative_residual(&q.x) < sys.relative_residual(&p.x) {
+            p = q;
+        }
+    }
+    if is_nearly_real(&p.x) {
+        let real: Vec8 = p.x.map(|v| C::new(v.re, 0.0));
+        let q = polish(sys, &real, POLISH_ITERATIONS);
+        if q.converged {
+            p = q;
+        }
+    }
+    p
+}
+
 /// The real chart that keeps every end point farthest from `r.e = 0` (largest smallest
 /// `|r.e| / |e|`).
 fn choose_chart(ends: &[Vec8]) -> [f64; 4] {
@@ -134,10 +171,17 @@ impl Pool {
         }
     }
 
-    /// Tracks the 40 start solutions once with the randomness of `rng`; returns the end points
-    /// (projective representatives).
-    fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> Vec<Vec8> {
+    /// One attempt: tracks the 40 start solutions with the randomness of `rng` and merges the
+    /// end points into the pool; returns the number of new solutions.
+    ///
+    /// A real problem (every target coefficient real: a real platform with real lengths) has
+    /// its solution set closed under complex conjugation, so each end point brings its
+    /// conjugate. The first [`FIRST_PATHS`] paths are tracked and merged together (the
+    /// certification chart is chosen from their end points); the others are tracked one at
+    /// a time, only while the pool is not yet complete (enough, uncertified).
+    fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> usize {
         self.attempts += 1;
+        self.at_infinity = 0;
         let data = start::data();
         // gamma = exp(i theta) with 0.4 <= |theta| <= 1.2: away from 1 (the straight real
         // segment, near which paths of real targets come close) and from -1 (where lambda(s)
@@ -150,29 +194,54 @@ impl Pool {
         };
         let gamma = C::new(theta.cos(), theta.sin());
         let hom = Homotopy::new(&data.params, &self.problem.params, gamma);
-        let mut ends = Vec::with_capacity(ROOT_COUNT);
-        for x0 in &data.solutions {
-            let end = track(&hom, x0, &opts.track);
-            if end.failure.is_some() {
-                self.failed_paths += 1;
-                // Endgame: a path that stalls just before the end (two solutions of the
-                // target very close together, whose branch point is near s = 1) is polished
-                // from where it stopped; certification decides what it found.
-                if end.s < ENDGAME_S {
-                    continue;
-                }
-            }
-            ends.push(end.x);
+        let real = self.problem.is_real();
+        let first = if real { FIRST_PATHS } else { ROOT_COUNT };
+        let mut ends = Vec::with_capacity(first);
+        for x0 in &data.solutions[..first] {
+            ends.extend(self.track_path(&hom, x0, opts));
         }
-        ends
+        let mut fresh = self.merge(&ends, opts.certify, real);
+        for x0 in &data.solutions[first..] {
+            if self.done(opts.certify) {
+                break;
+            }
+            if let Some(end) = self.track_path(&hom, x0, opts) {
+                fresh += self.merge(&[end], opts.certify, real);
+            }
+        }
+        fresh
+    }
+
+    /// Tracks one path; its end point, or `None` when it failed before [`ENDGAME_S`].
+    fn track_path(&mut self, hom: &Homotopy, x0: &Vec8, opts: &GsOptions) -> Option<Vec8> {
+        let end = track(hom, x0, &opts.track);
+        if end.failure.is_some() {
+            self.failed_paths += 1;
+            // Endgame: a path that stalls just before the end (two solutions of the target
+            // very close together, whose branch point is near s = 1) is polished from where
+            // it stopped; certification decides what it found.
+            if end.s < ENDGAME_S {
+                return None;
+            }
+        }
+        Some(end.x)
+    }
+
+    /// Complete (certified) or enough (uncertified).
+    fn done(&self, certify: bool) -> bool {
+        if certify {
+            self.complete()
+        } else {
+            self.enough()
+        }
     }
 
     /// Adds the end points of one attempt to the pool (certification chart, polished,
     /// deduplicated; certified when asked); returns the number of new solutions.
-    fn merge(&mut self, ends: &[Vec8], certify: bool) -> usize {
+    fn merge(&mut self, ends: &[Vec8], certify: bool, conjugates: bool) -> usize {
         let before = self.candidates.len();
         let (ends, infinite): (Vec<Vec8>, Vec<Vec8>) = ends.iter().partition(|x| !at_infinity(x));
-        self.at_infinity = infinite.len();
+        self.at_infinity += infinite.len();
         let ends = &ends[..];
         if self.chart.is_none() {
             let r = choose_chart(ends);
@@ -186,61 +255,62 @@ impl Pool {
         let sys = self.system.expect("system built");
         for x in ends {
             let Some(y) = to_chart(x, &r) else { continue };
-            let mut p = polish(&sys, &y, POLISH_ITERATIONS);
-            if !p.converged {
-                // Near a singular configuration (two solutions close together) Newton's
-                // method converges linearly until it is closer to one of them than to the
-                // other: give it more iterations.
-                let q = polish(&sys, &p.x, SLOW_POLISH_ITERATIONS);
-                if q.converged || sys.relative_residual(&q.x) < sys.relative_residual(&p.x) {
-                    p = q;
-                }
-            }
-            if is_nearly_real(&p.x) {
-                let real: Vec8 = p.x.map(|v| C::new(v.re, 0.0));
-                let q = polish(&sys, &real, POLISH_ITERATIONS);
-                if q.converged {
-                    p = q;
-                }
-            }
-            if self
-                .candidates
-                .iter()
-                .any(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE)
-            {
-                continue;
-            }
-            let cert = if certify {
-                self.interval
-                    .as_ref()
-                    .map(|s| certify_complex(s, &p.x, &CertifyOptions::default()))
-            } else {
-                None
-            };
-            // Two overlapping certified boxes may hold the same solution: keep the first.
-            if let Some(c) = &cert
-                && c.status.is_unique()
-                && self.candidates.iter().any(|k| {
-                    k.cert.as_ref().is_some_and(|kc| {
-                        kc.status.is_unique()
-                            && !complex_boxes_disjoint(&kc.enclosure, &c.enclosure)
-                    })
-                })
-            {
-                continue;
-            }
-            if at_infinity(&p.x) {
+            let p = polish_end(&sys, &y);
+            if self.add(&p, certify) == Added::AtInfinity {
                 self.at_infinity += 1;
                 continue;
             }
-            self.candidates.push(Candidate {
-                x: p.x,
-                converged: p.converged,
-                pivot_ratio: p.pivot_ratio,
-                cert,
-            });
+            // The conjugate of a solution of a real system (real chart) is one: the same
+            // polish, conjugated.
+            if conjugates && !is_nearly_real(&p.x) {
+                let q = Polished {
+                    x: p.x.map(|v| v.conj()),
+                    ..p
+                };
+                self.add(&q, certify);
+            }
         }
         self.candidates.len() - before
+    }
+
+    /// Adds the polished point `p` unless it is already in the pool (or its certified box
+    /// meets one there) or at infinity; certified when asked.
+    fn add(&mut self, p: &Polished, certify: bool) -> Added {
+        if self
+            .candidates
+            .iter()
+            .any(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE)
+        {
+            return Added::Known;
+        }
+        let cert = if certify {
+            self.interval
+                .as_ref()
+                .map(|s| certify_complex(s, &p.x, &CertifyOptions::default()))
+        } else {
+            None
+        };
+        // Two overlapping certified boxes may hold the same solution: keep the first.
+        if let Some(c) = &cert
+            && c.status.is_unique()
+            && self.candidates.iter().any(|k| {
+                k.cert.as_ref().is_some_and(|kc| {
+                    kc.status.is_unique() && !complex_boxes_disjoint(&kc.enclosure, &c.enclosure)
+                })
+            })
+        {
+            return Added::Known;
+        }
+        if at_infinity(&p.x) {
+            return Added::AtInfinity;
+        }
+        self.candidates.push(Candidate {
+            x: p.x,
+            converged: p.converged,
+            pivot_ratio: p.pivot_ratio,
+            cert,
+        });
+        Added::New
     }
 
     /// Proved complete: 40 certified, pairwise disjoint, realness decided.
@@ -265,14 +335,8 @@ impl Pool {
     pub fn run(&mut self, opts: &GsOptions) {
         let mut rng = SplitMix(opts.seed);
         for k in 0..opts.attempts.max(1) {
-            let ends = self.attempt(&mut rng, opts);
-            let fresh = self.merge(&ends, opts.certify);
-            let done = if opts.certify {
-                self.complete()
-            } else {
-                self.enough()
-            };
-            if done || (k > 0 && fresh == 0) {
+            let fresh = self.attempt(&mut rng, opts);
+            if self.done(opts.certify) || (k > 0 && fresh == 0) {
                 break;
             }
         }
