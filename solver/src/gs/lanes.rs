@@ -1,13 +1,15 @@
-//! Eight complex numbers in split form (`re[8]`, `im[8]`), operated on lane by lane: the
-//! path tracker's vectors of equations and the columns of its Jacobians.
+//! Complex numbers in split form (`re[N]`, `im[N]`), operated on lane by lane: the path
+//! tracker's vectors of equations and the columns of its Jacobians ([`Lanes`], eight lanes),
+//! and the four-lane halves the homotopy evaluates them in ([`Half`]).
 //!
-//! The homotopy ([`super::homotopy`]) evaluates the Study quadric and the six leg quadrics at
-//! once, one per lane, with the same quaternion formulas as the scalar code (the type is a
-//! [`Ring`]); the elimination of [`super::lu::LaneLu`] updates whole columns at once. Every
-//! operation is a fixed loop over the eight lanes, which the compiler turns into packed
-//! arithmetic (two 256-bit registers per half with AVX, four 128-bit ones without); the
-//! arithmetic per lane is the scalar complex arithmetic of `num_complex` (no fused
-//! multiply-add), so the results do not depend on the instruction set.
+//! The homotopy ([`super::homotopy`]) evaluates the six leg quadrics at once, one per lane,
+//! with the same quaternion formulas as the scalar code (the type is a [`Ring`]), one half at a
+//! time; the elimination of [`super::lu::LaneLu`] updates whole columns at once. Every
+//! operation is a fixed loop over the lanes, which the compiler turns into packed arithmetic
+//! (a half is one 256-bit register for the real parts and one for the imaginary parts with
+//! AVX, two 128-bit ones each without); the arithmetic per lane is the scalar complex
+//! arithmetic of `num_complex` (no fused multiply-add), so the results do not depend on the
+//! instruction set.
 
 use super::quat::Ring;
 use super::study::C;
