@@ -91,7 +91,7 @@ impl GsBatchProblem {
     /// Solves the problem on its own robot, or on `default` when the line gives none.
     ///
     /// # Errors
-    /// As [`solve`].
+    /// As [`solve()`].
     pub fn solve(&self, default: &GsPlatform, options: &GsOptions) -> GsResult<GsFk> {
         let platform = self.platform(default);
         let lengths = match &self.input {

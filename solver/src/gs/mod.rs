@@ -12,7 +12,7 @@
 //! singularity. For a general platform this system has 40 isolated solutions, all nonsingular
 //! (Raghavan 1993; Ronga and Vust 1995; Lazard 1993; Wampler 1996).
 //!
-//! # Algorithm ([`solve`])
+//! # Algorithm ([`solve`](mod@solve))
 //!
 //! 1. *Architectural singularity* ([`singular`]): if the six leg lines are linearly dependent at
 //!    random poses, the platform's forward geometry has curves of solutions (or none); it is
@@ -103,7 +103,7 @@ use study::{C, Vec8};
 /// The generic number of solutions of the GS forward geometry.
 pub const ROOT_COUNT: usize = monodromy::ROOT_COUNT;
 
-/// Options of [`solve`].
+/// Options of [`solve()`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GsOptions {
     /// Prove each solution (Krawczyk) and the set complete.
@@ -239,10 +239,10 @@ pub fn solve(platform: &GsPlatform, lengths: &[f64; 6], options: &GsOptions) -> 
 }
 
 /// All assembly modes for the leg lengths the platform has at `pose` (inverse geometry, then
-/// [`solve`]); `pose` is one of the real solutions.
+/// [`solve()`]); `pose` is one of the real solutions.
 ///
 /// # Errors
-/// As [`solve`].
+/// As [`solve()`].
 pub fn solve_at_pose(platform: &GsPlatform, pose: &Pose, options: &GsOptions) -> GsResult<GsFk> {
     solve(platform, &platform.lengths(pose), options)
 }

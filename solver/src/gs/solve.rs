@@ -34,7 +34,7 @@ pub const DUPLICATE_TOLERANCE: f64 = 1e-9;
 pub const REAL_TOLERANCE: f64 = 1e-8;
 
 /// Largest relative residual of an uncertified, unconverged end point still reported as a
-/// solution (see [`Pool::solutions`]).
+/// solution (see [`GsFk::solutions`](super::GsFk::solutions)).
 pub const REPORT_RESIDUAL: f64 = 1e-9;
 
 /// Pivot ratio under which a solution counts as numerically singular.
