@@ -19,6 +19,15 @@ fn camera_at(eye: [f64; 3], target: [f64; 3], r: f64) -> Camera {
     .unwrap()
 }
 
+/// A camera 1.3 m from the axis at a random azimuth and height, looking at the workspace, with
+/// leg radii of 10 to 30 mm, and a random workspace pose (legs often hidden).
+fn random_view(rng: &mut Lcg) -> (Camera, Pose) {
+    let az = rng.range(0.0, std::f64::consts::TAU);
+    let eye = [1.3 * az.cos(), 1.3 * az.sin(), rng.range(0.1, 0.9)];
+    let camera = camera_at(eye, [0.0, 0.0, 0.2], rng.range(0.01, 0.03));
+    (camera, rng.pose_within(0.12, (0.27, 0.43), 0.15, 0.25))
+}
+
 /// The Section V workspace: `x, y` in `[-0.15, 0.15]` (step 0.025), `z` in `[0.25, 0.45]`
 /// (step 0.025), identity orientation, and the Section V poses.
 fn section_v_workspace() -> Vec<Pose> {
@@ -106,10 +115,7 @@ fn measure_direction_and_stats_is_the_two_calls() {
     let mut rng = Lcg(21);
     let (mut both, mut refused) = (0, 0);
     for _ in 0..60 {
-        let az = rng.range(0.0, std::f64::consts::TAU);
-        let eye = [1.3 * az.cos(), 1.3 * az.sin(), rng.range(0.1, 0.9)];
-        let camera = camera_at(eye, [0.0, 0.0, 0.2], rng.range(0.01, 0.03));
-        let pose = rng.pose_within(0.12, (0.27, 0.43), 0.15, 0.25);
+        let (camera, pose) = random_view(&mut rng);
         let scene = camera.scene(&robot, &pose).unwrap();
         for leg in 0..6 {
             for mode in [NoiseMode::EdgePoints, NoiseMode::Linearised] {
@@ -142,10 +148,7 @@ fn occlusion_intervals_match_brute_force() {
     let mut rng = Lcg(4);
     let mut checked = 0;
     for _ in 0..150 {
-        let az = rng.range(0.0, std::f64::consts::TAU);
-        let eye = [1.3 * az.cos(), 1.3 * az.sin(), rng.range(0.1, 0.9)];
-        let camera = camera_at(eye, [0.0, 0.0, 0.2], rng.range(0.01, 0.03));
-        let pose = rng.pose_within(0.12, (0.27, 0.43), 0.15, 0.25);
+        let (camera, pose) = random_view(&mut rng);
         let scene = camera.scene(&robot, &pose).unwrap();
         for leg in 0..6 {
             let v = scene.visibility(leg);
