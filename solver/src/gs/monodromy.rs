@@ -73,6 +73,7 @@ pub fn random_params(rng: &mut SplitMix) -> Params {
 fn around(q0: &Params, qa: &Params, qb: &Params, chart: [C; 4], x: &Vec8) -> Option<Vec8> {
     let opts = TrackOptions {
         max_step: 0.1,
+        corrector_iterations: 3,
         ..TrackOptions::default()
     };
     let one = C::new(1.0, 0.0);

@@ -7,7 +7,7 @@ use super::problem::{Problem, chart_quality};
 use super::rng::SplitMix;
 use super::start;
 use super::study::{C, StudySystem, Vec8, to_chart};
-use super::track::{Polished, distance, polish, track};
+use super::track::{PathFailure, Polished, TrackOptions, distance, polish, track};
 use super::{GsOptions, GsSolution};
 use legsight_certify::{
     CertifyOptions, ComplexCertificate, Realness, certify_complex, check_solution_set,
@@ -23,7 +23,8 @@ pub const FIRST_PATHS: usize = 24;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Added {
     New,
-    Known,
+    /// Already in the pool; `Some(j)`: path `j` of this attempt ended there before.
+    Known(Option<usize>),
     AtInfinity,
 }
 
@@ -61,6 +62,9 @@ pub(crate) struct Candidate {
     pub converged: bool,
     pub pivot_ratio: f64,
     pub cert: Option<ComplexCertificate<8>>,
+    /// The path of the current attempt that ended here first (`None`: none yet; a conjugate,
+    /// or a solution of an earlier attempt).
+    pub path: Option<usize>,
 }
 
 impl Candidate {
@@ -86,7 +90,36 @@ pub(crate) struct Pool {
     pub failed_paths: usize,
     /// Paths of the last run that ended at infinity.
     pub at_infinity: usize,
+    /// Those paths (their last tracking).
+    infinite: Vec<usize>,
     pub attempts: usize,
+    /// Paths of the current attempt to track again, more carefully, if it ends incomplete
+    /// (see [`Suspects`]).
+    suspects: Suspects,
+}
+
+/// The paths of an attempt whose end may be wrong. Two paths of one homotopy never end at the
+/// same solution (for a generic `gamma` the 40 paths are disjoint): when two do, one of them
+/// jumped to the other's path on the way, and both are `jumped`. A path that failed (its step
+/// fell below the minimum, or its budget ran out) is `unsure`, unless its end point is at
+/// infinity: special geometries have paths that go there at every pose.
+#[derive(Debug, Clone, Default)]
+struct Suspects {
+    jumped: Vec<usize>,
+    unsure: Vec<usize>,
+}
+
+impl Suspects {
+    /// The suspects, the paths that met another first, each once; none of `infinite`.
+    fn ordered(&self, infinite: &[usize]) -> Vec<usize> {
+        let mut out: Vec<usize> = Vec::new();
+        for &i in self.jumped.iter().chain(&self.unsure) {
+            if !out.contains(&i) && !infinite.contains(&i) {
+                out.push(i);
+            }
+        }
+        out
+    }
 }
 
 /// Candidate real charts (24): the 4 axes, the 8 vectors `(1, +-1, +-1, +-1) / 2` and the 12
@@ -167,7 +200,9 @@ impl Pool {
             candidates: Vec::new(),
             failed_paths: 0,
             at_infinity: 0,
+            infinite: Vec::new(),
             attempts: 0,
+            suspects: Suspects::default(),
         }
     }
 
@@ -178,10 +213,19 @@ impl Pool {
     /// its solution set closed under complex conjugation, so each end point brings its
     /// conjugate. The first [`FIRST_PATHS`] paths are tracked and merged together (the
     /// certification chart is chosen from their end points); the others are tracked one at
-    /// a time, only while the pool is not yet complete (enough, uncertified).
+    /// a time, only while the pool is not yet complete (enough, uncertified). When the pool is
+    /// still incomplete after the 40 paths, the paths whose end may be wrong ([`Suspects`])
+    /// are tracked again with [`TrackOptions::careful`](super::TrackOptions::careful), one at
+    /// a time while incomplete; then, while the distinct solutions and the paths at infinity
+    /// are more than 40 together, the paths at infinity.
     fn attempt(&mut self, rng: &mut SplitMix, opts: &GsOptions) -> usize {
         self.attempts += 1;
         self.at_infinity = 0;
+        self.infinite.clear();
+        self.suspects = Suspects::default();
+        for c in &mut self.candidates {
+            c.path = None;
+        }
         let data = start::data();
         // gamma = exp(i theta) with 0.4 <= |theta| <= 1.2: away from 1 (the straight real
         // segment, near which paths of real targets come close) and from -1 (where lambda(s)
@@ -197,26 +241,53 @@ impl Pool {
         let real = self.problem.is_real();
         let first = if real { FIRST_PATHS } else { ROOT_COUNT };
         let mut ends = Vec::with_capacity(first);
-        for x0 in &data.solutions[..first] {
-            ends.extend(self.track_path(&hom, x0, opts));
+        for (i, x0) in data.solutions[..first].iter().enumerate() {
+            ends.extend(self.track_path(&hom, i, x0, &opts.track));
         }
         let mut fresh = self.merge(&ends, opts.certify, real);
-        for x0 in &data.solutions[first..] {
+        for (i, x0) in data.solutions.iter().enumerate().skip(first) {
             if self.done(opts.certify) {
                 break;
             }
-            if let Some(end) = self.track_path(&hom, x0, opts) {
+            if let Some(end) = self.track_path(&hom, i, x0, &opts.track) {
+                fresh += self.merge(&[end], opts.certify, real);
+            }
+        }
+        let careful = opts.track.careful();
+        for i in self.suspects.ordered(&self.infinite) {
+            if self.done(opts.certify) {
+                break;
+            }
+            if let Some(end) = self.track_path(&hom, i, &data.solutions[i], &careful) {
+                fresh += self.merge(&[end], opts.certify, real);
+            }
+        }
+        // More solutions than paths not at infinity: one of those went there by a jump.
+        for i in self.infinite.clone() {
+            if self.done(opts.certify) || self.candidates.len() + self.at_infinity <= ROOT_COUNT {
+                break;
+            }
+            if let Some(end) = self.track_path(&hom, i, &data.solutions[i], &careful) {
                 fresh += self.merge(&[end], opts.certify, real);
             }
         }
         fresh
     }
 
-    /// Tracks one path; its end point, or `None` when it failed before [`ENDGAME_S`].
-    fn track_path(&mut self, hom: &Homotopy, x0: &Vec8, opts: &GsOptions) -> Option<Vec8> {
-        let end = track(hom, x0, &opts.track);
-        if end.failure.is_some() {
+    /// Tracks path `i`; its end point, or `None` when it failed before [`ENDGAME_S`].
+    fn track_path(
+        &mut self,
+        hom: &Homotopy,
+        i: usize,
+        x0: &Vec8,
+        opts: &TrackOptions,
+    ) -> Option<(usize, Vec8)> {
+        let end = track(hom, x0, opts);
+        if let Some(why) = end.failure {
             self.failed_paths += 1;
+            if why != PathFailure::Diverged {
+                self.suspects.unsure.push(i);
+            }
             // Endgame: a path that stalls just before the end (two solutions of the target
             // very close together, whose branch point is near s = 1) is polished from where
             // it stopped; certification decides what it found.
@@ -224,7 +295,7 @@ impl Pool {
                 return None;
             }
         }
-        Some(end.x)
+        Some((i, end.x))
     }
 
     /// Complete (certified) or enough (uncertified).
@@ -236,15 +307,18 @@ impl Pool {
         }
     }
 
-    /// Adds the end points of one attempt to the pool (certification chart, polished,
-    /// deduplicated; certified when asked); returns the number of new solutions.
-    fn merge(&mut self, ends: &[Vec8], certify: bool, conjugates: bool) -> usize {
+    /// Adds the end points `(path, x)` of one attempt to the pool (certification chart,
+    /// polished, deduplicated; certified when asked), noting the [`Suspects`]; returns the
+    /// number of new solutions.
+    fn merge(&mut self, ends: &[(usize, Vec8)], certify: bool, conjugates: bool) -> usize {
         let before = self.candidates.len();
-        let (ends, infinite): (Vec<Vec8>, Vec<Vec8>) = ends.iter().partition(|x| !at_infinity(x));
-        self.at_infinity += infinite.len();
-        let ends = &ends[..];
+        let (ends, infinite): (Vec<_>, Vec<_>) = ends.iter().partition(|(_, x)| !at_infinity(x));
+        for &(i, _) in &infinite {
+            self.ended_at_infinity(i, true);
+        }
         if self.chart.is_none() {
-            let r = choose_chart(ends);
+            let points: Vec<Vec8> = ends.iter().map(|(_, x)| *x).collect();
+            let r = choose_chart(&points);
             self.chart = Some(r);
             self.system = Some(system_of(&self.problem.params, &r.map(|v| C::new(v, 0.0))));
             if certify {
@@ -253,12 +327,15 @@ impl Pool {
         }
         let r = self.chart.expect("chart chosen").map(|v| C::new(v, 0.0));
         let sys = self.system.expect("system built");
-        for x in ends {
-            let Some(y) = to_chart(x, &r) else { continue };
+        for &(i, x) in &ends {
+            let Some(y) = to_chart(&x, &r) else { continue };
             let p = polish_end(&sys, &y);
-            if self.add(&p, certify) == Added::AtInfinity {
-                self.at_infinity += 1;
-                continue;
+            let added = self.add(&p, certify, Some(i));
+            self.ended_at_infinity(i, added == Added::AtInfinity);
+            match added {
+                Added::AtInfinity => continue,
+                Added::Known(Some(j)) if j != i => self.suspects.jumped.extend([j, i]),
+                Added::Known(_) | Added::New => {}
             }
             // The conjugate of a solution of a real system (real chart) is one: the same
             // polish, conjugated.
@@ -267,21 +344,31 @@ impl Pool {
                     x: p.x.map(|v| v.conj()),
                     ..p
                 };
-                self.add(&q, certify);
+                self.add(&q, certify, None);
             }
         }
         self.candidates.len() - before
     }
 
-    /// Adds the polished point `p` unless it is already in the pool (or its certified box
-    /// meets one there) or at infinity; certified when asked.
-    fn add(&mut self, p: &Polished, certify: bool) -> Added {
-        if self
+    /// Notes whether the last tracking of path `i` ended at infinity.
+    fn ended_at_infinity(&mut self, i: usize, infinite: bool) {
+        self.infinite.retain(|&k| k != i);
+        if infinite {
+            self.infinite.push(i);
+        }
+        self.at_infinity = self.infinite.len();
+    }
+
+    /// Adds the polished point `p` (the end of `path`, or `None`) unless it is already in the
+    /// pool (or its certified box meets one there) or at infinity; certified when asked. A
+    /// known solution that no path of this attempt ended at yet is then `path`'s.
+    fn add(&mut self, p: &Polished, certify: bool, path: Option<usize>) -> Added {
+        if let Some(c) = self
             .candidates
-            .iter()
-            .any(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE)
+            .iter_mut()
+            .find(|c| distance(&c.x, &p.x) < DUPLICATE_TOLERANCE)
         {
-            return Added::Known;
+            return Added::Known(claim(c, path));
         }
         let cert = if certify {
             self.interval
@@ -293,13 +380,13 @@ impl Pool {
         // Two overlapping certified boxes may hold the same solution: keep the first.
         if let Some(c) = &cert
             && c.status.is_unique()
-            && self.candidates.iter().any(|k| {
+            && let Some(k) = self.candidates.iter_mut().find(|k| {
                 k.cert.as_ref().is_some_and(|kc| {
                     kc.status.is_unique() && !complex_boxes_disjoint(&kc.enclosure, &c.enclosure)
                 })
             })
         {
-            return Added::Known;
+            return Added::Known(claim(k, path));
         }
         if at_infinity(&p.x) {
             return Added::AtInfinity;
@@ -309,6 +396,7 @@ impl Pool {
             converged: p.converged,
             pivot_ratio: p.pivot_ratio,
             cert,
+            path,
         });
         Added::New
     }
@@ -391,6 +479,15 @@ impl Pool {
         });
         out
     }
+}
+
+/// The path that ended at `c` before (`None`: none), `c` now `path`'s if it was no path's.
+fn claim(c: &mut Candidate, path: Option<usize>) -> Option<usize> {
+    let before = c.path;
+    if before.is_none() {
+        c.path = path;
+    }
+    before
 }
 
 /// Whether an end point is at infinity (see [`AT_INFINITY`]).

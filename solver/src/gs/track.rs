@@ -45,6 +45,27 @@ pub struct TrackOptions {
     pub max_growth: f64,
     /// Factor by which the step shrinks after a rejected step.
     pub shrink: f64,
+    /// Largest contraction factor `theta = |dx_k| / |dx_(k-1)|` of a corrector run (a larger
+    /// one: not in the quadratic basin of a solution, the step is rejected).
+    pub max_contraction: f64,
+}
+
+impl TrackOptions {
+    /// Options for tracking a path again after it may have jumped to another: a ten times
+    /// smaller predictor error, steps at most a fifth as long, at most three corrector
+    /// iterations contracting by at least 4.
+    pub fn careful(&self) -> Self {
+        Self {
+            initial_step: self.initial_step / 5.0,
+            max_step: self.max_step / 5.0,
+            predictor_target: self.predictor_target / 10.0,
+            single_step: self.single_step / 10.0,
+            corrector_iterations: self.corrector_iterations.min(3),
+            max_contraction: self.max_contraction.min(0.25),
+            max_steps: self.max_steps * 4,
+            ..*self
+        }
+    }
 }
 
 impl Default for TrackOptions {
@@ -54,13 +75,14 @@ impl Default for TrackOptions {
             max_step: 0.5,
             min_step: 1e-7,
             max_steps: 3000,
-            corrector_iterations: 3,
+            corrector_iterations: 5,
             corrector_tolerance: 1e-6,
             single_step: 1e-3,
             predictor_target: 1e-3,
             max_norm: 1e8,
             max_growth: 2.0,
             shrink: 0.5,
+            max_contraction: 0.5,
         }
     }
 }
@@ -196,13 +218,14 @@ impl Stepper<'_> {
         Some(out)
     }
 
-    /// Newton corrector at `s` from the prediction `x`. A first correction of relative size at
-    /// most [`TrackOptions::single_step`] is accepted at once (the prediction was already that close
-    /// to a solution, far inside its quadratic basin, and one Newton step squares the error);
-    /// otherwise, with `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the run fails as soon
-    /// as `theta > 1/2` (not in the quadratic basin of a solution) and converges when the
-    /// estimated remaining error `|dx_k| theta / (1 - theta)` is below the tolerance. The velocity
-    /// for the next step comes from the last factorisation.
+    /// Newton corrector at `s` from the prediction `x`. A first correction of relative size
+    /// at most [`TrackOptions::single_step`] is accepted at once (the prediction was already
+    /// that close to a solution, far inside its quadratic basin, and one Newton step squares
+    /// the error); otherwise, with `theta = |dx_k| / |dx_{k-1}|` the contraction factor, the
+    /// run fails as soon as `theta > max_contraction` ([`TrackOptions::max_contraction`]: not
+    /// in the quadratic basin of a solution) and converges when the estimated remaining error
+    /// `|dx_k| theta / (1 - theta)` is below the tolerance. The velocity for the next step
+    /// comes from the last factorisation.
     #[inline(always)]
     fn correct(&mut self, x: &Vec8, s: f64, chart: &Chart) -> Option<Corrected> {
         let opts = self.opts;
@@ -229,7 +252,7 @@ impl Stepper<'_> {
                 rel <= opts.single_step
             } else {
                 let theta = rel / last;
-                if theta > 0.5 {
+                if theta > opts.max_contraction {
                     return None;
                 }
                 rel <= opts.corrector_tolerance
