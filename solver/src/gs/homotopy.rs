@@ -146,22 +146,37 @@ impl Homotopy {
     /// [`Homotopy::eval`] written into `out` (every lane of every field).
     #[inline(always)]
     pub fn eval_into(&self, x: &Vec8, s: f64, out: &mut HomotopyValue) {
+        self.fill::<true>(x, s, out);
+    }
+
+    /// `H_x` and `H_s` at `(x, s)` written into `out`, `out.h` left as it was (what the
+    /// velocity `dx/ds = -H_x^-1 H_s` needs).
+    #[inline(always)]
+    pub fn derivatives_into(&self, x: &Vec8, s: f64, out: &mut HomotopyValue) {
+        self.fill::<false>(x, s, out);
+    }
+
+    /// `H_x`, `H_s` and, if `VALUE`, `H` into `out`.
+    #[inline(always)]
+    fn fill<const VALUE: bool>(&self, x: &Vec8, s: f64, out: &mut HomotopyValue) {
         let (l, dl) = self.lambda(s);
         let (e, g) = split(x);
         let sh = Shared::new(e, g);
         // One half at a time (a loop, not two copies: each half's intermediates fit in the
         // registers).
         for half in 0..2 {
-            sh.legs(&self.legs[half], Half::splat(l), Half::splat(dl), half, out);
+            sh.legs::<VALUE>(&self.legs[half], Half::splat(l), Half::splat(dl), half, out);
         }
         // Lane 0: the Study quadric e.g, with gradient (g, e); lane 7: nothing.
-        out.h.set(0, dot4(&e, &g));
+        if VALUE {
+            out.h.set(0, dot4(&e, &g));
+            out.h.set(7, ZERO);
+        }
         out.hs.set(0, ZERO);
         for i in 0..4 {
             out.hx[i].set(0, g[i]);
             out.hx[4 + i].set(0, e[i]);
         }
-        out.h.set(7, ZERO);
         out.hs.set(7, ZERO);
         for col in &mut out.hx {
             col.set(7, ZERO);
@@ -206,9 +221,16 @@ impl Shared {
     }
 
     /// Four lanes of legs `p` at `lambda = l`, with `dlambda/ds = dl` (see [`Homotopy::eval`]),
-    /// written into the half `half` of `out`.
+    /// written into the half `half` of `out` (`H` only if `VALUE`).
     #[inline(always)]
-    fn legs(&self, p: &LegPaths, l: Half, dl: Half, half: usize, out: &mut HomotopyValue) {
+    fn legs<const VALUE: bool>(
+        &self,
+        p: &LegPaths,
+        l: Half,
+        dl: Half,
+        half: usize,
+        out: &mut HomotopyValue,
+    ) {
         let a = [
             p.a0[0] + p.da[0] * l,
             p.a0[1] + p.da[1] * l,
@@ -223,10 +245,12 @@ impl Shared {
         let (e, g) = (&self.e, &self.g);
         let eb = mul_pure(e, &b);
         let ae = pure_mul(&a, e);
-        let gke = (dot3(&self.p, &b) - dot3(&self.q, &a)) * 4.0;
-        let ese = dot4(&ae, &eb) * -2.0;
-        out.h
-            .set_half(half, &(c * self.ee + self.gg * 4.0 + gke + ese));
+        if VALUE {
+            let gke = (dot3(&self.p, &b) - dot3(&self.q, &a)) * 4.0;
+            let ese = dot4(&ae, &eb) * -2.0;
+            out.h
+                .set_half(half, &(c * self.ee + self.gg * 4.0 + gke + ese));
+        }
         let aeb = pure_mul(&a, &eb);
         let ag = pure_mul(&a, g);
         let gb = mul_pure(g, &b);
@@ -308,6 +332,11 @@ mod tests {
                 "H_s[{i}]"
             );
         }
+        // The derivatives alone are the same numbers, the value untouched.
+        let mut w = HomotopyValue::default();
+        hom.derivatives_into(&x, s, &mut w);
+        assert_eq!((w.hs, w.hx), (v.hs, v.hx));
+        assert_eq!(w.h, Lanes::ZERO);
         // The Jacobian's columns match finite differences.
         for k in 0..8 {
             let mut xp = x;

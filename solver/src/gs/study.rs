@@ -111,10 +111,11 @@ impl LegQuadric<C> {
     pub fn magnitude(&self, e: &[C; 4], g: &[C; 4]) -> f64 {
         let mut m = self.c.norm() * e.iter().map(|v| v.norm_sqr()).sum::<f64>()
             + 4.0 * g.iter().map(|v| v.norm_sqr()).sum::<f64>();
+        let ne = e.map(|v| v.norm());
+        let ng = g.map(|v| v.norm());
         for j in 0..4 {
             for k in 0..4 {
-                m += g[j].norm() * self.k[j][k].norm() * e[k].norm()
-                    + e[j].norm() * self.s[j][k].norm() * e[k].norm();
+                m += ng[j] * self.k[j][k].norm() * ne[k] + ne[j] * self.s[j][k].norm() * ne[k];
             }
         }
         m

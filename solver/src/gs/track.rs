@@ -198,7 +198,7 @@ impl Stepper<'_> {
     fn velocity(&mut self, x: &Vec8, s: f64, chart: &Chart) -> Option<Vec8> {
         self.evals += 1;
         let v = &mut self.value;
-        self.hom.eval_into(x, s, v);
+        self.hom.derivatives_into(x, s, v);
         if !self.factor.factor(&mut v.hx, chart.j) {
             return None;
         }
@@ -279,7 +279,7 @@ fn renormalise(x: &Vec8) -> Option<(Vec8, Chart, C)> {
         }
     }
     let d = x[j];
-    if d.norm() == 0.0 || !d.is_finite() {
+    if (d.re == 0.0 && d.im == 0.0) || !d.is_finite() {
         return None;
     }
     let inv = d.inv();
