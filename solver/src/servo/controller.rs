@@ -14,9 +14,11 @@
 //! For a fixed set-point `u_dn-dot = 0`, `F = 0` and this is eq. 12, `tau_b = -lambda N^{T+} E`;
 //! along a trajectory `F` is the feed-forward that keeps the error decaying while the goal
 //! moves ([`Reference::rates`]). The least-squares solution is computed as
-//! `tau_b = -lambda N^{T+} (E + F / lambda)` by a one-sided Jacobi SVD of `N^T` with its
-//! angular columns divided by the robot scale `L` (the same solution for a full-rank `N^T`; the
-//! scaling makes the reciprocal condition number dimensionally homogeneous). Joint rates
+//! `tau_b = -lambda N^{T+} (E + F / lambda)` with the angular columns of `N^T` divided by the
+//! robot scale `L` (the same solution for a full-rank `N^T`; the scaling makes the reciprocal
+//! condition number dimensionally homogeneous): a Householder QR `N^T = Q R` and back
+//! substitution in `R x = Q^T (E + F / lambda)`, the reciprocal condition number from the
+//! singular values of `R` (those of the scaled `N^T`) by a one-sided Jacobi SVD. Joint rates
 //! follow by the selected [`JointMap`] (eq. 13 with eq. 5, or eq. 4).
 //!
 //! **Weighted control** ([`Controller::control_weighted`], 4 to 6 legs; docs/camera.md). With
@@ -84,7 +86,7 @@ pub enum ControlOutcome {
         /// The reciprocal condition number met.
         rcond: f64,
     },
-    /// The Jacobi SVD did not converge.
+    /// The Jacobi SVD (the singular values of `N^T`) did not converge.
     SvdFailed,
 }
 
@@ -177,7 +179,7 @@ impl<'a> Controller<'a> {
                 e[per * r + i] = en[i];
             }
         }
-        let Some((x, rcond)) = jacobi_lstsq(&mut cols, per * self.observed.len(), &e) else {
+        let Some((x, rcond)) = qr_lstsq(&mut cols, per * self.observed.len(), &e) else {
             return ControlOutcome::SvdFailed;
         };
         if rcond.is_nan() || rcond <= SINGULAR_RCOND {
@@ -231,31 +233,117 @@ impl<'a> Controller<'a> {
     }
 }
 
-/// Least-squares solution `x = A^+ b` of an `m x 6` system (`m <= 18`) by a one-sided Jacobi
-/// SVD (Hestenes): plane rotations orthogonalise the columns of `A V`, then
-/// `x = sum_j v_j (a_j . b) / sigma_j^2` over the non-negligible `sigma_j = |a_j|`. Returns the
-/// solution and `sigma_min / sigma_max`, or `None` if the sweeps do not converge.
-#[allow(clippy::needless_range_loop)]
-fn jacobi_lstsq(
+/// Least-squares solution `x = A^+ b` of an `m x 6` system (`m <= 18`, columns `a[c][..m]`,
+/// overwritten) and its reciprocal condition number `sigma_min / sigma_max`. A Householder QR
+/// reduces it to the square triangular system `R x = c` (`A = Q R`, `c` the first six entries
+/// of `Q^T b`, [`householder_qr`]), solved by back substitution; `A` and `R` have the same
+/// singular values, those of `R` by a one-sided Jacobi SVD ([`singular_values`]). The
+/// solution is that of full rank (`rcond > 1e-14`; `x = 0` otherwise, and for a zero or
+/// non-finite `A`). `None` if the Jacobi sweeps do not converge.
+fn qr_lstsq(
     a: &mut [[f64; MAX_ROWS]; 6],
     m: usize,
     b: &[f64; MAX_ROWS],
 ) -> Option<([f64; 6], f64)> {
-    let mut v = [[0.0f64; 6]; 6];
-    for (j, row) in v.iter_mut().enumerate() {
-        row[j] = 1.0;
+    let (r, c, perm) = householder_qr(a, m, b);
+    let rt: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| r[j][i]));
+    let sigma = singular_values(rt)?;
+    let smax = sigma.iter().cloned().fold(0.0, f64::max);
+    let smin = sigma.iter().cloned().fold(f64::INFINITY, f64::min);
+    if !(smax > 0.0 && smax.is_finite()) {
+        return Some(([0.0; 6], 0.0));
     }
-    let mut converged = false;
+    if smin <= 1e-14 * smax {
+        return Some(([0.0; 6], smin / smax));
+    }
+    let y = back_substitute(&r, &c);
+    let mut x = [0.0; 6];
+    for (k, &j) in perm.iter().enumerate() {
+        x[j] = y[k];
+    }
+    Some((x, smin / smax))
+}
+
+/// The solution of `R x = c` for the upper-triangular `R` (columns `r[j]`, nonzero diagonal):
+/// `x_i = (c_i - sum_{j > i} R_ij x_j) / R_ii` from `i = 5` down.
+fn back_substitute(r: &[[f64; 6]; 6], c: &[f64; 6]) -> [f64; 6] {
+    let mut x = [0.0; 6];
+    for i in (0..6).rev() {
+        let tail: f64 = (i + 1..6).map(|j| r[j][i] * x[j]).sum();
+        x[i] = (c[i] - tail) / r[i][i];
+    }
+    x
+}
+
+/// Householder QR of the `m x 6` matrix with columns `a[c][..m]` (overwritten): reflections
+/// `H_k = I - 2 w_k w_k^T / |w_k|^2`, `w_k = x_k - alpha_k e_k` with `x_k` the part of column `k`
+/// from row `k` on and `alpha_k = -sign(x_kk) |x_k|`, make `H_5 ... H_0 A = [R; 0]`. Returns the
+/// columns of the upper-triangular `R` (6 x 6; rows from `m` on zero when `m < 6`) and the first
+/// six entries of `Q^T b = H_5 ... H_0 b`.
+#[allow(clippy::needless_range_loop)]
+fn householder_qr(
+    a: &mut [[f64; MAX_ROWS]; 6],
+    m: usize,
+    b: &[f64; MAX_ROWS],
+) -> ([[f64; 6]; 6], [f64; 6], [usize; 6]) {
+    let mut b = *b;
+    let mut r = [[0.0f64; 6]; 6];
+    let mut perm: [usize; 6] = std::array::from_fn(|j| j);
+    let tail_norm2 = |col: &[f64; MAX_ROWS], k: usize| col[k..m].iter().map(|x| x * x).sum::<f64>();
+    for k in 0..6.min(m) {
+        let mut best = (k, tail_norm2(&a[k], k));
+        for c in k + 1..6 {
+            let n2 = tail_norm2(&a[c], k);
+            if n2 > best.1 {
+                best = (c, n2);
+            }
+        }
+        if best.0 != k {
+            a.swap(k, best.0);
+            perm.swap(k, best.0);
+        }
+        let norm = best.1.sqrt();
+        if norm > 0.0 {
+            let alpha = if a[k][k] > 0.0 { -norm } else { norm };
+            let mut w = [0.0f64; MAX_ROWS];
+            w[k..m].copy_from_slice(&a[k][k..m]);
+            w[k] -= alpha;
+            let w2 = w[k..m].iter().map(|x| x * x).sum::<f64>();
+            let reflect = |col: &mut [f64; MAX_ROWS]| {
+                let f = 2.0 * (k..m).map(|i| w[i] * col[i]).sum::<f64>() / w2;
+                for i in k..m {
+                    col[i] -= f * w[i];
+                }
+            };
+            for col in a[k + 1..].iter_mut() {
+                reflect(col);
+            }
+            reflect(&mut b);
+            a[k][k] = alpha;
+        }
+    }
+    for (c, rc) in r.iter_mut().enumerate() {
+        for i in 0..=c.min(m.saturating_sub(1)) {
+            rc[i] = a[c][i];
+        }
+    }
+    let c = std::array::from_fn(|i| if i < m { b[i] } else { 0.0 });
+    (r, c, perm)
+}
+
+/// The singular values of a 6 x 6 matrix (columns `r_j`) by a one-sided Jacobi SVD
+/// (Hestenes): for each pair `(p, q)` with `gamma = r_p . r_q` not below
+/// `1e-15 sqrt(|r_p|^2 |r_q|^2)`, the rotation `t = sign(zeta) / (|zeta| + sqrt(1 + zeta^2))`,
+/// `zeta = (|r_q|^2 - |r_p|^2) / (2 gamma)`, `c = 1 / sqrt(1 + t^2)`, `s = c t`
+/// (`r_p <- c r_p - s r_q`, `r_q <- s r_p + c r_q`) makes the two columns orthogonal; sweeps
+/// until none rotates (at most 40), then `sigma_j = |r_j|`. `None` when the sweeps do not
+/// converge.
+fn singular_values(mut r: [[f64; 6]; 6]) -> Option<[f64; 6]> {
     for _sweep in 0..40 {
         let mut rotated = false;
         for p in 0..5 {
             for q in p + 1..6 {
-                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                for i in 0..m {
-                    alpha += a[p][i] * a[p][i];
-                    beta += a[q][i] * a[q][i];
-                    gamma += a[p][i] * a[q][i];
-                }
+                let (alpha, beta, gamma) = dots(&r[p], &r[q]);
                 if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
                     continue;
                 }
@@ -264,42 +352,113 @@ fn jacobi_lstsq(
                 let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
                 let c = 1.0 / (1.0 + t * t).sqrt();
                 let s = c * t;
-                for i in 0..m {
-                    let (x, y) = (a[p][i], a[q][i]);
-                    a[p][i] = c * x - s * y;
-                    a[q][i] = s * x + c * y;
-                }
-                for row in v.iter_mut() {
-                    let (x, y) = (row[p], row[q]);
-                    row[p] = c * x - s * y;
-                    row[q] = s * x + c * y;
+                let (xp, xq) = (r[p], r[q]);
+                for i in 0..6 {
+                    r[p][i] = c * xp[i] - s * xq[i];
+                    r[q][i] = s * xp[i] + c * xq[i];
                 }
             }
         }
         if !rotated {
-            converged = true;
-            break;
+            return Some(std::array::from_fn(|j| dots(&r[j], &r[j]).0.sqrt()));
         }
     }
-    if !converged {
-        return None;
+    None
+}
+
+/// `(x . x, y . y, x . y)` of two 6-vectors.
+#[inline]
+fn dots(x: &[f64; 6], y: &[f64; 6]) -> (f64, f64, f64) {
+    let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
+    for i in 0..6 {
+        xx += x[i] * x[i];
+        yy += y[i] * y[i];
+        xy += x[i] * y[i];
     }
-    let sigma: [f64; 6] =
-        std::array::from_fn(|j| (0..m).map(|i| a[j][i] * a[j][i]).sum::<f64>().sqrt());
-    let smax = sigma.iter().cloned().fold(0.0, f64::max);
-    let smin = sigma.iter().cloned().fold(f64::INFINITY, f64::min);
-    if !(smax > 0.0 && smax.is_finite()) {
-        return Some(([0.0; 6], 0.0));
-    }
-    let mut x = [0.0; 6];
-    for j in 0..6 {
-        if sigma[j] <= 1e-14 * smax {
-            continue;
+    (xx, yy, xy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::Lcg;
+    use nalgebra::DMatrix;
+
+    /// A random `m x 6` matrix (columns) with singular values spread over `10^-spread .. 1`.
+    fn random_system(
+        rng: &mut Lcg,
+        m: usize,
+        spread: f64,
+    ) -> ([[f64; MAX_ROWS]; 6], [f64; MAX_ROWS]) {
+        let mut cols = [[0.0; MAX_ROWS]; 6];
+        for (c, col) in cols.iter_mut().enumerate() {
+            let s = 10f64.powf(-spread * c as f64 / 5.0);
+            for x in col[..m].iter_mut() {
+                *x = s * rng.range(-1.0, 1.0);
+            }
         }
-        let proj: f64 = (0..m).map(|i| a[j][i] * b[i]).sum::<f64>() / (sigma[j] * sigma[j]);
-        for (r, xr) in x.iter_mut().enumerate() {
-            *xr += v[r][j] * proj;
+        // Mix the columns so the small one is not a plain column.
+        let mix: [[f64; 6]; 6] = std::array::from_fn(|_| rng.array());
+        let mut mixed = [[0.0; MAX_ROWS]; 6];
+        for (c, out) in mixed.iter_mut().enumerate() {
+            for (k, col) in cols.iter().enumerate() {
+                for i in 0..m {
+                    out[i] += col[i] * (mix[k][c] - 0.5) * if k == c { 4.0 } else { 1.0 };
+                }
+            }
+        }
+        let mut b = [0.0; MAX_ROWS];
+        for x in b[..m].iter_mut() {
+            *x = rng.range(-1.0, 1.0);
+        }
+        (mixed, b)
+    }
+
+    #[test]
+    fn qr_lstsq_agrees_with_the_svd_pseudo_inverse() {
+        let mut rng = Lcg(14);
+        for case in 0..400 {
+            let m = [6, 9, 12, 18][case % 4];
+            let spread = rng.range(0.0, 6.0);
+            let (a, b) = random_system(&mut rng, m, spread);
+            let dense = DMatrix::from_fn(m, 6, |i, c| a[c][i]);
+            let svd = dense.clone().svd(true, true);
+            let sv = &svd.singular_values;
+            let want_rcond = sv.min() / sv.max();
+            let rhs = nalgebra::DVector::from_fn(m, |i, _| b[i]);
+            let want = svd.solve(&rhs, 0.0).unwrap();
+            let mut work = a;
+            let (x, rcond) = qr_lstsq(&mut work, m, &b).unwrap();
+            // Singular values to a small multiple of eps sigma_max (both methods backward
+            // stable): rcond to about eps absolute.
+            let drcond = (rcond - want_rcond).abs();
+            assert!(
+                drcond <= 1e-14 + 1e-12 * want_rcond,
+                "case {case}: rcond {rcond:e} vs {want_rcond:e}"
+            );
+            // The solution to the conditioning of the least-squares problem:
+            // |dx| / |x| <= c eps (kappa + kappa^2) with kappa = 1 / rcond.
+            let kappa = 1.0 / want_rcond;
+            let err = (0..6).map(|c| (x[c] - want[c]).powi(2)).sum::<f64>().sqrt();
+            let tol = 1e-14 * want.norm() * (kappa + kappa * kappa);
+            assert!(
+                err <= tol,
+                "case {case} (rcond {want_rcond:e}): |dx| {err:e} > {tol:e}"
+            );
         }
     }
-    Some((x, smin / smax))
+
+    #[test]
+    fn qr_lstsq_refuses_nothing_it_should_solve_and_flags_rank_deficiency() {
+        let mut rng = Lcg(15);
+        let (mut a, b) = random_system(&mut rng, 9, 1.0);
+        a[5] = a[2];
+        let (x, rcond) = qr_lstsq(&mut a.clone(), 9, &b).unwrap();
+        assert!(rcond < 1e-14, "{rcond}");
+        assert_eq!(x, [0.0; 6]);
+        a[0][0] = f64::NAN;
+        assert!(qr_lstsq(&mut a, 9, &b).is_none_or(|(_, r)| r.is_nan()));
+        let (x, rcond) = qr_lstsq(&mut [[0.0; MAX_ROWS]; 6], 9, &b).unwrap();
+        assert_eq!((x, rcond), ([0.0; 6], 0.0));
+    }
 }

@@ -275,10 +275,12 @@ fn track_servo_predicts_simulation() {
         };
         let sim = simulate(&robot, set, &a, &b, &o).unwrap();
         if let Verdict::Diverged { reason, .. } = &sim.verdict
-            && reason.contains("no nearby platform pose")
+            && (reason.contains("no nearby platform pose") || reason.contains("(Type 1)"))
         {
             // The commanded leg lengths left the assembly region of the real GS platform (its
-            // own singularity or boundary): outside what the hidden-robot prediction covers.
+            // own singularity or boundary, or a length through zero): outside what the
+            // hidden-robot prediction covers. Near such a breakdown the motion is chaotic
+            // (rounding decides which of the two ends it first), so both count as lost.
             lost += 1;
             continue;
         }
