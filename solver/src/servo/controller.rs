@@ -323,9 +323,8 @@ fn householder_qr(
         }
     }
     for (c, rc) in r.iter_mut().enumerate() {
-        for i in 0..=c.min(m.saturating_sub(1)) {
-            rc[i] = a[c][i];
-        }
+        let rows = (c + 1).min(m);
+        rc[..rows].copy_from_slice(&a[c][..rows]);
     }
     let c = std::array::from_fn(|i| if i < m { b[i] } else { 0.0 });
     (r, c, perm)
