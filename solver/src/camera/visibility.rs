@@ -20,9 +20,12 @@
 //!   is "hides nothing"). For the others the range of `s` whose rays meet the
 //!   occluder at all is computed exactly (seen from the optical centre a finite cylinder is the
 //!   union of its two end discs and the rectangle between its contour generators: linear
-//!   bounds and two quadratics); inside it the limb is sampled (at least 12 samples, at most
-//!   half the occluder's apparent width apart) and each change between seen and hidden is
-//!   located by bisection to 0.01 px.
+//!   bounds and two quadratics). When the limb's piece in that shadow range keeps clear of the
+//!   occluder's solid cylinder (and the occluder is in front of the camera), the piece is
+//!   hidden wholly or not at all, decided by one ray test: the hidden piece is the shadow range,
+//!   exact. Otherwise the limb is sampled inside it (at least 12 samples, at most half the
+//!   occluder's apparent width apart) and each change between seen and hidden is located by
+//!   bisection to 0.01 px.
 //! - **Observability.** A leg is observable when both limbs keep a visible piece of at least
 //!   `min_segment_px`. `visible_fraction` is the visible share of the two limbs' extents
 //!   (in `s`).
@@ -311,6 +314,82 @@ fn may_occlude(p: &LegProjection, j: usize, occ: &LegProjection) -> bool {
 /// discriminant), so a culled occluder is one the ray test would find hiding nothing.
 const CULL_MARGIN: f64 = 1e-6;
 
+/// How [`limb_visibility_with`] finds the hidden pieces (every combination gives the same
+/// visibility up to the bisection precision [`BISECTION_PX`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Method {
+    /// Skip occluders by the conservative pre-tests of [`LimbWedge`] (the same result, to the
+    /// bit).
+    cull: bool,
+    /// Take the exact shadow range for the hidden piece when the limb keeps clear of the
+    /// occluder ([`limb_clear_of`]); `false`: always sample and bisect.
+    closed_form: bool,
+}
+
+impl Method {
+    /// The method of [`limb_visibility`]: pre-tests and the closed form.
+    const FAST: Method = Method {
+        cull: true,
+        closed_form: true,
+    };
+}
+
+/// Whether the limb segment from `X0 = P(s0)` to `X1 = P(s1)` stays farther than the radius
+/// (with a margin of [`CULL_MARGIN`] of the scene's extent) from the axis segment `A B` of
+/// `occ`: the distance `min |X0 + a (X1 - X0) - A - b (B - A)|` over `a, b` in `[0, 1]` (the
+/// closest points of two segments) exceeds `r (1 + CULL_MARGIN) + CULL_MARGIN max(|X0|, |X1|,
+/// |A|, |B|)`. Then no point of the piece lies in the solid cylinder.
+fn limb_clear_of(p: &LegProjection, j: usize, occ: &LegProjection, (s0, s1): (f64, f64)) -> bool {
+    let (x0, x1) = (p.limb_point(j, s0), p.limb_point(j, s1));
+    let a = occ.base_joint;
+    let b = a + occ.direction * occ.length;
+    let dist = segment_distance(&x0, &x1, &a, &b);
+    let scale = x0.norm().max(x1.norm()).max(a.norm()).max(b.norm());
+    dist > occ.radius * (1.0 + CULL_MARGIN) + CULL_MARGIN * scale
+}
+
+/// The distance between the segments `P0 P1` and `Q0 Q1`: with `d1 = P1 - P0`,
+/// `d2 = Q1 - Q0`, `w = P0 - Q0`, the minimum of `|w + a d1 - b d2|` over `a, b` in `[0, 1]`,
+/// from the stationary point `a = (b_ f - c e) / (a_ e - b_^2)` (`a_ = d1.d1`, `b_ = d1.d2`,
+/// `c = d1.w`, `e = d2.d2`, `f = d2.w`) clamped, then `b = (b_ a + f) / e` clamped and `a`
+/// re-solved for the clamped `b` (parallel or degenerate segments included).
+fn segment_distance(
+    p0: &Vector3<f64>,
+    p1: &Vector3<f64>,
+    q0: &Vector3<f64>,
+    q1: &Vector3<f64>,
+) -> f64 {
+    let (d1, d2, w) = (p1 - p0, q1 - q0, p0 - q0);
+    let (aa, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&w));
+    let (sa, sb) = if aa <= 0.0 && e <= 0.0 {
+        (0.0, 0.0)
+    } else if aa <= 0.0 {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&w);
+        if e <= 0.0 {
+            ((-c / aa).clamp(0.0, 1.0), 0.0)
+        } else {
+            let bb = d1.dot(&d2);
+            let denom = aa * e - bb * bb;
+            let sa = if denom > 0.0 {
+                ((bb * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let sb = (bb * sa + f) / e;
+            if sb < 0.0 {
+                ((-c / aa).clamp(0.0, 1.0), 0.0)
+            } else if sb > 1.0 {
+                (((bb - c) / aa).clamp(0.0, 1.0), 1.0)
+            } else {
+                (sa, sb)
+            }
+        }
+    };
+    (w + d1 * sa - d2 * sb).norm()
+}
+
 /// A lower bound on the distance from the optical centre to the solid cylinder of `occ`: the
 /// distance to its axis segment `A + t u`, `t` in `[0, length]`, less its radius.
 fn nearest_distance(occ: &LegProjection) -> f64 {
@@ -410,6 +489,13 @@ fn quadratic_le0(a: f64, b: f64, c: f64, lo: f64, hi: f64) -> Option<(f64, f64)>
     }
 }
 
+/// Whether the whole solid cylinder of `occ` lies beyond the near plane: both joints have
+/// `z - r > NEAR_PLANE_M` (then [`shadow_range`] is exact).
+fn in_front(occ: &LegProjection) -> bool {
+    let b = occ.base_joint + occ.direction * occ.length;
+    occ.base_joint.z - occ.radius > NEAR_PLANE_M && b.z - occ.radius > NEAR_PLANE_M
+}
+
 /// The range of `[s0, s1]` where the ray from the optical centre through `P(s)` (limb `j` of
 /// `p`, beyond `P(s)` as well) meets the finite cylinder of `occ`: a convex set's cone cut by a
 /// line, one interval. Seen from the optical centre the cylinder is the union of its two end
@@ -422,12 +508,12 @@ fn shadow_range(
     occ: &LegProjection,
     (s0, s1): (f64, f64),
 ) -> Option<(f64, f64)> {
+    if !in_front(occ) {
+        return Some((s0, s1));
+    }
     let a = occ.base_joint;
     let b = a + occ.direction * occ.length;
     let r = occ.radius;
-    if a.z - r <= NEAR_PLANE_M || b.z - r <= NEAR_PLANE_M {
-        return Some((s0, s1));
-    }
     let p0 = p.limb_point(j, 0.0);
     let d = p.direction;
     let mut hull: Option<(f64, f64)> = None;
@@ -491,11 +577,20 @@ fn shadow_range(
 pub const BISECTION_PX: f64 = 1e-2;
 
 /// The `s` intervals of `[s0, s1]` where limb `j` of `p` is hidden by `occ` (one interval in
-/// exact arithmetic). Inside the exact [`shadow_range`] the limb is sampled (at least 12
-/// samples, at most half the occluder's apparent width apart) and each change between seen and
-/// hidden is located by bisection to [`BISECTION_PX`]. With `near` (a lower bound on the
-/// occluder's distance, [`nearest_distance`]) nothing is sampled when the occluder lies behind
-/// the shadow range's part of the limb ([`LimbWedge::behind`]).
+/// exact arithmetic), within the exact [`shadow_range`] `S` (the limb points whose rays meet
+/// the occluder at all). With `near` (a lower bound on the occluder's distance,
+/// [`nearest_distance`]) nothing is hidden when the occluder lies behind the part `S` of the
+/// limb ([`LimbWedge::behind`]).
+///
+/// - **Clear of the occluder** (`closed_form`, the occluder in front of the camera and the
+///   piece `S` of the limb outside its solid cylinder, [`limb_clear_of`]): along `S` the
+///   nearest intersection `lambda_1(s)` of the ray with the occluder is continuous, and it
+///   cannot reach `1` (that would put `P(s)` in the cylinder), so `S` is hidden wholly or not
+///   at all: one ray test at its middle decides, and the hidden piece is `S` itself, exact.
+/// - **Otherwise** the limb is sampled over `S` (at least 12 samples, at most half the
+///   occluder's apparent width apart) and each change between seen and hidden is located by
+///   bisection to [`BISECTION_PX`].
+#[allow(clippy::too_many_arguments)]
 fn hidden_by(
     k: &Intrinsics,
     p: &LegProjection,
@@ -503,6 +598,7 @@ fn hidden_by(
     occ: &LegProjection,
     range: (f64, f64),
     near: Option<f64>,
+    closed_form: bool,
     out: &mut Vec16,
 ) {
     let Some((s0, s1)) = shadow_range(p, j, occ, range) else {
@@ -515,6 +611,27 @@ fn hidden_by(
     if !(len_px.is_finite() && len_px > 1e-6) {
         return;
     }
+    if closed_form && in_front(occ) && limb_clear_of(p, j, occ, (s0, s1)) {
+        if Cylinder::new(occ).hides(&p.limb_point(j, 0.5 * (s0 + s1))) {
+            out.push(s0, s1);
+        }
+        return;
+    }
+    sample_hidden(k, p, j, occ, (s0, s1), len_px, out);
+}
+
+/// The sampled search of [`hidden_by`] over the shadow range `(s0, s1)` of pixel length
+/// `len_px`: samples at most half the occluder's apparent width apart (at least 12), each
+/// change between seen and hidden located by bisection to [`BISECTION_PX`].
+fn sample_hidden(
+    k: &Intrinsics,
+    p: &LegProjection,
+    j: usize,
+    occ: &LegProjection,
+    (s0, s1): (f64, f64),
+    len_px: f64,
+    out: &mut Vec16,
+) {
     let za = occ.base_joint.z;
     let zb = (occ.base_joint + occ.direction * occ.length).z;
     let zmax = za.max(zb).max(NEAR_PLANE_M);
@@ -590,7 +707,7 @@ impl Vec16 {
 }
 
 /// The pieces of `range` of limb `j` of leg `leg` hidden by the other legs (appended to
-/// `hidden`), and the bit set of the legs hiding some. Each other leg goes through [`may_occlude`], then (with `cull`) the
+/// `hidden`), and the bit set of the legs hiding some. Each other leg goes through [`may_occlude`], then (with `method.cull`) the
 /// conservative pre-tests of [`LimbWedge`], then [`hidden_by`]: `cull` changes the work done,
 /// never the result.
 fn hidden_pieces(
@@ -599,11 +716,11 @@ fn hidden_pieces(
     leg: usize,
     j: usize,
     range: (f64, f64),
-    cull: bool,
+    method: Method,
     hidden: &mut Vec16,
 ) -> u8 {
     let p = &legs[leg];
-    let wedge = cull.then(|| LimbWedge::new(p, j, range));
+    let wedge = method.cull.then(|| LimbWedge::new(p, j, range));
     let mut occluded_by = 0;
     for (o, occ) in legs.iter().enumerate() {
         if o == leg || !may_occlude(p, j, occ) {
@@ -616,7 +733,7 @@ fn hidden_pieces(
             continue;
         }
         let before = hidden.len;
-        hidden_by(k, p, j, occ, range, near, hidden);
+        hidden_by(k, p, j, occ, range, near, method.closed_form, hidden);
         if hidden.len > before {
             occluded_by |= 1 << o;
         }
@@ -631,16 +748,16 @@ pub fn limb_visibility(
     leg: usize,
     j: usize,
 ) -> LimbVisibility {
-    limb_visibility_with(camera, legs, leg, j, true)
+    limb_visibility_with(camera, legs, leg, j, Method::FAST)
 }
 
-/// [`limb_visibility`], with or without the pre-tests (`cull`; the same result).
+/// [`limb_visibility`] by the given [`Method`].
 fn limb_visibility_with(
     camera: &Camera,
     legs: &[LegProjection; LEG_COUNT],
     leg: usize,
     j: usize,
-    cull: bool,
+    method: Method,
 ) -> LimbVisibility {
     let k = &camera.intrinsics;
     let p = &legs[leg];
@@ -660,7 +777,7 @@ fn limb_visibility_with(
     vis.in_image = Some(range);
     vis.in_image_px = piece_length_px(k, p, j, range);
     let mut hidden = Vec16::new();
-    vis.occluded_by = hidden_pieces(k, legs, leg, j, range, cull, &mut hidden);
+    vis.occluded_by = hidden_pieces(k, legs, leg, j, range, method, &mut hidden);
     let hs = &mut hidden.items[..hidden.len];
     hs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut cursor = range.0;
@@ -712,19 +829,19 @@ pub fn leg_visibility(
     legs: &[LegProjection; LEG_COUNT],
     leg: usize,
 ) -> LegVisibility {
-    leg_visibility_with(camera, legs, leg, true)
+    leg_visibility_with(camera, legs, leg, Method::FAST)
 }
 
-/// [`leg_visibility`], with or without the pre-tests (`cull`; the same result).
+/// [`leg_visibility`] by the given [`Method`].
 fn leg_visibility_with(
     camera: &Camera,
     legs: &[LegProjection; LEG_COUNT],
     leg: usize,
-    cull: bool,
+    method: Method,
 ) -> LegVisibility {
     let limbs = [
-        limb_visibility_with(camera, legs, leg, 0, cull),
-        limb_visibility_with(camera, legs, leg, 1, cull),
+        limb_visibility_with(camera, legs, leg, 0, method),
+        limb_visibility_with(camera, legs, leg, 1, method),
     ];
     let (a, b) = camera.visible_extent;
     let extent = (b - a) * legs[leg].length;
@@ -743,6 +860,12 @@ fn leg_visibility_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The closed form without the pre-tests.
+    const NO_CULL: Method = Method {
+        cull: false,
+        closed_form: true,
+    };
 
     fn proj(a: [f64; 3], u: [f64; 3], q: f64, r: f64) -> LegProjection {
         LegProjection::new(0, Vector3::from(a), Vector3::from(u).normalize(), q, r).unwrap()
@@ -855,8 +978,8 @@ mod tests {
             };
             let legs = scene.projections();
             for leg in 0..LEG_COUNT {
-                let fast = leg_visibility_with(&camera, legs, leg, true);
-                let exact = leg_visibility_with(&camera, legs, leg, false);
+                let fast = leg_visibility_with(&camera, legs, leg, Method::FAST);
+                let exact = leg_visibility_with(&camera, legs, leg, NO_CULL);
                 assert_eq!(format!("{fast:?}"), format!("{exact:?}"), "leg {}", leg + 1);
                 assert_eq!(fast, exact);
                 let p = &legs[leg];
@@ -906,13 +1029,184 @@ mod tests {
             let pose = Pose::from_position(-0.1 * t, 0.1 * t, 0.3);
             let scene = camera.scene(&robot, &pose).unwrap();
             for leg in 0..LEG_COUNT {
-                let fast = leg_visibility_with(&camera, scene.projections(), leg, true);
-                let exact = leg_visibility_with(&camera, scene.projections(), leg, false);
+                let fast = leg_visibility_with(&camera, scene.projections(), leg, Method::FAST);
+                let exact = leg_visibility_with(&camera, scene.projections(), leg, NO_CULL);
                 assert_eq!(format!("{fast:?}"), format!("{exact:?}"));
                 hidden += usize::from(exact.limbs.iter().any(|l| l.occluded_by != 0));
             }
         }
         assert!(hidden > 300, "{hidden}");
+    }
+
+    /// Sampling and bisection everywhere (the pre-tests kept).
+    const SAMPLED: Method = Method {
+        cull: true,
+        closed_form: false,
+    };
+
+    /// The closed form ([`Method::FAST`]) against sampling and bisection everywhere
+    /// ([`SAMPLED`]) on `scenes` random scenes: the same legs hiding each limb, the same number
+    /// of visible pieces, their ends within [`BISECTION_PX`] in the image, the same
+    /// observability. Returns the limbs compared that some leg hides and the (limb, occluder)
+    /// pairs taken in closed form and sampled.
+    fn closed_form_agrees(seed: u64, scenes: usize) -> (usize, usize, usize) {
+        use crate::Robot;
+        let robot = Robot::deltalab();
+        let mut rng = crate::testutil::Lcg(seed);
+        let (mut occluded, mut closed, mut sampled) = (0, 0, 0);
+        for _ in 0..scenes {
+            let (camera, pose) = random_scene_parts(&mut rng);
+            let Ok(scene) = camera.scene(&robot, &pose) else {
+                continue;
+            };
+            let legs = scene.projections();
+            let k = &camera.intrinsics;
+            for leg in 0..LEG_COUNT {
+                let fast = leg_visibility_with(&camera, legs, leg, Method::FAST);
+                let slow = leg_visibility_with(&camera, legs, leg, SAMPLED);
+                let p = &legs[leg];
+                for (j, (f, s)) in fast.limbs.iter().zip(&slow.limbs).enumerate() {
+                    let at = format!("leg {} limb {j}", leg + 1);
+                    assert_eq!(f.in_image, s.in_image, "{at}");
+                    assert_eq!(f.occluded_by, s.occluded_by, "{at}");
+                    assert_eq!(f.visible.len(), s.visible.len(), "{at}: {f:?} {s:?}");
+                    for (a, b) in f.visible.as_slice().iter().zip(s.visible.as_slice()) {
+                        for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+                            let d = (k.pixel(&p.limb_point(j, x)) - k.pixel(&p.limb_point(j, y)))
+                                .norm();
+                            assert!(d <= BISECTION_PX, "{at}: ends {x} {y} {d} px apart");
+                        }
+                    }
+                    assert!(
+                        (f.longest_px - s.longest_px).abs() <= 2.0 * BISECTION_PX,
+                        "{at}"
+                    );
+                    occluded += usize::from(f.occluded_by != 0);
+                    let Some(range) = f.in_image else { continue };
+                    for (o, occ) in legs.iter().enumerate() {
+                        if o == leg || !may_occlude(p, j, occ) {
+                            continue;
+                        }
+                        let Some(sr) = shadow_range(p, j, occ, range) else {
+                            continue;
+                        };
+                        if in_front(occ) && limb_clear_of(p, j, occ, sr) {
+                            closed += 1;
+                        } else {
+                            sampled += 1;
+                        }
+                    }
+                }
+                // Piece lengths agree to twice the end tolerance, so observability may differ
+                // only for a limb within that of `min_segment_px`.
+                let near_threshold = fast.limbs.iter().zip(&slow.limbs).any(|(f, s)| {
+                    (f.longest_px - camera.min_segment_px).abs() <= 2.0 * BISECTION_PX
+                        || (s.longest_px - camera.min_segment_px).abs() <= 2.0 * BISECTION_PX
+                });
+                assert!(
+                    fast.observable == slow.observable || near_threshold,
+                    "leg {}: {fast:?} {slow:?}",
+                    leg + 1
+                );
+            }
+        }
+        (occluded, closed, sampled)
+    }
+
+    #[test]
+    fn closed_form_agrees_with_sampling() {
+        let (occluded, closed, sampled) = closed_form_agrees(41, 1500);
+        eprintln!("{occluded} hidden limbs, {closed} pairs in closed form, {sampled} sampled");
+        assert!(occluded > 1000, "{occluded}");
+        assert!(closed > 3000 && sampled > 100, "{closed} {sampled}");
+    }
+
+    /// The servo benchmark's scene: the closed form is the sampled visibility to
+    /// [`BISECTION_PX`], and most pairs take the closed form.
+    #[test]
+    fn closed_form_agrees_with_sampling_along_the_servo_motion() {
+        use crate::{Pose, Robot};
+        let (robot, camera) = (Robot::deltalab(), Camera::deltalab());
+        let k = &camera.intrinsics;
+        let (mut hidden, mut closed, mut sampled) = (0, 0, 0);
+        for i in 0..=200 {
+            let t = i as f64 / 200.0;
+            let pose = Pose::from_position(-0.1 * t, 0.1 * t, 0.3);
+            let scene = camera.scene(&robot, &pose).unwrap();
+            let legs = scene.projections();
+            for leg in 0..LEG_COUNT {
+                let fast = leg_visibility_with(&camera, legs, leg, Method::FAST);
+                let slow = leg_visibility_with(&camera, legs, leg, SAMPLED);
+                let p = &legs[leg];
+                for (j, (f, s)) in fast.limbs.iter().zip(&slow.limbs).enumerate() {
+                    assert_eq!(f.occluded_by, s.occluded_by);
+                    assert_eq!(f.visible.len(), s.visible.len());
+                    for (a, b) in f.visible.as_slice().iter().zip(s.visible.as_slice()) {
+                        for (x, y) in [(a.0, b.0), (a.1, b.1)] {
+                            let d = (k.pixel(&p.limb_point(j, x)) - k.pixel(&p.limb_point(j, y)))
+                                .norm();
+                            assert!(d <= BISECTION_PX, "{d} px");
+                        }
+                    }
+                    hidden += usize::from(f.occluded_by != 0);
+                    let Some(range) = f.in_image else { continue };
+                    for (o, occ) in legs.iter().enumerate() {
+                        if o != leg
+                            && may_occlude(p, j, occ)
+                            && let Some(sr) = shadow_range(p, j, occ, range)
+                        {
+                            if in_front(occ) && limb_clear_of(p, j, occ, sr) {
+                                closed += 1;
+                            } else {
+                                sampled += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("{hidden} hidden limbs, {closed} pairs in closed form, {sampled} sampled");
+        assert!(hidden > 300, "{hidden}");
+        assert!(closed > 10 * sampled, "{closed} {sampled}");
+    }
+
+    /// The closest distance of two segments: crossing, parallel, skew with clamped ends,
+    /// degenerate.
+    #[test]
+    fn segment_distances() {
+        let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
+        let o = v(0.0, 0.0, 0.0);
+        let d = segment_distance(
+            &v(-1.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(0.0, -1.0, 2.0),
+            &v(0.0, 1.0, 2.0),
+        );
+        assert!((d - 2.0).abs() < 1e-15, "{d}");
+        let d = segment_distance(&o, &v(1.0, 0.0, 0.0), &v(0.5, 0.3, 0.0), &v(3.0, 0.3, 0.0));
+        assert!((d - 0.3).abs() < 1e-15, "{d}");
+        let d = segment_distance(&o, &v(1.0, 0.0, 0.0), &v(2.0, 1.0, 0.0), &v(2.0, 3.0, 0.0));
+        assert!((d - 2f64.sqrt()).abs() < 1e-15, "{d}");
+        let d = segment_distance(&o, &o, &v(1.0, 1.0, 0.0), &v(1.0, -1.0, 0.0));
+        assert!((d - 1.0).abs() < 1e-15, "{d}");
+        let d = segment_distance(&o, &o, &v(0.0, 3.0, 4.0), &v(0.0, 3.0, 4.0));
+        assert!((d - 5.0).abs() < 1e-15, "{d}");
+        // Against a brute-force minimum on random segments.
+        let mut rng = crate::testutil::Lcg(5);
+        for _ in 0..200 {
+            let mut p = || Vector3::from(rng.array::<3>()) * 2.0 - Vector3::repeat(1.0);
+            let (a, b, c, e) = (p(), p(), p(), p());
+            let d = segment_distance(&a, &b, &c, &e);
+            let mut best = f64::INFINITY;
+            for i in 0..=200 {
+                for l in 0..=200 {
+                    let x = a + (b - a) * (i as f64 / 200.0);
+                    let y = c + (e - c) * (l as f64 / 200.0);
+                    best = best.min((x - y).norm());
+                }
+            }
+            assert!(d <= best + 1e-12 && d >= best - 2e-2, "{d} {best}");
+        }
     }
 
     proptest::proptest! {
@@ -922,6 +1216,12 @@ mod tests {
         #[test]
         fn pre_tests_change_no_visibility_prop(seed in 0u64..u64::MAX) {
             culls_agree(seed, 20);
+        }
+
+        /// [`closed_form_agrees_with_sampling`] on further seeds.
+        #[test]
+        fn closed_form_agrees_with_sampling_prop(seed in 0u64..u64::MAX) {
+            closed_form_agrees(seed, 20);
         }
     }
 
