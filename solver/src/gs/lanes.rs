@@ -7,9 +7,11 @@
 //! time; the elimination of [`super::lu::LaneLu`] updates whole columns at once. Every
 //! operation is a fixed loop over the lanes, which the compiler turns into packed arithmetic
 //! (a half is one 256-bit register for the real parts and one for the imaginary parts with
-//! AVX, two 128-bit ones each without); the arithmetic per lane is the scalar complex
-//! arithmetic of `num_complex` (no fused multiply-add), so the results do not depend on the
-//! instruction set.
+//! AVX, two 128-bit ones each without). The complex products fuse their multiply-adds
+//! ([`f64::mul_add`], one rounding): the processor's fused multiply-add instructions where the
+//! code is compiled for them (the path tracker's copy for x86-64 with AVX2 and FMA, chosen at
+//! run time; aarch64), a correctly rounded software routine elsewhere (slower, the same bits),
+//! so the results do not depend on the processor.
 
 use super::quat::Ring;
 use super::study::C;
@@ -84,13 +86,15 @@ impl<const N: usize> Lanes<N> {
         out
     }
 
-    /// `self - m z` for a scalar `z` (the column update of an elimination step).
+    /// `self - m z` for a scalar `z` (the column update of an elimination step):
+    /// `re - m.re z.re + m.im z.im` and `im - m.re z.im - m.im z.re`, two fused multiply-adds
+    /// each.
     #[inline(always)]
     pub fn sub_scaled(&self, m: &Self, z: C) -> Self {
         let mut out = *self;
         for k in 0..N {
-            out.re[k] -= m.re[k] * z.re - m.im[k] * z.im;
-            out.im[k] -= m.re[k] * z.im + m.im[k] * z.re;
+            out.re[k] = (-m.re[k]).mul_add(z.re, m.im[k].mul_add(z.im, out.re[k]));
+            out.im[k] = (-m.re[k]).mul_add(z.im, (-m.im[k]).mul_add(z.re, out.im[k]));
         }
         out
     }
@@ -155,13 +159,14 @@ impl<const N: usize> Sub for Lanes<N> {
 
 impl<const N: usize> Mul for Lanes<N> {
     type Output = Self;
-    /// The lane-wise complex product `(a + ib)(c + id) = (ac - bd) + i(ad + bc)`.
+    /// The lane-wise complex product `(a + ib)(c + id) = (ac - bd) + i(ad + bc)`, each part one
+    /// product and one fused multiply-add.
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
         let mut out = Self::ZERO;
         for k in 0..N {
-            out.re[k] = self.re[k] * o.re[k] - self.im[k] * o.im[k];
-            out.im[k] = self.re[k] * o.im[k] + self.im[k] * o.re[k];
+            out.re[k] = self.re[k].mul_add(o.re[k], -(self.im[k] * o.im[k]));
+            out.im[k] = self.re[k].mul_add(o.im[k], self.im[k] * o.re[k]);
         }
         out
     }
@@ -212,11 +217,27 @@ mod tests {
         let neg = (-la).to_array();
         let mask: [bool; LANES] = core::array::from_fn(|k| (2..5).contains(&k));
         let kept = la.select(&mask);
+        // The fused forms, one rounding per multiply-add, and the plain complex arithmetic to
+        // the rounding level.
+        let fused = |x: C, y: C| {
+            C::new(
+                x.re.mul_add(y.re, -(x.im * y.im)),
+                x.re.mul_add(y.im, x.im * y.re),
+            )
+        };
+        let close = |u: C, v: C| (u - v).norm() <= 4.0 * f64::EPSILON * (1.0 + v.norm());
         for k in 0..LANES {
-            assert_eq!(prod[k], a[k] * b[k]);
+            assert_eq!(prod[k], fused(a[k], b[k]));
+            assert!(close(prod[k], a[k] * b[k]));
             assert_eq!(sum[k], a[k] + b[k]);
             assert_eq!(diff[k], a[k] - b[k]);
-            assert_eq!(upd[k], a[k] - b[k] * z);
+            let m = lb.get(k);
+            let want = C::new(
+                (-m.re).mul_add(z.re, m.im.mul_add(z.im, a[k].re)),
+                (-m.re).mul_add(z.im, (-m.im).mul_add(z.re, a[k].im)),
+            );
+            assert_eq!(upd[k], want);
+            assert!(close(upd[k], a[k] - b[k] * z));
             assert_eq!(neg[k], -a[k]);
             let expect = if (2..5).contains(&k) {
                 a[k]

@@ -22,11 +22,14 @@
 //! 3. *Parameter homotopy* ([`homotopy`], [`track`]): the 40 solutions of a stored generic complex
 //!    start problem ([`start`], found once by monodromy, [`monodromy`]) are tracked to the target
 //!    along `q(s) = (1 - lambda) q0 + lambda q1`, `lambda = s / (s + gamma (1 - s))`, with a
-//!    random complex `gamma` and a random complex chart; RK4 predictor, chord corrector,
+//!    random complex `gamma` and a random complex chart; RK4 predictor, Newton corrector,
 //!    adaptive steps; Newton polish at the end. The six legs are evaluated at once in
 //!    split-complex lanes ([`lanes`]). For a real problem every end point brings its
 //!    conjugate, and the paths after the first [`solve::FIRST_PATHS`] are tracked only while
-//!    the set is incomplete.
+//!    the set is incomplete. Two paths never end at the same solution: when two do (one
+//!    jumped to the other's path), both are tracked again with smaller steps
+//!    ([`TrackOptions::careful`]) if the set is still incomplete after the 40, as are the
+//!    paths that failed.
 //! 4. *Certification* ([`certified`]): every end point is moved to a real chart `r.e = 1` and
 //!    proved by the Krawczyk test of `legsight-certify` on the system with interval coefficients
 //!    (so the proof is about the user's exact input); realness is proved as well (real boxes

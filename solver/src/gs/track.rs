@@ -2,10 +2,11 @@
 //!
 //! Along `H(x(s), s) = 0` the path satisfies `dx/ds = -H_x^{-1} H_s`. Each step predicts with
 //! the classical fourth-order Runge-Kutta rule on that equation, then corrects at the new `s`
-//! by the chord method (Newton's method with the Jacobian of the predicted point) for at most
-//! [`TrackOptions::corrector_iterations`] iterations. A step is accepted only when the
-//! corrector converges to [`TrackOptions::corrector_tolerance`] (relative), which keeps the
-//! iterate in the quadratic basin of its own path; otherwise the step is halved. After an
+//! by Newton's method for at most [`TrackOptions::corrector_iterations`] iterations. A step is
+//! accepted only when the corrector converges to [`TrackOptions::corrector_tolerance`]
+//! (relative) while every iteration contracts by [`TrackOptions::max_contraction`] or better,
+//! which keeps the iterate in the quadratic basin of its own path; otherwise the step is
+//! halved. After an
 //! accepted step the step length adapts to the size of the first correction (the predictor's
 //! error, of order `h^5`). At `s = 1` the end point is polished by Newton's method on the target
 //! system to the rounding level.
@@ -312,7 +313,8 @@ fn tangent_in_chart(v: &Vec8, x: &Vec8, chart: &Chart) -> Vec8 {
 /// representative of the projective solution).
 ///
 /// On x86-64 processors with AVX2 and FMA the whole loop runs in a copy compiled for them
-/// (chosen at run time); the arithmetic is the same, so are the results.
+/// (chosen at run time); the arithmetic is the same (the fused multiply-adds of [`Lanes`] are
+/// correctly rounded either way), so are the results.
 pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
@@ -322,8 +324,9 @@ pub fn track(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
     track_loop(hom, x0, opts)
 }
 
-/// [`track_loop`] compiled with AVX2 and FMA enabled (256-bit lanes for [`Lanes`]; Rust does
-/// not contract `a * b + c` into fused operations, so the rounding is unchanged).
+/// [`track_loop`] compiled with AVX2 and FMA enabled (256-bit lanes for [`Lanes`], the fused
+/// multiply-adds in hardware; Rust does not contract other `a * b + c` into fused operations,
+/// so the rounding is that of the portable copy).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn track_avx(hom: &Homotopy, x0: &Vec8, opts: &TrackOptions) -> PathEnd {
@@ -503,6 +506,22 @@ mod tests {
         };
         let e = track(&Homotopy::new(&q0, &q1, C::new(1.0, 0.0)), &x0, &short);
         assert_eq!(e.failure, Some(PathFailure::TooManySteps));
+    }
+
+    #[test]
+    fn the_portable_loop_gives_the_same_bits_as_the_dispatched_one() {
+        let mut rng = SplitMix(9);
+        let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
+        let (q0, x0) = random_problem_with_solution(&mut rng, &chart, 1.0);
+        let q1 = random_params(&mut rng);
+        let hom = Homotopy::new(&q0, &q1, unit(0.7));
+        let opts = TrackOptions::default();
+        // `track` runs the AVX2/FMA copy on processors that have them, `track_loop` is the
+        // portable code (its fused multiply-adds in software there).
+        let fast = track(&hom, &x0, &opts);
+        let portable = track_loop(&hom, &x0, &opts);
+        assert!(fast.failure.is_none() && fast.steps > 5);
+        assert_eq!(fast, portable);
     }
 
     #[test]
