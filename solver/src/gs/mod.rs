@@ -177,7 +177,7 @@ pub struct GsFk {
     pub singular: Option<String>,
     /// Tracking runs made.
     pub attempts: usize,
-    /// Paths that failed, over all runs.
+    /// Path trackings that failed, over all runs (careful re-trackings included).
     pub failed_paths: usize,
     /// Paths of the last run that ended at infinity (no pose; see [`solve::AT_INFINITY`]). A
     /// special geometry (e.g. the DeltaLab robot: planar base and platform with three-fold

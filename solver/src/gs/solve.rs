@@ -549,6 +549,29 @@ mod tests {
     }
 
     #[test]
+    fn a_solution_is_claimed_by_its_first_path_and_suspects_are_listed_once() {
+        let c = |re: f64| C::new(re, 0.0);
+        let mut k = Candidate {
+            x: [c(1.0); 8],
+            converged: true,
+            pivot_ratio: 1.0,
+            cert: None,
+            path: None,
+        };
+        // A conjugate added alongside claims nothing; the first path to end there does.
+        assert_eq!(claim(&mut k, None), None);
+        assert_eq!(claim(&mut k, Some(4)), None);
+        assert_eq!(claim(&mut k, Some(9)), Some(4));
+        assert_eq!(k.path, Some(4));
+        let s = Suspects {
+            jumped: vec![4, 9, 2, 9],
+            unsure: vec![7, 4, 3],
+        };
+        // The jumped pairs first, each path once, none that ended at infinity.
+        assert_eq!(s.ordered(&[3]), vec![4, 9, 2, 7]);
+    }
+
+    #[test]
     fn the_chart_keeps_every_point_away_from_its_hyperplane() {
         let c = |re: f64| C::new(re, 0.0);
         // Two points with e orthogonal to the first axis: the chart e0 = 1 is not chosen.

@@ -6,10 +6,9 @@
 //! accepted only when the corrector converges to [`TrackOptions::corrector_tolerance`]
 //! (relative) while every iteration contracts by [`TrackOptions::max_contraction`] or better,
 //! which keeps the iterate in the quadratic basin of its own path; otherwise the step is
-//! halved. After an
-//! accepted step the step length adapts to the size of the first correction (the predictor's
-//! error, of order `h^5`). At `s = 1` the end point is polished by Newton's method on the target
-//! system to the rounding level.
+//! halved. After an accepted step the step length adapts to the size of the first correction
+//! (the predictor's error, of order `h^5`). At `s = 1` the end point is polished by Newton's
+//! method on the target system to the rounding level.
 //!
 //! A path fails ([`PathFailure`]) when its step falls below [`TrackOptions::min_step`] (paths
 //! about to meet: a singular end point, or a near-collision for an unlucky `gamma`), when it
@@ -506,6 +505,33 @@ mod tests {
         };
         let e = track(&Homotopy::new(&q0, &q1, C::new(1.0, 0.0)), &x0, &short);
         assert_eq!(e.failure, Some(PathFailure::TooManySteps));
+    }
+
+    #[test]
+    fn careful_tracking_is_stricter_and_ends_on_the_same_solution() {
+        let d = TrackOptions::default();
+        let c = d.careful();
+        assert!(c.predictor_target < d.predictor_target && c.max_step < d.max_step);
+        assert!(c.max_contraction < d.max_contraction);
+        assert!(c.corrector_iterations <= d.corrector_iterations);
+        let mut rng = SplitMix(11);
+        let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
+        let (q0, x0) = random_problem_with_solution(&mut rng, &chart, 1.0);
+        let q1 = random_params(&mut rng);
+        let hom = Homotopy::new(&q0, &q1, unit(-0.6));
+        let target = system_of(&q1, &chart);
+        let end = |o: &TrackOptions| {
+            let e = track(&hom, &x0, o);
+            assert!(e.failure.is_none(), "{:?}", e.failure);
+            (
+                polish(&target, &to_chart(&e.x, &chart).unwrap(), 10),
+                e.evals,
+            )
+        };
+        let ((fast, n_fast), (slow, n_slow)) = (end(&d), end(&c));
+        assert!(fast.converged && slow.converged);
+        assert!(distance(&fast.x, &slow.x) < 1e-12);
+        assert!(n_slow > n_fast);
     }
 
     #[test]
