@@ -17,6 +17,30 @@ use super::quat::dot4;
 use super::rng::SplitMix;
 use super::study::{C, LegQuadric, Vec8, ZERO, split, to_chart};
 use super::track::{TrackOptions, distance, polish, track};
+use thiserror::Error;
+
+/// Why the monodromy did not give the start data.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum MonodromyError {
+    /// The given start solution lies on the hyperplane at infinity of the drawn chart.
+    #[error("start solution at infinity of the chart")]
+    StartAtInfinity,
+    /// More distinct solutions than the generic number: the start problem is not generic
+    /// (or two end points of one solution were not recognised as one).
+    #[error("monodromy found {found} solutions, more than the generic {ROOT_COUNT}")]
+    TooMany {
+        /// Distinct solutions found.
+        found: usize,
+    },
+    /// The loops ran out before all solutions were found.
+    #[error("monodromy found {found} of {ROOT_COUNT} solutions in {loops} loops")]
+    Incomplete {
+        /// Distinct solutions found.
+        found: usize,
+        /// Loops run.
+        loops: usize,
+    },
+}
 
 /// The generic number of solutions (assembly modes over the complex numbers).
 pub const ROOT_COUNT: usize = 40;
@@ -96,24 +120,24 @@ pub fn generate_from(
     x0: Vec8,
     max_loops: usize,
     extra_loops: usize,
-) -> Result<StartData, String> {
+) -> Result<StartData, MonodromyError> {
     // The same head as `generate`: the two differ only in the start problem they hand to
     // `seeded_loops`, which holds the rest.
     seeded_loops(seed, max_loops, extra_loops, |_, chart| {
-        let x0 = to_chart(&x0, chart).ok_or("start solution at infinity of the chart")?;
+        let x0 = to_chart(&x0, chart).ok_or(MonodromyError::StartAtInfinity)?;
         Ok((q0, x0))
     })
 }
 
 /// Runs the monodromy of the module docs from `seed`: `extra_loops` loops after the 40th
-/// solution, at most `max_loops` in all. Fails with a message when the loops do not find
-/// exactly [`ROOT_COUNT`] solutions.
+/// solution, at most `max_loops` in all. Fails ([`MonodromyError`]) when the loops do not
+/// find exactly [`ROOT_COUNT`] solutions.
 pub fn generate(
     seed: u64,
     imag: f64,
     max_loops: usize,
     extra_loops: usize,
-) -> Result<StartData, String> {
+) -> Result<StartData, MonodromyError> {
     // The same head as `generate_from`; the start problem is drawn here.
     seeded_loops(seed, max_loops, extra_loops, |rng, chart| {
         Ok(random_problem_with_solution(rng, chart, imag))
@@ -126,8 +150,8 @@ fn seeded_loops(
     seed: u64,
     max_loops: usize,
     extra_loops: usize,
-    start: impl FnOnce(&mut SplitMix, &[C; 4]) -> Result<(Params, Vec8), String>,
-) -> Result<StartData, String> {
+    start: impl FnOnce(&mut SplitMix, &[C; 4]) -> Result<(Params, Vec8), MonodromyError>,
+) -> Result<StartData, MonodromyError> {
     let mut rng = SplitMix(seed);
     let chart: [C; 4] = core::array::from_fn(|_| rng.complex_gaussian());
     let (q0, x0) = start(&mut rng, &chart)?;
@@ -145,7 +169,7 @@ fn loops(
     x0: Vec8,
     max_loops: usize,
     extra_loops: usize,
-) -> Result<StartData, String> {
+) -> Result<StartData, MonodromyError> {
     let mut known = vec![x0];
     let mut after = 0;
     for _ in 0..max_loops {
@@ -164,10 +188,7 @@ fn loops(
         }
         known.extend(fresh);
         if known.len() > ROOT_COUNT {
-            return Err(format!(
-                "monodromy found {} solutions, more than the generic {ROOT_COUNT}",
-                known.len()
-            ));
+            return Err(MonodromyError::TooMany { found: known.len() });
         }
         if known.len() == ROOT_COUNT {
             after += 1;
@@ -180,10 +201,10 @@ fn loops(
             }
         }
     }
-    Err(format!(
-        "monodromy found {} of {ROOT_COUNT} solutions in {max_loops} loops",
-        known.len()
-    ))
+    Err(MonodromyError::Incomplete {
+        found: known.len(),
+        loops: max_loops,
+    })
 }
 
 fn c_lit(z: &C) -> String {
@@ -227,4 +248,29 @@ pub fn render(data: &StartData, seed: u64) -> String {
     }
     s += "];\n";
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refusals_are_typed() {
+        assert_eq!(
+            generate(3, 1.0, 0, 0).unwrap_err(),
+            MonodromyError::Incomplete { found: 1, loops: 0 }
+        );
+        let mut rng = SplitMix(4);
+        let q0 = random_params(&mut rng);
+        // x = 0 has h.e = 0 in every chart.
+        assert_eq!(
+            generate_from(5, q0, [ZERO; 8], 1, 0).unwrap_err(),
+            MonodromyError::StartAtInfinity
+        );
+        assert!(
+            MonodromyError::TooMany { found: 41 }
+                .to_string()
+                .contains("more than the generic 40")
+        );
+    }
 }
